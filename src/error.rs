@@ -1,0 +1,94 @@
+//! The one error type of the crate. Every variant names the file (or the
+//! built-in it came from), the field and the value at fault, so the binary can
+//! print a single line and exit with code 2 for bad input.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong between reading input and writing output.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be opened or read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A JSON document did not parse or did not have the expected shape.
+    #[error("{}: line {line}, column {column}: {message}", path.display())]
+    Json {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    /// A field holds a value that is out of its valid range or inconsistent.
+    #[error("{origin}: field `{field}` = {value}: {reason}")]
+    Field {
+        /// The file name, or `built-in <name>`, or `command line`.
+        origin: String,
+        field: String,
+        value: String,
+        reason: String,
+    },
+    /// A DEM named by a scenario is in none of the searched directories.
+    #[error("DEM `{name}` not found; looked in: {}", searched.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
+    DemNotFound {
+        name: String,
+        searched: Vec<PathBuf>,
+    },
+    /// A DEM file exists but cannot be used.
+    #[error("{}: {reason}", path.display())]
+    Dem { path: PathBuf, reason: String },
+    /// An output file could not be written.
+    #[error("{}: cannot write: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The optimiser found no feasible path to start from.
+    #[error("{0}")]
+    Infeasible(String),
+}
+
+impl Error {
+    /// Shorthand for a [`Error::Field`].
+    pub fn field(
+        origin: impl Into<String>,
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> Self {
+        Error::Field {
+            origin: origin.into(),
+            field: field.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// Turn a serde_json error on `path` into an [`Error::Json`] with its position.
+    pub fn json(path: impl Into<PathBuf>, err: &serde_json::Error) -> Self {
+        // serde_json appends " at line L column C" to its message; the position
+        // is reported in its own fields, so strip it from the text.
+        let text = err.to_string();
+        let message = match text.rfind(" at line ") {
+            Some(i) => text[..i].to_string(),
+            None => text,
+        };
+        Error::Json {
+            path: path.into(),
+            line: err.line(),
+            column: err.column(),
+            message,
+        }
+    }
+
+    /// The process exit code for this error: 2 for bad input, which is all of them.
+    pub fn exit_code(&self) -> i32 {
+        2
+    }
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,196 @@
+//! The front file, `format: "nmopso-front/1"` (SPEC section 5): a run's
+//! Pareto front with its waypoints, parameters, problem and metrics, and the
+//! atomic writer that never leaves a partial file behind.
+
+use crate::metrics::{self, FrontMetrics};
+use crate::optim::RunResult;
+use crate::params::Params;
+use crate::path::{Encoding, Point};
+use crate::problem::{Frame, Objectives, Problem, Threat, max_turn_and_climb};
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Value of the `format` field.
+pub const FORMAT: &str = "nmopso-front/1";
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FrontFile {
+    pub format: String,
+    pub scenario: String,
+    pub algorithm: String,
+    pub seed: u64,
+    pub params: ParamsRecord,
+    pub problem: ProblemRecord,
+    /// Cost-function calls made.
+    pub evaluations: u64,
+    pub elapsed_seconds: f64,
+    pub metrics: FrontMetrics,
+    pub solutions: Vec<SolutionRecord>,
+}
+
+/// Every parameter used, plus the derived segment limits.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ParamsRecord {
+    #[serde(flatten)]
+    pub params: Params,
+    /// The decision-space encoding ("nav" or "cartesian").
+    pub encoding: String,
+    pub r_min: f64,
+    pub r_max: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ProblemRecord {
+    pub frame: Frame,
+    pub uav_size: f64,
+    pub danger_distance: f64,
+    pub altitude_min: f64,
+    pub altitude_max: f64,
+    /// `[x, y, z_abs]`.
+    pub start: [f64; 3],
+    /// `[x, y, z_abs]`.
+    pub goal: [f64; 3],
+    /// Map bounds `[[x_min, x_max], [y_min, y_max]]`.
+    pub map: [[f64; 2]; 2],
+    pub threats: Vec<Threat>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolutionRecord {
+    pub objectives: Objectives,
+    /// `n` triples `[r, theta, psi]`, radians; only for the navigation encoding.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nav: Option<Vec<[f64; 3]>>,
+    /// `n + 2` points `[x, y, z_abs]`, start and goal included.
+    pub waypoints: Vec<[f64; 3]>,
+    /// `n + 2` heights above ground.
+    pub agl: Vec<f64>,
+    pub max_turn_deg: f64,
+    pub max_climb_deg: f64,
+}
+
+impl FrontFile {
+    /// Assemble the front file of a finished run.
+    pub fn new(
+        problem: &Problem,
+        encoding: &dyn Encoding,
+        params: &Params,
+        seed: u64,
+        run: &RunResult,
+    ) -> FrontFile {
+        let mut nodes = vec![[0.0; 3]; encoding.nodes()];
+        let solutions = run
+            .members
+            .iter()
+            .map(|m| {
+                encoding.decode(&m.position, &mut nodes);
+                let chain: Vec<Point> = std::iter::once(problem.start)
+                    .chain(nodes.iter().copied())
+                    .chain(std::iter::once(problem.goal))
+                    .collect();
+                let (max_turn_deg, max_climb_deg) = max_turn_and_climb(&chain);
+                SolutionRecord {
+                    objectives: m.cost,
+                    nav: (encoding.name() == "nav").then(|| {
+                        m.position
+                            .chunks_exact(3)
+                            .map(|c| [c[0], c[1], c[2]])
+                            .collect()
+                    }),
+                    waypoints: chain.iter().map(|&p| problem.absolute(p)).collect(),
+                    agl: chain.iter().map(|p| p[2]).collect(),
+                    max_turn_deg,
+                    max_climb_deg,
+                }
+            })
+            .collect();
+        let costs: Vec<Objectives> = run.members.iter().map(|m| m.cost).collect();
+        let mut params = params.clone();
+        params.nodes = Some(problem.nodes);
+        FrontFile {
+            format: FORMAT.to_string(),
+            scenario: problem.name.clone(),
+            algorithm: run.algorithm.to_string(),
+            seed,
+            params: ParamsRecord {
+                params,
+                encoding: encoding.name().to_string(),
+                r_min: problem.r_min,
+                r_max: problem.r_max,
+            },
+            problem: ProblemRecord {
+                frame: problem.frame,
+                uav_size: problem.uav_size,
+                danger_distance: problem.danger_distance,
+                altitude_min: problem.bounds.h[0],
+                altitude_max: problem.bounds.h[1],
+                start: problem.absolute(problem.start),
+                goal: problem.absolute(problem.goal),
+                map: [problem.bounds.x, problem.bounds.y],
+                threats: problem.threats.clone(),
+            },
+            evaluations: run.evaluations,
+            elapsed_seconds: run.elapsed_seconds,
+            metrics: metrics::front_metrics(&costs, metrics::SD_DIVISIONS, &metrics::HV_REFERENCE),
+            solutions,
+        }
+    }
+}
+
+/// A file being written: bytes go to a hidden temporary beside the target,
+/// which is renamed over it on [`AtomicFile::commit`] and removed if dropped
+/// uncommitted. Opening it early checks that the output can be written
+/// before any long work starts.
+pub struct AtomicFile {
+    target: PathBuf,
+    temp: PathBuf,
+    file: Option<std::fs::File>,
+}
+
+impl AtomicFile {
+    pub fn create(target: &Path) -> Result<AtomicFile> {
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let temp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        let write_err = |source| Error::Write {
+            path: target.to_path_buf(),
+            source,
+        };
+        if target.is_dir() {
+            return Err(write_err(std::io::Error::other("is a directory")));
+        }
+        let file = std::fs::File::create(&temp).map_err(write_err)?;
+        Ok(AtomicFile {
+            target: target.to_path_buf(),
+            temp,
+            file: Some(file),
+        })
+    }
+
+    /// Write `bytes`, sync, and move the file into place.
+    pub fn commit(mut self, bytes: &[u8]) -> Result<()> {
+        let write_err = |source| Error::Write {
+            path: self.target.clone(),
+            source,
+        };
+        let mut file = self
+            .file
+            .take()
+            .ok_or_else(|| write_err(std::io::Error::other("already written")))?;
+        file.write_all(bytes).map_err(write_err)?;
+        file.sync_all().map_err(write_err)?;
+        drop(file);
+        std::fs::rename(&self.temp, &self.target).map_err(write_err)
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        // Removes the temporary after a failure; after a commit it is gone already.
+        let _ = std::fs::remove_file(&self.temp);
+    }
+}

@@ -1,0 +1,21 @@
+//! nmopso: Pareto-optimal UAV path planning over real terrain with NMOPSO
+//! (Duong, Bui and Phung, Neural Computing and Applications, 2025).
+//!
+//! Data flows one way: a [`scenario::Source`] (file or built-in) is validated
+//! into a [`problem::Problem`] (terrain, threats, bounds), an optimiser from
+//! [`optim`] searches it through a [`path::Encoding`], and the result becomes
+//! a [`front::FrontFile`] with its [`metrics`].
+
+pub mod cli;
+pub mod error;
+pub mod front;
+pub mod metrics;
+pub mod optim;
+pub mod params;
+pub mod pareto;
+pub mod path;
+pub mod problem;
+pub mod scenario;
+pub mod terrain;
+
+pub use error::{Error, Result};

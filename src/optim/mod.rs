@@ -1,0 +1,135 @@
+//! Optimisers behind one interface. An [`Optimizer`] owns its population and
+//! archive and advances one iteration per [`Optimizer::step`]; [`run`] owns
+//! the loop, the clock and the convergence log, so a new algorithm is one
+//! file and never a copy of the loop. Randomness comes from [`stream`], keyed
+//! by (seed, phase, index), so results do not depend on the thread count.
+
+pub mod nmopso;
+
+use crate::Result;
+use crate::pareto::Member;
+use crate::path::Encoding;
+use crate::problem::{Objectives, Problem, Scratch};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::time::Instant;
+
+pub use nmopso::Nmopso;
+
+/// One algorithm, advanced an iteration at a time.
+pub trait Optimizer {
+    /// Name written into front files.
+    fn name(&self) -> &'static str;
+    /// Draw and evaluate the initial population; fails when nothing feasible is found.
+    fn init(&mut self) -> Result<()>;
+    /// Run iteration `t` (0-based) of `iterations`.
+    fn step(&mut self, t: usize, iterations: usize);
+    /// The current non-dominated archive.
+    fn archive(&self) -> &[Member];
+    /// Occupied hypercubes of the archive's grid.
+    fn occupied_cells(&self) -> usize;
+    /// Cost-function calls made so far.
+    fn evaluations(&self) -> u64;
+}
+
+/// The state of a run after one iteration, for progress and convergence plots.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IterationStatus {
+    pub iteration: usize,
+    pub repository_size: usize,
+    pub occupied_cells: usize,
+    pub evaluations: u64,
+    /// Best value of each objective over the archive.
+    pub best: Objectives,
+}
+
+/// What a finished run hands to metrics and writers.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub algorithm: &'static str,
+    pub members: Vec<Member>,
+    pub evaluations: u64,
+    pub elapsed_seconds: f64,
+    pub history: Vec<IterationStatus>,
+}
+
+fn status(opt: &dyn Optimizer, iteration: usize) -> IterationStatus {
+    let mut best = [f64::INFINITY; 4];
+    for m in opt.archive() {
+        for (b, c) in best.iter_mut().zip(m.cost) {
+            *b = b.min(c);
+        }
+    }
+    IterationStatus {
+        iteration,
+        repository_size: opt.archive().len(),
+        occupied_cells: opt.occupied_cells(),
+        evaluations: opt.evaluations(),
+        best,
+    }
+}
+
+/// Initialise `opt` and run `iterations` steps, calling `observe` after each.
+/// The archive is returned sorted by objectives so output order is stable.
+pub fn run(
+    opt: &mut dyn Optimizer,
+    iterations: usize,
+    mut observe: impl FnMut(&IterationStatus),
+) -> Result<RunResult> {
+    let clock = Instant::now();
+    opt.init()?;
+    let mut history = Vec::with_capacity(iterations);
+    for t in 0..iterations {
+        opt.step(t, iterations);
+        let s = status(opt, t);
+        observe(&s);
+        history.push(s);
+    }
+    let mut members = opt.archive().to_vec();
+    members.sort_by(|a, b| {
+        a.cost
+            .iter()
+            .zip(&b.cost)
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    Ok(RunResult {
+        algorithm: opt.name(),
+        members,
+        evaluations: opt.evaluations(),
+        elapsed_seconds: clock.elapsed().as_secs_f64(),
+        history,
+    })
+}
+
+/// An encoding and a problem together: decision vector in, objectives out.
+#[derive(Clone, Copy)]
+pub struct Evaluator<'a> {
+    pub problem: &'a Problem,
+    pub encoding: &'a dyn Encoding,
+}
+
+impl Evaluator<'_> {
+    /// Decode `x` into `scratch` and evaluate it.
+    #[inline]
+    pub fn cost(&self, x: &[f64], scratch: &mut Scratch) -> Objectives {
+        self.encoding.decode(x, &mut scratch.nodes);
+        self.problem.evaluate(&scratch.nodes, &mut scratch.abs)
+    }
+}
+
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The random stream of one (seed, phase, index): phase 0 is initialisation,
+/// phase `t + 1` iteration `t`; the index names a particle or a shared step.
+pub fn stream(seed: u64, phase: u64, index: u64) -> ChaCha8Rng {
+    let key = splitmix64(splitmix64(splitmix64(seed) ^ phase) ^ index.rotate_left(32));
+    ChaCha8Rng::seed_from_u64(key)
+}

@@ -1,0 +1,282 @@
+//! NMOPSO (paper Algorithm 1, SPEC section 2): multi-objective PSO with
+//! hypergrid leader selection, a bounded repository and the tanh-gain
+//! region-based mutation, over any [`Encoding`] (the paper's is
+//! [`crate::path::NavEncoding`]). The swarm moves and is evaluated in
+//! parallel with rayon; each particle draws from its own random stream.
+
+use super::{Evaluator, Optimizer, stream};
+use crate::params::Params;
+use crate::pareto::{Member, Repository, dominates, feasible};
+use crate::problem::{Objectives, Scratch};
+use crate::{Error, Result};
+use rand::Rng;
+use rand_distr::StandardNormal;
+use rayon::prelude::*;
+
+/// Stream index of the repository's own draws (deletion roulette).
+const REPOSITORY_STREAM: u64 = u64::MAX;
+
+#[derive(Debug, Clone)]
+struct Particle {
+    x: Vec<f64>,
+    v: Vec<f64>,
+    cost: Objectives,
+    best_x: Vec<f64>,
+    best_cost: Objectives,
+    /// Buffer for the mutant, so mutation does not allocate.
+    mutant: Vec<f64>,
+    scratch: Scratch,
+}
+
+/// The NMOPSO optimiser over one evaluator.
+pub struct Nmopso<'a> {
+    eval: Evaluator<'a>,
+    params: Params,
+    seed: u64,
+    particles: Vec<Particle>,
+    repository: Repository,
+    vmax: Vec<f64>,
+    w: f64,
+    evaluations: u64,
+}
+
+/// What one step of one particle needs to know of the swarm.
+struct Shared<'r> {
+    repository: &'r Repository,
+    lower: &'r [f64],
+    upper: &'r [f64],
+    vmax: &'r [f64],
+    w: f64,
+    c1: f64,
+    c2: f64,
+    mutation_rate: f64,
+    gain: f64,
+}
+
+impl<'a> Nmopso<'a> {
+    pub fn new(eval: Evaluator<'a>, params: &Params, seed: u64) -> Self {
+        let (lower, upper) = (eval.encoding.lower(), eval.encoding.upper());
+        let vmax = lower
+            .iter()
+            .zip(upper)
+            .map(|(lo, hi)| params.velocity_limit * (hi - lo))
+            .collect();
+        Nmopso {
+            eval,
+            params: params.clone(),
+            seed,
+            particles: Vec::new(),
+            repository: Repository::new(params.repository, params.grid_divisions, params.kappa),
+            vmax,
+            w: params.w,
+            evaluations: 0,
+        }
+    }
+
+    /// Merge the swarm's current positions into the repository.
+    fn update_repository(&mut self, phase: u64) {
+        let mut rng = stream(self.seed, phase, REPOSITORY_STREAM);
+        let candidates = self.particles.iter().map(|p| (p.x.as_slice(), &p.cost));
+        self.repository
+            .update(candidates, self.params.gamma, &mut rng);
+    }
+
+    /// Why no random path was feasible: how often each objective was infinite.
+    fn diagnose(&self) -> String {
+        let names = [
+            "F1 (a segment shorter than r_min)",
+            "F2 (inside a threat's collision zone)",
+            "F3 (outside the altitude band)",
+            "F4",
+        ];
+        let n = self.particles.len().max(1) as f64;
+        let reasons: Vec<String> = (0..4)
+            .filter_map(|k| {
+                let bad = self
+                    .particles
+                    .iter()
+                    .filter(|p| !p.cost[k].is_finite())
+                    .count();
+                (bad > 0).then(|| format!("{} in {:.0}% of them", names[k], 100.0 * bad as f64 / n))
+            })
+            .collect();
+        reasons.join(", ")
+    }
+}
+
+impl Particle {
+    /// Move by eq. (MOPSO2), evaluate, mutate, update the personal best.
+    /// Returns the number of evaluations made.
+    #[allow(clippy::needless_range_loop)] // x, v, best_x and leader move in lockstep
+    fn step(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut impl Rng) -> u64 {
+        let leader = shared
+            .repository
+            .select_leader(rng)
+            .map(|m| m.position.as_slice())
+            .unwrap_or(&self.best_x);
+        for k in 0..self.x.len() {
+            let (r1, r2): (f64, f64) = (rng.random(), rng.random());
+            let v = shared.w * self.v[k]
+                + shared.c1 * r1 * (self.best_x[k] - self.x[k])
+                + shared.c2 * r2 * (leader[k] - self.x[k]);
+            let v = v.clamp(-shared.vmax[k], shared.vmax[k]);
+            let x = self.x[k] + v;
+            let (lo, hi) = (shared.lower[k], shared.upper[k]);
+            // Mirroring: a component that left its range turns back next time.
+            self.v[k] = if x < lo || x > hi { -v } else { v };
+            self.x[k] = x.clamp(lo, hi);
+        }
+        self.cost = eval.cost(&self.x, &mut self.scratch);
+        let mut evaluations = 1;
+
+        if rng.random::<f64>() < shared.mutation_rate {
+            self.mutant.copy_from_slice(&self.x);
+            mutate(
+                &mut self.mutant,
+                &self.best_x,
+                shared.lower,
+                shared.upper,
+                shared.gain,
+                rng,
+            );
+            let cost = eval.cost(&self.mutant, &mut self.scratch);
+            evaluations += 1;
+            if keep_new(&cost, &self.cost, rng) {
+                std::mem::swap(&mut self.x, &mut self.mutant);
+                self.cost = cost;
+            }
+        }
+
+        if keep_new(&self.cost, &self.best_cost, rng) {
+            self.best_x.copy_from_slice(&self.x);
+            self.best_cost = self.cost;
+        }
+        evaluations
+    }
+}
+
+/// The mutation gain `G = tanh(delta / N_r)` for `occupied` hypercubes.
+pub fn mutation_gain(delta: f64, occupied: usize) -> f64 {
+    (delta / occupied.max(1) as f64).tanh()
+}
+
+/// Eq. (Mutation): one random component `j` moves by `N(0, 1) G pbest_j`,
+/// then is clamped into its bounds.
+pub fn mutate(
+    x: &mut [f64],
+    best: &[f64],
+    lower: &[f64],
+    upper: &[f64],
+    gain: f64,
+    rng: &mut impl Rng,
+) {
+    let j = rng.random_range(0..x.len());
+    let noise: f64 = rng.sample(StandardNormal);
+    x[j] = (x[j] + noise * gain * best[j]).clamp(lower[j], upper[j]);
+}
+
+/// Replace `old` by `new` if it dominates, keep `old` if dominated, else a fair coin.
+fn keep_new(new: &Objectives, old: &Objectives, rng: &mut impl Rng) -> bool {
+    if dominates(new, old) {
+        true
+    } else if dominates(old, new) {
+        false
+    } else {
+        rng.random_bool(0.5)
+    }
+}
+
+impl Optimizer for Nmopso<'_> {
+    fn name(&self) -> &'static str {
+        if self.params.mutation {
+            "nmopso"
+        } else {
+            "nmopso-no-mutation"
+        }
+    }
+
+    fn init(&mut self) -> Result<()> {
+        let eval = self.eval;
+        let (lower, upper) = (eval.encoding.lower(), eval.encoding.upper());
+        let n = self.params.particles;
+        for attempt in 0..self.params.init_attempts {
+            self.particles = (0..n)
+                .into_par_iter()
+                .map(|i| {
+                    let mut rng = stream(self.seed, 0, (attempt * n + i) as u64);
+                    let x: Vec<f64> = lower
+                        .iter()
+                        .zip(upper)
+                        .map(|(&lo, &hi)| lo + (hi - lo) * rng.random::<f64>())
+                        .collect();
+                    let mut scratch = Scratch::new(eval.encoding.nodes());
+                    let cost = eval.cost(&x, &mut scratch);
+                    Particle {
+                        v: vec![0.0; x.len()],
+                        best_x: x.clone(),
+                        mutant: x.clone(),
+                        x,
+                        cost,
+                        best_cost: cost,
+                        scratch,
+                    }
+                })
+                .collect();
+            self.evaluations += n as u64;
+            if self.particles.iter().any(|p| feasible(&p.cost)) {
+                self.update_repository(0);
+                return Ok(());
+            }
+        }
+        Err(Error::Infeasible(format!(
+            "scenario `{}` is probably infeasible: none of {} random paths in {} attempts was feasible; \
+             in the last swarm: {}",
+            eval.problem.name,
+            n,
+            self.params.init_attempts,
+            self.diagnose()
+        )))
+    }
+
+    fn step(&mut self, t: usize, iterations: usize) {
+        let p = &self.params;
+        let mutation_rate = match (p.mutation, iterations > 1) {
+            (false, _) => 0.0,
+            (true, true) => (1.0 - t as f64 / (iterations - 1) as f64).powf(1.0 / p.mu),
+            (true, false) => 1.0,
+        };
+        let shared = Shared {
+            repository: &self.repository,
+            lower: self.eval.encoding.lower(),
+            upper: self.eval.encoding.upper(),
+            vmax: &self.vmax,
+            w: self.w,
+            c1: p.c1,
+            c2: p.c2,
+            mutation_rate,
+            gain: mutation_gain(p.delta, self.repository.occupied_cells()),
+        };
+        let (eval, seed, phase) = (self.eval, self.seed, t as u64 + 1);
+        let evaluations: u64 = self
+            .particles
+            .par_iter_mut()
+            .enumerate()
+            .map(|(i, particle)| particle.step(&shared, &eval, &mut stream(seed, phase, i as u64)))
+            .sum();
+        self.evaluations += evaluations;
+        self.update_repository(phase);
+        self.w *= self.params.w_damp;
+    }
+
+    fn archive(&self) -> &[Member] {
+        self.repository.members()
+    }
+
+    fn occupied_cells(&self) -> usize {
+        self.repository.occupied_cells()
+    }
+
+    fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+}

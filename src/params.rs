@@ -1,0 +1,166 @@
+//! Optimiser parameters with the SPEC section 2 defaults, their JSON form
+//! (`--params FILE.json`, unknown fields rejected) and their validation.
+
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::FRAC_PI_4;
+
+/// Every tunable of NMOPSO. Field names are the keys of `--params` files and
+/// of the front file's `params` object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Params {
+    /// Swarm size.
+    pub particles: usize,
+    /// Iterations of the main loop.
+    pub iterations: usize,
+    /// Repository capacity.
+    pub repository: usize,
+    /// Interior path nodes; `None` keeps the scenario's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nodes: Option<usize>,
+    /// Initial inertia weight.
+    pub w: f64,
+    /// Inertia damping per iteration.
+    pub w_damp: f64,
+    /// Cognitive coefficient.
+    pub c1: f64,
+    /// Social coefficient.
+    pub c2: f64,
+    /// Hypergrid divisions per objective, M.
+    pub grid_divisions: usize,
+    /// Leader selection pressure.
+    pub kappa: f64,
+    /// Deletion selection pressure.
+    pub gamma: f64,
+    /// Mutation coefficient of the gain `tanh(delta / N_r)`.
+    pub delta: f64,
+    /// Mutation-rate exponent: rate `(1 - t / (T - 1))^(1 / mu)`.
+    pub mu: f64,
+    /// Whether the region-based mutation runs at all.
+    pub mutation: bool,
+    /// Velocity limit as a fraction of each variable's range.
+    pub velocity_limit: f64,
+    /// Largest climb angle per node, radians.
+    pub theta_max: f64,
+    /// Largest turn angle per node, radians.
+    pub psi_max: f64,
+    /// How many times the initial swarm is redrawn to find a feasible particle.
+    pub init_attempts: usize,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            particles: 100,
+            iterations: 500,
+            repository: 50,
+            nodes: None,
+            w: 1.0,
+            w_damp: 0.98,
+            c1: 1.5,
+            c2: 1.5,
+            grid_divisions: 7,
+            kappa: 2.0,
+            gamma: 2.0,
+            delta: 5.0,
+            mu: 0.5,
+            mutation: true,
+            velocity_limit: 0.5,
+            theta_max: FRAC_PI_4,
+            psi_max: FRAC_PI_4,
+            init_attempts: 100,
+        }
+    }
+}
+
+impl Params {
+    /// Read a `--params` file: a JSON object with any subset of the fields.
+    pub fn from_file(path: &std::path::Path) -> Result<Params> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let params: Params = serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
+        params.validate(&path.display().to_string())?;
+        Ok(params)
+    }
+
+    /// Check every value against its valid range; `origin` names the source.
+    pub fn validate(&self, origin: &str) -> Result<()> {
+        let positive = [
+            ("particles", self.particles),
+            ("iterations", self.iterations),
+            ("repository", self.repository),
+            ("init_attempts", self.init_attempts),
+        ];
+        for (field, v) in positive {
+            if v == 0 {
+                return Err(Error::field(origin, field, v, "must be at least 1"));
+            }
+        }
+        if self.nodes == Some(0) {
+            return Err(Error::field(origin, "nodes", 0, "must be at least 1"));
+        }
+        if self.grid_divisions < 2 {
+            return Err(Error::field(
+                origin,
+                "grid_divisions",
+                self.grid_divisions,
+                "must be at least 2",
+            ));
+        }
+        let finite_non_negative = [
+            ("w", self.w),
+            ("w_damp", self.w_damp),
+            ("c1", self.c1),
+            ("c2", self.c2),
+            ("kappa", self.kappa),
+            ("gamma", self.gamma),
+            ("delta", self.delta),
+        ];
+        for (field, v) in finite_non_negative {
+            if !v.is_finite() || v < 0.0 {
+                return Err(Error::field(
+                    origin,
+                    field,
+                    v,
+                    "must be a finite number >= 0",
+                ));
+            }
+        }
+        if !self.mu.is_finite() || self.mu <= 0.0 {
+            return Err(Error::field(
+                origin,
+                "mu",
+                self.mu,
+                "must be a finite number > 0",
+            ));
+        }
+        if !(self.velocity_limit > 0.0 && self.velocity_limit <= 1.0) {
+            return Err(Error::field(
+                origin,
+                "velocity_limit",
+                self.velocity_limit,
+                "must be in (0, 1]",
+            ));
+        }
+        if !(self.theta_max > 0.0 && self.theta_max < std::f64::consts::FRAC_PI_2) {
+            return Err(Error::field(
+                origin,
+                "theta_max",
+                self.theta_max,
+                "must be in (0, pi/2) radians",
+            ));
+        }
+        if !(self.psi_max > 0.0 && self.psi_max <= std::f64::consts::PI) {
+            return Err(Error::field(
+                origin,
+                "psi_max",
+                self.psi_max,
+                "must be in (0, pi] radians",
+            ));
+        }
+        Ok(())
+    }
+}

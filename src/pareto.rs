@@ -1,0 +1,240 @@
+//! Pareto machinery of the optimiser (SPEC section 2): dominance, the
+//! hypergrid of eq. (GridLocation), roulette selection over its cells, and the
+//! bounded repository of non-dominated solutions with crowding-driven deletion.
+
+use crate::problem::Objectives;
+use rand::Rng;
+
+/// Whether every objective is finite.
+#[inline]
+pub fn feasible(f: &Objectives) -> bool {
+    f.iter().all(|v| v.is_finite())
+}
+
+/// `a` dominates `b`: no worse everywhere, better somewhere, and feasible.
+#[inline]
+pub fn dominates(a: &Objectives, b: &Objectives) -> bool {
+    let mut better = false;
+    for (x, y) in a.iter().zip(b) {
+        if !x.is_finite() || x > y {
+            return false;
+        }
+        better |= x < y;
+    }
+    better
+}
+
+/// The adaptive hypergrid over a set of objective vectors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    lower: Objectives,
+    upper: Objectives,
+    divisions: usize,
+}
+
+/// A hypercube of the grid, its per-objective coordinates packed in one key.
+pub type Cell = u64;
+
+impl Grid {
+    /// `G_L = min - eps`, `G_U = max + eps`, `eps = (max - min) / (2 (M - 1))`.
+    pub fn new<'a>(costs: impl IntoIterator<Item = &'a Objectives>, divisions: usize) -> Grid {
+        let mut min = [f64::INFINITY; 4];
+        let mut max = [f64::NEG_INFINITY; 4];
+        for c in costs {
+            for i in 0..4 {
+                min[i] = min[i].min(c[i]);
+                max[i] = max[i].max(c[i]);
+            }
+        }
+        let mut lower = [0.0; 4];
+        let mut upper = [0.0; 4];
+        let m1 = divisions.saturating_sub(1).max(1) as f64;
+        for i in 0..4 {
+            let eps = (max[i] - min[i]) / (2.0 * m1);
+            lower[i] = min[i] - eps;
+            upper[i] = max[i] + eps;
+        }
+        Grid {
+            lower,
+            upper,
+            divisions,
+        }
+    }
+
+    /// Per-objective coordinates `c_i = round(M (F_i - G_L) / (G_U - G_L))`;
+    /// a dimension with `G_U == G_L` (max equal to min) gets 0.
+    pub fn coordinates(&self, f: &Objectives) -> [u64; 4] {
+        let m = self.divisions as f64;
+        let mut c = [0u64; 4];
+        for i in 0..4 {
+            let span = self.upper[i] - self.lower[i];
+            if span > 0.0 {
+                let v = (m * (f[i] - self.lower[i]) / span).round();
+                c[i] = v.clamp(0.0, m + 1.0) as u64;
+            }
+        }
+        c
+    }
+
+    /// The cell holding `f`.
+    pub fn cell(&self, f: &Objectives) -> Cell {
+        let base = self.divisions as u64 + 2;
+        self.coordinates(f)
+            .iter()
+            .rev()
+            .fold(0, |k, &c| k * base + c)
+    }
+}
+
+/// Occupied cells and the members in each, in order of first appearance.
+pub fn group_by_cell(cells: &[Cell]) -> Vec<(Cell, Vec<usize>)> {
+    let mut groups: Vec<(Cell, Vec<usize>)> = Vec::new();
+    for (i, &c) in cells.iter().enumerate() {
+        match groups.iter_mut().find(|(k, _)| *k == c) {
+            Some((_, members)) => members.push(i),
+            None => groups.push((c, vec![i])),
+        }
+    }
+    groups
+}
+
+/// Index drawn with probability proportional to `weights` (cumulative sums).
+pub fn roulette(cumulative: &[f64], rng: &mut impl Rng) -> usize {
+    let total = cumulative.last().copied().unwrap_or(0.0);
+    let r = rng.random::<f64>() * total;
+    cumulative
+        .partition_point(|&c| c <= r)
+        .min(cumulative.len().saturating_sub(1))
+}
+
+fn cumulative(weights: impl Iterator<Item = f64>) -> Vec<f64> {
+    weights
+        .scan(0.0, |s, w| {
+            *s += w;
+            Some(*s)
+        })
+        .collect()
+}
+
+/// A member of the repository: a decision vector and its objectives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Member {
+    pub position: Vec<f64>,
+    pub cost: Objectives,
+}
+
+/// The bounded archive of non-dominated feasible solutions with its grid.
+#[derive(Debug, Clone)]
+pub struct Repository {
+    members: Vec<Member>,
+    capacity: usize,
+    divisions: usize,
+    grid: Grid,
+    groups: Vec<(Cell, Vec<usize>)>,
+    /// Cumulative leader weights `exp(-kappa N_m)` over `groups`.
+    leader_weights: Vec<f64>,
+    kappa: f64,
+}
+
+impl Repository {
+    pub fn new(capacity: usize, divisions: usize, kappa: f64) -> Self {
+        Repository {
+            members: Vec::new(),
+            capacity,
+            divisions,
+            grid: Grid::new(&[], divisions),
+            groups: Vec::new(),
+            leader_weights: Vec::new(),
+            kappa,
+        }
+    }
+
+    pub fn members(&self) -> &[Member] {
+        &self.members
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.members.is_empty()
+    }
+
+    /// Number of occupied hypercubes, `N_r`.
+    pub fn occupied_cells(&self) -> usize {
+        self.groups.len()
+    }
+
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// Merge `candidates` into the archive: keep the non-dominated feasible
+    /// ones (an exact duplicate of a member's objectives adds nothing), rebuild
+    /// the grid, then while over capacity delete a member chosen by roulette
+    /// over cells with weight `exp(gamma N_m)`.
+    pub fn update<'a>(
+        &mut self,
+        candidates: impl IntoIterator<Item = (&'a [f64], &'a Objectives)>,
+        gamma: f64,
+        rng: &mut impl Rng,
+    ) {
+        for (position, cost) in candidates {
+            if !feasible(cost)
+                || self
+                    .members
+                    .iter()
+                    .any(|m| dominates(&m.cost, cost) || m.cost == *cost)
+            {
+                continue;
+            }
+            self.members.retain(|m| !dominates(cost, &m.cost));
+            self.members.push(Member {
+                position: position.to_vec(),
+                cost: *cost,
+            });
+        }
+        self.rebuild();
+        if self.members.len() > self.capacity {
+            let mut cells: Vec<Cell> = self
+                .members
+                .iter()
+                .map(|m| self.grid.cell(&m.cost))
+                .collect();
+            while self.members.len() > self.capacity {
+                let groups = group_by_cell(&cells);
+                let weights =
+                    cumulative(groups.iter().map(|(_, g)| (gamma * g.len() as f64).exp()));
+                let group = &groups[roulette(&weights, rng)].1;
+                let victim = group[rng.random_range(0..group.len())];
+                self.members.remove(victim);
+                cells.remove(victim);
+            }
+            self.rebuild();
+        }
+    }
+
+    /// Recompute the grid, the occupied cells and the leader weights.
+    fn rebuild(&mut self) {
+        self.grid = Grid::new(self.members.iter().map(|m| &m.cost), self.divisions);
+        let cells: Vec<Cell> = self
+            .members
+            .iter()
+            .map(|m| self.grid.cell(&m.cost))
+            .collect();
+        self.groups = group_by_cell(&cells);
+        let kappa = self.kappa;
+        self.leader_weights = cumulative(
+            self.groups
+                .iter()
+                .map(|(_, g)| (-kappa * g.len() as f64).exp()),
+        );
+    }
+
+    /// A leader: roulette over occupied cells with weight `exp(-kappa N_m)`,
+    /// then a uniform member of that cell. `None` when empty.
+    pub fn select_leader(&self, rng: &mut impl Rng) -> Option<&Member> {
+        if self.groups.is_empty() {
+            return None;
+        }
+        let group = &self.groups[roulette(&self.leader_weights, rng)].1;
+        Some(&self.members[group[rng.random_range(0..group.len())]])
+    }
+}

@@ -1,0 +1,151 @@
+//! Path encodings: how a particle's flat vector of decision variables becomes
+//! the interior nodes of a path. An [`Encoding`] knows its variable bounds and
+//! decodes into nodes `(x, y, h)` (horizontal position in frame units, height
+//! above ground in metres); the [`NavEncoding`] of the paper is the
+//! navigation-variable chain (eqs. pathN, TranspositionMatrix, CartPosition).
+//! A Cartesian encoding (eq. pathX) slots in beside it for the baselines.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// A point `(x, y, h)`: horizontal position and height above ground.
+pub type Point = [f64; 3];
+
+/// Axis-aligned bounds of the horizontal map and of the altitude band.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+    /// Height above ground, metres.
+    pub h: [f64; 2],
+}
+
+impl Bounds {
+    /// Clamp a node into the map and the altitude band.
+    #[inline]
+    pub fn clamp(&self, p: Vector3<f64>) -> Point {
+        [
+            p.x.clamp(self.x[0], self.x[1]),
+            p.y.clamp(self.y[0], self.y[1]),
+            p.z.clamp(self.h[0], self.h[1]),
+        ]
+    }
+}
+
+/// The decision space of an optimiser and its map onto path nodes.
+pub trait Encoding: Sync {
+    /// Short name, written into front files ("nav", "cartesian").
+    fn name(&self) -> &'static str;
+    /// Lower bound of every variable.
+    fn lower(&self) -> &[f64];
+    /// Upper bound of every variable.
+    fn upper(&self) -> &[f64];
+    /// Number of interior nodes a vector decodes to.
+    fn nodes(&self) -> usize;
+    /// Decode `x` (length `lower().len()`) into `nodes()` interior nodes.
+    fn decode(&self, x: &[f64], out: &mut [Point]);
+    /// Number of decision variables.
+    fn dim(&self) -> usize {
+        self.lower().len()
+    }
+}
+
+/// Navigation variables: `n` triples `(r, theta, psi)` laid out as
+/// `[r_1, theta_1, psi_1, r_2, ...]`, chained from a start frame that looks
+/// at the goal. The chain runs in `(x, y, h)` space, so paths follow the
+/// terrain (SPEC section 1).
+#[derive(Debug, Clone)]
+pub struct NavEncoding {
+    start: Vector3<f64>,
+    start_rotation: Matrix3<f64>,
+    bounds: Bounds,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+/// Position of the segment length within a navigation triple.
+pub const R: usize = 0;
+/// Position of the climb angle within a navigation triple.
+pub const THETA: usize = 1;
+/// Position of the turn angle within a navigation triple.
+pub const PSI: usize = 2;
+
+/// `[r_min, r_max]` of a path of `n` segments from `start` to `goal` (both
+/// `(x, y, h)`): `r_max = 3 |goal - start| / n`, `r_min = r_max / 9`. F1 uses
+/// the same `r_min` as its shortest admissible segment.
+pub fn segment_limits(start: Point, goal: Point, n: usize) -> [f64; 2] {
+    let d = Vector3::from(goal) - Vector3::from(start);
+    let r_max = 3.0 * d.norm() / n.max(1) as f64;
+    [r_max / 9.0, r_max]
+}
+
+#[inline]
+fn rot_z(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+#[inline]
+fn rot_y(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+impl NavEncoding {
+    /// The chain from `start` towards `goal` (both `(x, y, h)`) with `n`
+    /// segments whose lengths lie in [`segment_limits`].
+    pub fn new(
+        start: Point,
+        goal: Point,
+        n: usize,
+        bounds: Bounds,
+        theta_max: f64,
+        psi_max: f64,
+    ) -> Self {
+        let s = Vector3::from(start);
+        let d = Vector3::from(goal) - s;
+        let yaw = d.y.atan2(d.x);
+        let pitch = d.z.atan2(d.x.hypot(d.y));
+        let [r_min, r_max] = segment_limits(start, goal, n);
+        let mut lower = Vec::with_capacity(3 * n);
+        let mut upper = Vec::with_capacity(3 * n);
+        for _ in 0..n {
+            lower.extend_from_slice(&[r_min, -theta_max, -psi_max]);
+            upper.extend_from_slice(&[r_max, theta_max, psi_max]);
+        }
+        NavEncoding {
+            start: s,
+            start_rotation: rot_z(yaw) * rot_y(-pitch),
+            bounds,
+            lower,
+            upper,
+        }
+    }
+}
+
+impl Encoding for NavEncoding {
+    fn name(&self) -> &'static str {
+        "nav"
+    }
+    fn lower(&self) -> &[f64] {
+        &self.lower
+    }
+    fn upper(&self) -> &[f64] {
+        &self.upper
+    }
+    fn nodes(&self) -> usize {
+        self.lower.len() / 3
+    }
+
+    /// `T_j = T_{j-1} Rz(psi_j) Ry(-theta_j) Tx(r_j)`; node j is the
+    /// translation of `T_j`, clamped. The clamp changes the reported node
+    /// only: the chain continues from the unclamped frame.
+    fn decode(&self, x: &[f64], out: &mut [Point]) {
+        let mut rotation = self.start_rotation;
+        let mut position = self.start;
+        for (nav, node) in x.chunks_exact(3).zip(out.iter_mut()) {
+            rotation = rotation * rot_z(nav[PSI]) * rot_y(-nav[THETA]);
+            position += rotation.column(0) * nav[R];
+            *node = self.bounds.clamp(position);
+        }
+    }
+}

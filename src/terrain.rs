@@ -1,0 +1,550 @@
+//! Terrain: the digital elevation model (DEM) the paths fly over. This module
+//! owns reading a single-band GeoTIFF into a [`Dem`] (heights, georeferencing,
+//! EPSG code, NoData bookkeeping), the SPEC's grid frame (1-based raster
+//! column `x`, 1-based raster row `y`, nearest-cell lookup in
+//! [`Dem::height_at`]) and its mapping to model coordinates, and [`locate`],
+//! the data-directory search that turns a DEM file name from a scenario into a
+//! path. Heights are "sanitised" on the way in: NoData, NaN and every value
+//! below 0 (the sea) become 0.0, so the optimiser never sees a NaN or a
+//! -3.4e38 height.
+
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+use tiff::decoder::{Decoder, DecodingResult, Limits};
+use tiff::tags::Tag;
+use tiff::{ColorType, TiffError, TiffFormatError};
+
+use crate::{Error, Result};
+
+/// A single-band elevation raster with its georeferencing.
+///
+/// Invariant: `heights.len() == columns * rows`, row-major from the first
+/// (northernmost) row, and every height is sanitised (never NaN, never below
+/// 0). The fields are private so the invariant holds; read them through the
+/// accessors.
+#[derive(Debug, Clone)]
+pub struct Dem {
+    columns: usize,
+    rows: usize,
+    heights: Vec<f32>,
+    pixel_scale: [f64; 2],
+    tiepoint: [f64; 2],
+    epsg: Option<u32>,
+    nodata: Option<f64>,
+    nodata_cells: usize,
+    min_height: f64,
+    max_height: f64,
+    path: PathBuf,
+}
+
+/// What sanitising a raster produced.
+struct Sanitised {
+    heights: Vec<f32>,
+    nodata_cells: usize,
+    min_height: f64,
+    max_height: f64,
+}
+
+/// Sanitise `(raw value, is NoData)` pairs. Min and max are over the raw values
+/// of cells that are neither NoData nor NaN; 0.0 for both if there are none.
+fn sanitise(cells: impl ExactSizeIterator<Item = (f64, bool)>) -> Sanitised {
+    let mut heights = Vec::with_capacity(cells.len());
+    let mut nodata_cells = 0;
+    let mut min = f64::INFINITY;
+    let mut max = f64::NEG_INFINITY;
+    for (value, is_nodata) in cells {
+        if is_nodata || value.is_nan() {
+            nodata_cells += 1;
+            heights.push(0.0);
+            continue;
+        }
+        min = min.min(value);
+        max = max.max(value);
+        heights.push(if value < 0.0 { 0.0 } else { value as f32 });
+    }
+    if min > max {
+        (min, max) = (0.0, 0.0);
+    }
+    Sanitised {
+        heights,
+        nodata_cells,
+        min_height: min,
+        max_height: max,
+    }
+}
+
+/// Index 0..n of a 1-based grid coordinate: round half away from zero, clamp
+/// into [1, n], subtract 1. `as usize` saturates (negative and NaN give 0), so
+/// nothing here can panic, even for n == 0.
+///
+/// `(v + 0.5) as usize` stands in for `v.round()`, which is a libm call on
+/// baseline x86_64 and made lookups about 1.5x slower in a tight loop. After
+/// the clamp the two agree for every f64: they differ only below 0.5 (both
+/// clamp to 1) and for odd integers at or above 2^52 (both clamp to n).
+#[inline(always)]
+fn grid_index(v: f64, n: usize) -> usize {
+    ((v + 0.5) as usize).min(n).max(1) - 1
+}
+
+impl Dem {
+    /// Read a single-band GeoTIFF DEM.
+    ///
+    /// Errors: [`Error::Read`] if the file cannot be read, [`Error::Dem`] if it
+    /// is not a TIFF, is truncated or corrupt, has more than one band, or lacks
+    /// the ModelPixelScale / ModelTiepoint georeferencing.
+    pub fn read(path: &Path) -> Result<Dem> {
+        // Reading the whole file first separates "cannot read" (Error::Read)
+        // from "read but malformed": afterwards any I/O error from the decoder
+        // can only mean the bytes ran out.
+        let bytes = std::fs::read(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let fail = |reason: String| Error::Dem {
+            path: path.to_path_buf(),
+            reason,
+        };
+        let mut decoder = Decoder::new(Cursor::new(bytes))
+            // The default 256 MiB cap would reject an 8k x 8k float32 DEM.
+            .map(|d| d.with_limits(decoder_limits()))
+            .map_err(|e| fail(describe(e)))?;
+
+        let (width, height) = decoder.dimensions().map_err(|e| fail(describe(e)))?;
+        let (columns, rows) = (width as usize, height as usize);
+        if columns == 0 || rows == 0 {
+            return Err(fail(format!(
+                "raster is {columns} x {rows}; it has no cells"
+            )));
+        }
+        let bands: u64 = decoder
+            .find_tag_unsigned(Tag::SamplesPerPixel)
+            .map_err(|e| fail(describe(e)))?
+            .unwrap_or(1);
+        if bands != 1 {
+            return Err(fail(format!(
+                "has {bands} bands; a DEM must have exactly one"
+            )));
+        }
+        match decoder.colortype().map_err(|e| fail(describe(e)))? {
+            ColorType::Gray(_) => {}
+            other => {
+                return Err(fail(format!(
+                    "colour type {other:?} is not a single band of heights"
+                )));
+            }
+        }
+        // The tiff crate inverts WhiteIsZero samples, which would turn heights
+        // upside down.
+        if decoder
+            .find_tag_unsigned::<u16>(Tag::PhotometricInterpretation)
+            .map_err(|e| fail(describe(e)))?
+            == Some(0)
+        {
+            return Err(fail(
+                "PhotometricInterpretation is WhiteIsZero; a DEM must be BlackIsZero".into(),
+            ));
+        }
+
+        let pixel_scale = read_pixel_scale(&mut decoder).map_err(fail)?;
+        let tiepoint = read_tiepoint(&mut decoder, pixel_scale).map_err(fail)?;
+        let nodata = read_nodata(&mut decoder).map_err(fail)?;
+        // A missing or malformed GeoKeyDirectory only means the CRS is unknown.
+        let epsg = decoder
+            .find_tag(Tag::GeoKeyDirectoryTag)
+            .ok()
+            .flatten()
+            .and_then(|v| v.into_u16_vec().ok())
+            .and_then(|keys| epsg_from_geokeys(&keys));
+
+        let image = decoder.read_image().map_err(|e| fail(describe(e)))?;
+        let sanitised = sanitise_image(image, nodata).map_err(fail)?;
+        if Some(sanitised.heights.len()) != columns.checked_mul(rows) {
+            return Err(fail(format!(
+                "decoded {} samples for a {columns} x {rows} raster",
+                sanitised.heights.len()
+            )));
+        }
+        Ok(Dem {
+            columns,
+            rows,
+            heights: sanitised.heights,
+            pixel_scale,
+            tiepoint,
+            epsg,
+            nodata,
+            nodata_cells: sanitised.nodata_cells,
+            min_height: sanitised.min_height,
+            max_height: sanitised.max_height,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// A DEM from heights in memory (row-major, first row northernmost), for
+    /// tests and synthetic maps. Heights are sanitised as in [`Dem::read`]
+    /// (NaN counts as NoData); there is no EPSG code, NoData value or path.
+    ///
+    /// # Panics
+    /// If `columns` or `rows` is 0 or `heights.len() != columns * rows`;
+    /// callers building maps from input must check those first.
+    pub fn from_heights(
+        columns: usize,
+        rows: usize,
+        heights: Vec<f32>,
+        pixel_scale: [f64; 2],
+        tiepoint: [f64; 2],
+    ) -> Dem {
+        assert!(
+            columns > 0 && rows > 0 && Some(heights.len()) == columns.checked_mul(rows),
+            "Dem::from_heights: {} heights for a {columns} x {rows} raster",
+            heights.len()
+        );
+        let sanitised = sanitise(heights.iter().map(|&h| (f64::from(h), false)));
+        Dem {
+            columns,
+            rows,
+            heights: sanitised.heights,
+            pixel_scale,
+            tiepoint,
+            epsg: None,
+            nodata: None,
+            nodata_cells: sanitised.nodata_cells,
+            min_height: sanitised.min_height,
+            max_height: sanitised.max_height,
+            path: PathBuf::new(),
+        }
+    }
+
+    /// Terrain height at grid point (x, y): x is the 1-based raster column,
+    /// y the 1-based raster row (row 1 is the first, northernmost row). Takes
+    /// the cell at (round(x), round(y)), rounding half away from zero, with
+    /// indices clamped into the raster (NaN clamps to 1).
+    #[inline]
+    pub fn height_at(&self, x: f64, y: f64) -> f64 {
+        let col = grid_index(x, self.columns);
+        let row = grid_index(y, self.rows);
+        // `get` rather than indexing: the invariant makes it always Some, and
+        // this keeps a panic off the optimiser's hot path regardless.
+        self.heights
+            .get(row * self.columns + col)
+            .map_or(0.0, |&h| f64::from(h))
+    }
+
+    /// The sanitised height of the cell at 0-based (`col`, `row`), if inside.
+    pub fn sample(&self, col: usize, row: usize) -> Option<f32> {
+        if col < self.columns && row < self.rows {
+            self.heights.get(row * self.columns + col).copied()
+        } else {
+            None
+        }
+    }
+
+    /// Model coordinates (easting, northing) of grid point (x, y), taking
+    /// integer grid points to cell centres.
+    pub fn grid_to_model(&self, x: f64, y: f64) -> (f64, f64) {
+        let [sx, sy] = self.pixel_scale;
+        let [e0, n0] = self.tiepoint;
+        (e0 + (x - 0.5) * sx, n0 - (y - 0.5) * sy)
+    }
+
+    /// All sanitised heights, row-major, first row northernmost.
+    pub fn heights(&self) -> &[f32] {
+        &self.heights
+    }
+
+    /// Number of raster columns (the grid's x extent).
+    pub fn columns(&self) -> usize {
+        self.columns
+    }
+
+    /// Number of raster rows (the grid's y extent).
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Cell size (sx, sy) in model units, from ModelPixelScaleTag.
+    pub fn pixel_scale(&self) -> [f64; 2] {
+        self.pixel_scale
+    }
+
+    /// Model coordinates (E0, N0) of raster point (0, 0), the outer corner of
+    /// the first cell.
+    pub fn tiepoint(&self) -> [f64; 2] {
+        self.tiepoint
+    }
+
+    /// EPSG code of the projected CRS, if the GeoKeys determine one.
+    pub fn epsg(&self) -> Option<u32> {
+        self.epsg
+    }
+
+    /// The GDAL_NODATA value, if the file has one.
+    pub fn nodata(&self) -> Option<f64> {
+        self.nodata
+    }
+
+    /// Number of cells that were NoData or NaN (now 0.0).
+    pub fn nodata_cells(&self) -> usize {
+        self.nodata_cells
+    }
+
+    /// Lowest raw height over cells that are neither NoData nor NaN (may be
+    /// below 0); 0.0 if there are no such cells.
+    pub fn min_height(&self) -> f64 {
+        self.min_height
+    }
+
+    /// Highest raw height over cells that are neither NoData nor NaN; 0.0 if
+    /// there are no such cells.
+    pub fn max_height(&self) -> f64 {
+        self.max_height
+    }
+
+    /// The file the DEM was read from; empty for [`Dem::from_heights`].
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+fn decoder_limits() -> Limits {
+    let mut limits = Limits::default();
+    limits.decoding_buffer_size = 1 << 30;
+    limits.intermediate_buffer_size = 1 << 30;
+    limits
+}
+
+/// A reason for [`Error::Dem`] from a decoder error.
+fn describe(err: TiffError) -> String {
+    match err {
+        TiffError::FormatError(
+            TiffFormatError::TiffSignatureNotFound | TiffFormatError::TiffSignatureInvalid,
+        ) => "not a TIFF file".into(),
+        TiffError::IoError(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => {
+            "truncated or corrupt TIFF: unexpected end of file".into()
+        }
+        TiffError::UnsupportedError(e) => format!("unsupported TIFF: {}", shorten(e.to_string())),
+        TiffError::LimitsExceeded => {
+            "too large for the decoder's limits (1 GiB of samples, 1 MiB per tag)".into()
+        }
+        other => format!("truncated or corrupt TIFF: {}", shorten(other.to_string())),
+    }
+}
+
+/// Corrupt files can make the tiff crate list thousands of bogus values in a
+/// message; keep the first few hundred characters.
+fn shorten(mut text: String) -> String {
+    const MAX: usize = 300;
+    if let Some((cut, _)) = text.char_indices().nth(MAX) {
+        text.truncate(cut);
+        text.push_str("...");
+    }
+    text
+}
+
+fn read_pixel_scale(decoder: &mut Decoder<Cursor<Vec<u8>>>) -> Result<[f64; 2], String> {
+    let values = read_f64_tag(
+        decoder,
+        Tag::ModelPixelScaleTag,
+        "ModelPixelScaleTag (33550)",
+    )?;
+    match values.as_slice() {
+        [sx, sy, ..] if sx.is_finite() && sy.is_finite() && *sx > 0.0 && *sy > 0.0 => {
+            Ok([*sx, *sy])
+        }
+        _ => Err(format!(
+            "ModelPixelScaleTag (33550) = {values:?}; need two positive, finite scales"
+        )),
+    }
+}
+
+fn read_tiepoint(
+    decoder: &mut Decoder<Cursor<Vec<u8>>>,
+    [sx, sy]: [f64; 2],
+) -> Result<[f64; 2], String> {
+    let values = read_f64_tag(decoder, Tag::ModelTiepointTag, "ModelTiepointTag (33922)")?;
+    // Only the first tiepoint [i, j, k, X, Y, Z] counts; work back from raster
+    // point (i, j) to the corner (0, 0).
+    match values.as_slice() {
+        [i, j, _k, x, y, _z, ..] => {
+            let corner = [x - i * sx, y + j * sy];
+            if corner.iter().all(|c| c.is_finite()) {
+                Ok(corner)
+            } else {
+                Err(format!(
+                    "ModelTiepointTag (33922) = {values:?} is not finite"
+                ))
+            }
+        }
+        _ => Err(format!(
+            "ModelTiepointTag (33922) has {} values; need 6",
+            values.len()
+        )),
+    }
+}
+
+fn read_f64_tag(
+    decoder: &mut Decoder<Cursor<Vec<u8>>>,
+    tag: Tag,
+    name: &str,
+) -> Result<Vec<f64>, String> {
+    match decoder.find_tag(tag) {
+        Ok(Some(value)) => value
+            .into_f64_vec()
+            .map_err(|_| format!("{name} does not hold numbers")),
+        Ok(None) => Err(format!("no {name}; the DEM must be georeferenced")),
+        Err(e) => Err(format!("cannot read {name}: {}", describe(e))),
+    }
+}
+
+/// GDAL writes NoData as ASCII text, e.g. "-3.40282299999999995e+38".
+fn read_nodata(decoder: &mut Decoder<Cursor<Vec<u8>>>) -> Result<Option<f64>, String> {
+    let text = match decoder.find_tag(Tag::GdalNodata) {
+        Ok(Some(value)) => value
+            .into_string()
+            .map_err(|_| "GDAL_NODATA tag (42113) is not ASCII text".to_string())?,
+        Ok(None) => return Ok(None),
+        Err(e) => {
+            return Err(format!(
+                "cannot read GDAL_NODATA tag (42113): {}",
+                describe(e)
+            ));
+        }
+    };
+    let trimmed = text.trim();
+    trimmed
+        .parse::<f64>()
+        .map(Some)
+        .map_err(|_| format!("GDAL_NODATA tag (42113) = `{trimmed}` is not a number"))
+}
+
+/// Sanitise a decoded image. NoData is compared in the sample's own type, as
+/// GDAL does: the f32 samples of the shared DEMs hold -3.402823e38, which is the
+/// tag's -3.40282299999999995e+38 rounded to f32, not that f64 value.
+fn sanitise_image(image: DecodingResult, nodata: Option<f64>) -> Result<Sanitised, String> {
+    // Integer samples convert to f64 exactly, so there the f64 comparison is
+    // the native one (u64/i64 beyond 2^53 could alias; no DEM stores those).
+    fn via_f64(samples: impl ExactSizeIterator<Item = f64>, nodata: Option<f64>) -> Sanitised {
+        sanitise(samples.map(|s| (s, Some(s) == nodata)))
+    }
+    Ok(match image {
+        DecodingResult::F32(v) => {
+            let nd = nodata.map(|n| n as f32);
+            sanitise(v.into_iter().map(|s| (f64::from(s), Some(s) == nd)))
+        }
+        DecodingResult::F64(v) => via_f64(v.into_iter(), nodata),
+        DecodingResult::I16(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U16(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I8(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U8(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I32(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U32(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
+        DecodingResult::U64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
+        DecodingResult::F16(_) => return Err("16-bit float samples are not supported".into()),
+    })
+}
+
+const PROJECTED_CS_TYPE: u16 = 3072;
+const PROJECTION: u16 = 3074;
+const GEODETIC_DATUM: u16 = 2050;
+const GEOGRAPHIC_TYPE: u16 = 2048;
+const USER_DEFINED: u16 = 32767;
+
+/// EPSG code of the projected CRS described by a GeoKeyDirectoryTag: the
+/// ProjectedCSTypeGeoKey if it names one, else a UTM ProjectionGeoKey combined
+/// with a GDA94 or WGS84 datum. None when the keys do not determine it.
+fn epsg_from_geokeys(directory: &[u16]) -> Option<u32> {
+    let (header, entries) = directory.split_at_checked(4)?;
+    let count = usize::from(*header.get(3)?);
+    // Each entry is [key, location, count, value]; location 0 means the value
+    // is inline, which is how all the short keys used here are stored.
+    let key = |wanted: u16| {
+        entries
+            .chunks_exact(4)
+            .take(count)
+            .find(|e| e[0] == wanted && e[1] == 0)
+            .map(|e| e[3])
+    };
+
+    if let Some(code) = key(PROJECTED_CS_TYPE)
+        && code != 0
+        && code != USER_DEFINED
+    {
+        return Some(u32::from(code));
+    }
+
+    let (zone, south) = match key(PROJECTION)? {
+        p @ 16001..=16060 => (u32::from(p - 16000), false),
+        p @ 16101..=16160 => (u32::from(p - 16100), true),
+        _ => return None,
+    };
+    let datum = match (key(GEODETIC_DATUM), key(GEOGRAPHIC_TYPE)) {
+        (Some(6283), _) | (_, Some(4283)) => Datum::Gda94,
+        (Some(6326), _) | (_, Some(4326)) => Datum::Wgs84,
+        _ => return None,
+    };
+    match (datum, south) {
+        // MGA zones are GDA94's UTM south zones; GDA94 has no north zones.
+        (Datum::Gda94, true) => Some(28300 + zone),
+        (Datum::Gda94, false) => None,
+        (Datum::Wgs84, false) => Some(32600 + zone),
+        (Datum::Wgs84, true) => Some(32700 + zone),
+    }
+}
+
+enum Datum {
+    Gda94,
+    Wgs84,
+}
+
+/// Environment variable naming a DEM directory, searched after `--data-dir`.
+pub const DATA_DIR_ENV: &str = "NMOPSO_DATA_DIR";
+
+/// Find DEM file `name`: in `data_dir` (the `--data-dir` flag), then
+/// `$NMOPSO_DATA_DIR`, then `scenario_dir` (the scenario file's directory),
+/// then `./data`, then `../shared/data`. The first directory holding a file of
+/// that name wins. An absolute `name` is used as is if it exists.
+///
+/// Errors: [`Error::DemNotFound`] listing every path tried.
+pub fn locate(name: &str, data_dir: Option<&Path>, scenario_dir: Option<&Path>) -> Result<PathBuf> {
+    let env_dir = std::env::var_os(DATA_DIR_ENV).filter(|v| !v.is_empty());
+    locate_with_env(
+        name,
+        data_dir,
+        env_dir.as_deref().map(Path::new),
+        scenario_dir,
+    )
+}
+
+/// [`locate`] with the `$NMOPSO_DATA_DIR` value passed in, so it can be tested
+/// without touching the process environment.
+pub fn locate_with_env(
+    name: &str,
+    data_dir: Option<&Path>,
+    env_dir: Option<&Path>,
+    scenario_dir: Option<&Path>,
+) -> Result<PathBuf> {
+    let file = Path::new(name);
+    let candidates: Vec<PathBuf> = if file.is_absolute() {
+        vec![file.to_path_buf()]
+    } else {
+        [
+            data_dir,
+            env_dir,
+            scenario_dir,
+            Some(Path::new("./data")),
+            Some(Path::new("../shared/data")),
+        ]
+        .into_iter()
+        .flatten()
+        .map(|dir| dir.join(file))
+        .collect()
+    };
+    match candidates.iter().find(|p| p.is_file()) {
+        Some(found) => Ok(found.clone()),
+        None => Err(Error::DemNotFound {
+            name: name.to_string(),
+            searched: candidates,
+        }),
+    }
+}
