@@ -4,7 +4,7 @@
 use crate::front::{AtomicFile, FrontFile};
 use crate::metrics::FrontMetrics;
 use crate::optim::{self, Evaluator, Nmopso};
-use crate::params::Params;
+use crate::params::{Mutation, Params};
 use crate::path::NavEncoding;
 use crate::problem::{Problem, Terrain};
 use crate::scenario::{BUILTIN_NAMES, Source, builtin};
@@ -100,9 +100,10 @@ pub struct ParamArgs {
     /// Mutation-rate exponent mu [default: 0.5].
     #[arg(long)]
     pub mu: Option<f64>,
-    /// Switch the region-based mutation off.
-    #[arg(long)]
-    pub no_mutation: bool,
+    /// Mutation operator: the paper's, the authors' MATLAB behaviour (to
+    /// reproduce their numbers), or none [default: paper].
+    #[arg(long, value_enum)]
+    pub mutation: Option<Mutation>,
     /// Velocity limit as a fraction of each variable's range [default: 0.5].
     #[arg(long)]
     pub velocity_limit: Option<f64>,
@@ -140,14 +141,12 @@ impl ParamArgs {
             gamma,
             delta,
             mu,
+            mutation,
             velocity_limit,
             init_attempts
         );
         if self.nodes.is_some() {
             p.nodes = self.nodes;
-        }
-        if self.no_mutation {
-            p.mutation = false;
         }
         if let Some(d) = self.theta_max_deg {
             p.theta_max = d.to_radians();

@@ -37,8 +37,8 @@ pub struct Params {
     pub delta: f64,
     /// Mutation-rate exponent: rate `(1 - t / (T - 1))^(1 / mu)`.
     pub mu: f64,
-    /// Whether the region-based mutation runs at all.
-    pub mutation: bool,
+    /// Which mutation runs (see [`Mutation`]).
+    pub mutation: Mutation,
     /// Velocity limit as a fraction of each variable's range.
     pub velocity_limit: f64,
     /// Largest climb angle per node, radians.
@@ -47,6 +47,23 @@ pub struct Params {
     pub psi_max: f64,
     /// How many times the initial swarm is redrawn to find a feasible particle.
     pub init_attempts: usize,
+}
+
+/// The mutation operator of NMOPSO.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Mutation {
+    /// The paper's region-based mutation, eq. (Mutation): one component moves
+    /// by `N(0, 1) tanh(delta / N_r) pbest_j`.
+    Paper,
+    /// The authors' MATLAB behaviour, kept only to reproduce their numbers:
+    /// its swapped clamp puts every mutant on the lower corner of the bounds
+    /// (r = r_min, theta = -theta_max, psi = -psi_max). Such a path is
+    /// infeasible, so it only ever replaces infeasible particles (by the fair
+    /// coin): in effect a restart of lost particles. A defect per SPEC section 2.
+    Authors,
+    /// No mutation.
+    Off,
 }
 
 impl Default for Params {
@@ -65,7 +82,7 @@ impl Default for Params {
             gamma: 2.0,
             delta: 5.0,
             mu: 0.5,
-            mutation: true,
+            mutation: Mutation::Paper,
             velocity_limit: 0.5,
             theta_max: FRAC_PI_4,
             psi_max: FRAC_PI_4,

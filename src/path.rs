@@ -78,16 +78,12 @@ pub fn segment_limits(start: Point, goal: Point, n: usize) -> [f64; 2] {
     [r_max / 9.0, r_max]
 }
 
+/// `Rz(psi) Ry(-theta)` multiplied out, one matrix product per step.
 #[inline]
-fn rot_z(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
-}
-
-#[inline]
-fn rot_y(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+fn turn_then_climb(psi: f64, theta: f64) -> Matrix3<f64> {
+    let (sp, cp) = psi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    Matrix3::new(cp * ct, -sp, -cp * st, sp * ct, cp, -sp * st, st, 0.0, ct)
 }
 
 impl NavEncoding {
@@ -114,7 +110,7 @@ impl NavEncoding {
         }
         NavEncoding {
             start: s,
-            start_rotation: rot_z(yaw) * rot_y(-pitch),
+            start_rotation: turn_then_climb(yaw, pitch),
             bounds,
             lower,
             upper,
@@ -143,7 +139,7 @@ impl Encoding for NavEncoding {
         let mut rotation = self.start_rotation;
         let mut position = self.start;
         for (nav, node) in x.chunks_exact(3).zip(out.iter_mut()) {
-            rotation = rotation * rot_z(nav[PSI]) * rot_y(-nav[THETA]);
+            rotation *= turn_then_climb(nav[PSI], nav[THETA]);
             position += rotation.column(0) * nav[R];
             *node = self.bounds.clamp(position);
         }

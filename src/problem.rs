@@ -177,9 +177,9 @@ pub fn path_length_cost(abs: &[[f64; 3]], r_min: f64) -> f64 {
     }
 }
 
-/// Horizontal distance from `(cx, cy)` to the segment `a`-`b`.
+/// Squared horizontal distance from `(cx, cy)` to the segment `a`-`b`.
 #[inline]
-pub fn distance_to_segment(cx: f64, cy: f64, a: [f64; 3], b: [f64; 3]) -> f64 {
+fn distance_to_segment_squared(cx: f64, cy: f64, a: [f64; 3], b: [f64; 3]) -> f64 {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let (px, py) = (cx - a[0], cy - a[1]);
     let len2 = dx * dx + dy * dy;
@@ -188,7 +188,13 @@ pub fn distance_to_segment(cx: f64, cy: f64, a: [f64; 3], b: [f64; 3]) -> f64 {
     } else {
         0.0
     };
-    (px - t * dx).hypot(py - t * dy)
+    let (ex, ey) = (px - t * dx, py - t * dy);
+    ex * ex + ey * ey
+}
+
+/// Horizontal distance from `(cx, cy)` to the segment `a`-`b`.
+pub fn distance_to_segment(cx: f64, cy: f64, a: [f64; 3], b: [f64; 3]) -> f64 {
+    distance_to_segment_squared(cx, cy, a, b).sqrt()
 }
 
 /// F2, eqs. (F2, ColisionT), averaged over `K (n + 1)` segment-threat pairs.
@@ -202,14 +208,15 @@ pub fn threat_cost(abs: &[[f64; 3]], threats: &[Threat], size: f64, danger: f64)
         let collide = size + t.radius;
         let safe = collide + danger;
         for w in abs.windows(2) {
-            let d = distance_to_segment(t.x, t.y, w[0], w[1]);
-            if d >= safe {
+            // Most segments are far from most threats: compare squares first.
+            let d2 = distance_to_segment_squared(t.x, t.y, w[0], w[1]);
+            if d2 >= safe * safe {
                 continue;
             }
-            if d <= collide {
+            if d2 <= collide * collide {
                 return f64::INFINITY;
             }
-            sum += 1.0 - (d - collide) / danger;
+            sum += 1.0 - (d2.sqrt() - collide) / danger;
         }
     }
     sum / (threats.len() * segments) as f64

@@ -5,7 +5,7 @@
 //! parallel with rayon; each particle draws from its own random stream.
 
 use super::{Evaluator, Optimizer, stream};
-use crate::params::Params;
+use crate::params::{Mutation, Params};
 use crate::pareto::{Member, Repository, dominates, feasible};
 use crate::problem::{Objectives, Scratch};
 use crate::{Error, Result};
@@ -49,6 +49,7 @@ struct Shared<'r> {
     w: f64,
     c1: f64,
     c2: f64,
+    mutation: Mutation,
     mutation_rate: f64,
     gain: f64,
 }
@@ -130,15 +131,14 @@ impl Particle {
         let mut evaluations = 1;
 
         if rng.random::<f64>() < shared.mutation_rate {
-            self.mutant.copy_from_slice(&self.x);
-            mutate(
-                &mut self.mutant,
-                &self.best_x,
-                shared.lower,
-                shared.upper,
-                shared.gain,
-                rng,
-            );
+            match shared.mutation {
+                Mutation::Authors => self.mutant.copy_from_slice(shared.lower),
+                _ => {
+                    self.mutant.copy_from_slice(&self.x);
+                    let (lo, hi) = (shared.lower, shared.upper);
+                    mutate(&mut self.mutant, &self.best_x, lo, hi, shared.gain, rng);
+                }
+            }
             let cost = eval.cost(&self.mutant, &mut self.scratch);
             evaluations += 1;
             if keep_new(&cost, &self.cost, rng) {
@@ -188,10 +188,10 @@ fn keep_new(new: &Objectives, old: &Objectives, rng: &mut impl Rng) -> bool {
 
 impl Optimizer for Nmopso<'_> {
     fn name(&self) -> &'static str {
-        if self.params.mutation {
-            "nmopso"
-        } else {
-            "nmopso-no-mutation"
+        match self.params.mutation {
+            Mutation::Paper => "nmopso",
+            Mutation::Authors => "nmopso-authors-mutation",
+            Mutation::Off => "nmopso-no-mutation",
         }
     }
 
@@ -241,9 +241,9 @@ impl Optimizer for Nmopso<'_> {
     fn step(&mut self, t: usize, iterations: usize) {
         let p = &self.params;
         let mutation_rate = match (p.mutation, iterations > 1) {
-            (false, _) => 0.0,
-            (true, true) => (1.0 - t as f64 / (iterations - 1) as f64).powf(1.0 / p.mu),
-            (true, false) => 1.0,
+            (Mutation::Off, _) => 0.0,
+            (_, true) => (1.0 - t as f64 / (iterations - 1) as f64).powf(1.0 / p.mu),
+            (_, false) => 1.0,
         };
         let shared = Shared {
             repository: &self.repository,
@@ -253,6 +253,7 @@ impl Optimizer for Nmopso<'_> {
             w: self.w,
             c1: p.c1,
             c2: p.c2,
+            mutation: p.mutation,
             mutation_rate,
             gain: mutation_gain(p.delta, self.repository.occupied_cells()),
         };
