@@ -1,7 +1,7 @@
 //! The command line: clap definitions, one subcommand a type, and the glue
 //! that turns arguments into library calls and printed summaries.
 
-use crate::front::{AtomicFile, FrontFile};
+use crate::front::{FrontFile, check_writable, write_atomic};
 use crate::metrics::FrontMetrics;
 use crate::optim::{self, Evaluator, Nmopso};
 use crate::params::{Mutation, Params};
@@ -168,6 +168,9 @@ pub struct ValidateArgs {
     pub data_dir: Option<PathBuf>,
 }
 
+/// Largest swarm, in decision variables, a run may hold (about 1 GB of state).
+const MAX_SWARM_VARIABLES: usize = 30_000_000;
+
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
@@ -209,11 +212,23 @@ fn plan(args: &PlanArgs) -> Result<()> {
     let params = args.params.resolve()?;
     let source = Source::load(&args.scenario)?;
     let problem = source.problem(args.data_dir.as_deref(), params.nodes)?;
+    let variables = params.particles.saturating_mul(3 * problem.nodes);
+    if variables > MAX_SWARM_VARIABLES {
+        return Err(Error::field(
+            "command line",
+            "particles",
+            params.particles,
+            format!(
+                "{} particles x {} nodes x 3 = {variables} variables is more than the {MAX_SWARM_VARIABLES} allowed",
+                params.particles, problem.nodes
+            ),
+        ));
+    }
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.front.json", problem.name)));
-    let file = AtomicFile::create(&out)?;
+    check_writable(&out)?;
 
     let encoding = nav_encoding(&problem, &params);
     let eval = Evaluator {
@@ -227,14 +242,17 @@ fn plan(args: &PlanArgs) -> Result<()> {
         bar.set_message(format!("front {}", s.repository_size));
     });
     bar.finish_and_clear();
-    let run = run?;
+    let run = run.map_err(|e| match e {
+        Error::Infeasible(why) => Error::Infeasible(format!("{}: {why}", source.origin)),
+        e => e,
+    })?;
 
     let front = FrontFile::new(&problem, &encoding, &params, args.seed, &run);
     let json = serde_json::to_vec_pretty(&front).map_err(|e| Error::Write {
         path: out.clone(),
         source: std::io::Error::other(e),
     })?;
-    file.commit(&json)?;
+    write_atomic(&out, &json)?;
     if !args.quiet {
         print!(
             "{}",

@@ -139,58 +139,46 @@ impl FrontFile {
     }
 }
 
-/// A file being written: bytes go to a hidden temporary beside the target,
-/// which is renamed over it on [`AtomicFile::commit`] and removed if dropped
-/// uncommitted. Opening it early checks that the output can be written
-/// before any long work starts.
-pub struct AtomicFile {
-    target: PathBuf,
-    temp: PathBuf,
-    file: Option<std::fs::File>,
+/// The hidden temporary beside `target` that [`write_atomic`] renames into place.
+fn temporary(target: &Path) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    target.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
-impl AtomicFile {
-    pub fn create(target: &Path) -> Result<AtomicFile> {
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().to_string())
-            .unwrap_or_default();
-        let temp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-        let write_err = |source| Error::Write {
-            path: target.to_path_buf(),
-            source,
-        };
-        if target.is_dir() {
-            return Err(write_err(std::io::Error::other("is a directory")));
-        }
-        let file = std::fs::File::create(&temp).map_err(write_err)?;
-        Ok(AtomicFile {
-            target: target.to_path_buf(),
-            temp,
-            file: Some(file),
-        })
-    }
-
-    /// Write `bytes`, sync, and move the file into place.
-    pub fn commit(mut self, bytes: &[u8]) -> Result<()> {
-        let write_err = |source| Error::Write {
-            path: self.target.clone(),
-            source,
-        };
-        let mut file = self
-            .file
-            .take()
-            .ok_or_else(|| write_err(std::io::Error::other("already written")))?;
-        file.write_all(bytes).map_err(write_err)?;
-        file.sync_all().map_err(write_err)?;
-        drop(file);
-        std::fs::rename(&self.temp, &self.target).map_err(write_err)
+fn write_error(target: &Path, source: std::io::Error) -> Error {
+    Error::Write {
+        path: target.to_path_buf(),
+        source,
     }
 }
 
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        // Removes the temporary after a failure; after a commit it is gone already.
-        let _ = std::fs::remove_file(&self.temp);
+/// Fail now, before any long work, if `target` cannot be written: creates
+/// and removes the temporary that [`write_atomic`] will use.
+pub fn check_writable(target: &Path) -> Result<()> {
+    if target.is_dir() {
+        return Err(write_error(target, std::io::Error::other("is a directory")));
     }
+    let temp = temporary(target);
+    std::fs::File::create(&temp).map_err(|e| write_error(target, e))?;
+    std::fs::remove_file(&temp).map_err(|e| write_error(target, e))
+}
+
+/// Write `bytes` to a hidden temporary beside `target`, sync it and rename it
+/// over `target`, so a reader sees the old file or the whole new one, never a
+/// part. The temporary is removed if anything fails.
+pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<()> {
+    let temp = temporary(target);
+    let result = (|| {
+        let mut file = std::fs::File::create(&temp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&temp, target)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        write_error(target, e)
+    })
 }

@@ -5,6 +5,9 @@ use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_4;
 
+/// Most interior nodes a path may have.
+pub const MAX_NODES: usize = 10_000;
+
 /// Every tunable of NMOPSO. Field names are the keys of `--params` files and
 /// of the front file's `params` object.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -53,14 +56,16 @@ pub struct Params {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Mutation {
-    /// The paper's region-based mutation, eq. (Mutation): one component moves
-    /// by `N(0, 1) tanh(delta / N_r) pbest_j`.
+    /// The paper's eq. (Mutation): one component moves by N(0, 1) tanh(delta / N_r) pbest_j.
     Paper,
-    /// The authors' MATLAB behaviour, kept only to reproduce their numbers:
-    /// its swapped clamp puts every mutant on the lower corner of the bounds
-    /// (r = r_min, theta = -theta_max, psi = -psi_max). Such a path is
-    /// infeasible, so it only ever replaces infeasible particles (by the fair
-    /// coin): in effect a restart of lost particles. A defect per SPEC section 2.
+    /// The authors' MATLAB behaviour, only to reproduce their numbers.
+    //
+    // Their swapped clamp puts every mutant on the lower corner of the bounds
+    // (r = r_min, theta = -theta_max, psi = -psi_max). On the Christmas Island
+    // scenarios that path is infeasible, so it only ever replaces infeasible
+    // particles (by the fair coin): in effect a restart of lost particles. A
+    // defect per SPEC section 2, kept as an option because it is what the
+    // authors' published numbers were made with.
     Authors,
     /// No mutation.
     Off,
@@ -105,19 +110,22 @@ impl Params {
 
     /// Check every value against its valid range; `origin` names the source.
     pub fn validate(&self, origin: &str) -> Result<()> {
-        let positive = [
-            ("particles", self.particles),
-            ("iterations", self.iterations),
-            ("repository", self.repository),
-            ("init_attempts", self.init_attempts),
+        let counts = [
+            ("particles", self.particles, 1_000_000),
+            ("iterations", self.iterations, 10_000_000),
+            ("repository", self.repository, 100_000),
+            ("init_attempts", self.init_attempts, 100_000),
+            ("nodes", self.nodes.unwrap_or(1), MAX_NODES),
         ];
-        for (field, v) in positive {
-            if v == 0 {
-                return Err(Error::field(origin, field, v, "must be at least 1"));
+        for (field, v, max) in counts {
+            if !(1..=max).contains(&v) {
+                return Err(Error::field(
+                    origin,
+                    field,
+                    v,
+                    format!("must be in 1..={max}"),
+                ));
             }
-        }
-        if self.nodes == Some(0) {
-            return Err(Error::field(origin, "nodes", 0, "must be at least 1"));
         }
         if self.grid_divisions < 2 {
             return Err(Error::field(

@@ -2,6 +2,7 @@
 //! sections 3 and 4), and their validation into a [`Problem`]. Every error
 //! names the file (or built-in), the field and the value at fault.
 
+use crate::params::MAX_NODES;
 use crate::path::Bounds;
 use crate::problem::{Frame, Problem, Terrain, Threat};
 use crate::terrain::{self, Dem};
@@ -404,8 +405,13 @@ fn validate_common(
         ));
     }
     let n = nodes.unwrap_or(s.nodes);
-    if n == 0 {
-        return Err(Error::field(o, "nodes", n, "must be at least 1"));
+    if !(1..=MAX_NODES).contains(&n) {
+        return Err(Error::field(
+            o,
+            "nodes",
+            n,
+            format!("must be in 1..={MAX_NODES}"),
+        ));
     }
     let inside = |x: f64, y: f64| (bx[0]..=bx[1]).contains(&x) && (by[0]..=by[1]).contains(&y);
     let map = format!("[{}, {}] x [{}, {}]", bx[0], bx[1], by[0], by[1]);

@@ -79,7 +79,7 @@ pub fn run(
 ) -> Result<RunResult> {
     let clock = Instant::now();
     opt.init()?;
-    let mut history = Vec::with_capacity(iterations);
+    let mut history = Vec::with_capacity(iterations.min(1 << 16));
     for t in 0..iterations {
         opt.step(t, iterations);
         let s = status(opt, t);
