@@ -39,15 +39,26 @@ fn evaluation(c: &mut Criterion) {
                     .collect()
             })
             .collect();
+        // Feasible paths, the worst case (no early exit on a collision): the
+        // front of a short run.
+        let mut opt = Nmopso::new(eval, &params, 1);
+        let front: Vec<Vec<f64>> = optim::run(&mut opt, 100, |_| {})
+            .expect("feasible")
+            .members
+            .into_iter()
+            .map(|m| m.position)
+            .collect();
         let mut scratch = Scratch::new(encoding.nodes());
-        group.throughput(Throughput::Elements(xs.len() as u64));
-        group.bench_function(format!("{name}/10-node path x1024"), |b| {
-            b.iter(|| {
-                for x in &xs {
-                    black_box(eval.cost(black_box(x), &mut scratch));
-                }
-            })
-        });
+        for (label, set) in [("random", &xs), ("feasible", &front)] {
+            group.throughput(Throughput::Elements(set.len() as u64));
+            group.bench_function(format!("{name}/10-node {label} paths"), |b| {
+                b.iter(|| {
+                    for x in set.iter() {
+                        black_box(eval.cost(black_box(x), &mut scratch));
+                    }
+                })
+            });
+        }
     }
     group.finish();
 }
