@@ -6,6 +6,7 @@
 //! [`optim`] searches it through a [`path::Encoding`], and the result becomes
 //! a [`front::FrontFile`] with its [`metrics`].
 
+pub mod cartesian;
 pub mod cli;
 pub mod error;
 pub mod front;

@@ -47,6 +47,9 @@ pub trait Encoding: Sync {
     fn dim(&self) -> usize {
         self.lower().len()
     }
+    /// Turn a vector drawn uniformly within the bounds into an initial
+    /// position; the default keeps it as drawn.
+    fn arrange(&self, _x: &mut [f64]) {}
 }
 
 /// Navigation variables: `n` triples `(r, theta, psi)` laid out as

@@ -4,7 +4,17 @@
 //! file and never a copy of the loop. Randomness comes from [`stream`], keyed
 //! by (seed, phase, index), so results do not depend on the thread count.
 
+pub mod abc;
+pub mod baseline;
+pub mod de;
+pub mod ga;
+pub mod mopso;
 pub mod nmopso;
+pub mod nsga2;
+pub mod pesa2;
+pub mod pso;
+pub mod qpso;
+pub mod theta_pso;
 
 use crate::Result;
 use crate::pareto::Member;
@@ -77,13 +87,28 @@ pub fn run(
     iterations: usize,
     mut observe: impl FnMut(&IterationStatus),
 ) -> Result<RunResult> {
+    run_with(opt, iterations, u64::MAX, |s, _| observe(s))
+}
+
+/// [`run`], but stop before any step once `max_evaluations` cost-function
+/// calls have been made, and hand `observe` the archive too (for metrics at
+/// checkpoints).
+pub fn run_with(
+    opt: &mut dyn Optimizer,
+    iterations: usize,
+    max_evaluations: u64,
+    mut observe: impl FnMut(&IterationStatus, &[Member]),
+) -> Result<RunResult> {
     let clock = Instant::now();
     opt.init()?;
     let mut history = Vec::with_capacity(iterations.min(1 << 16));
     for t in 0..iterations {
+        if opt.evaluations() >= max_evaluations {
+            break;
+        }
         opt.step(t, iterations);
         let s = status(opt, t);
-        observe(&s);
+        observe(&s, opt.archive());
         history.push(s);
     }
     let mut members = opt.archive().to_vec();

@@ -1,0 +1,325 @@
+//! What the baselines share: drawing and evaluating an initial population
+//! under the same redraw rule as NMOPSO, evaluating a batch in parallel, the
+//! weighted sum F = F1 + F2 + F3 + F4 of the single-objective algorithms
+//! (paper eq. (F)) with the best-so-far it drives, the variation operators
+//! of the genetic algorithms (SBX, polynomial mutation, binary tournament)
+//! and the mirrored position update of the PSO family.
+
+use super::{Evaluator, stream};
+use crate::pareto::{Member, feasible};
+use crate::problem::{Objectives, Scratch};
+use crate::{Error, Result};
+use rand::Rng;
+use rayon::prelude::*;
+
+/// Stream index of the draws an algorithm makes once per iteration, in order.
+pub const SHARED_STREAM: u64 = u64::MAX - 1;
+
+/// Evaluate every vector of `xs`, in parallel, in order.
+pub fn evaluate_all(eval: &Evaluator, xs: &[Vec<f64>]) -> Vec<Objectives> {
+    let nodes = eval.encoding.nodes();
+    xs.par_iter()
+        .with_min_len(8)
+        .map_init(|| Scratch::new(nodes), |s, x| eval.cost(x, s))
+        .collect()
+}
+
+/// A vector uniform within the encoding's bounds, arranged by the encoding.
+pub fn random_position(eval: &Evaluator, rng: &mut impl Rng) -> Vec<f64> {
+    let (lower, upper) = (eval.encoding.lower(), eval.encoding.upper());
+    let mut x: Vec<f64> = lower
+        .iter()
+        .zip(upper)
+        .map(|(&lo, &hi)| lo + (hi - lo) * rng.random::<f64>())
+        .collect();
+    eval.encoding.arrange(&mut x);
+    x
+}
+
+/// The initial population of `n`: drawn uniformly and redrawn (at most
+/// `attempts` times) until one member is feasible, like NMOPSO's swarm.
+/// Returns positions, their objectives and the evaluations made.
+pub fn initial_population(
+    eval: &Evaluator,
+    n: usize,
+    attempts: usize,
+    seed: u64,
+) -> Result<(Vec<Vec<f64>>, Vec<Objectives>, u64)> {
+    let mut evaluations = 0;
+    for attempt in 0..attempts.max(1) {
+        let xs: Vec<Vec<f64>> = (0..n)
+            .map(|i| random_position(eval, &mut stream(seed, 0, (attempt * n + i) as u64)))
+            .collect();
+        let costs = evaluate_all(eval, &xs);
+        evaluations += n as u64;
+        if costs.iter().any(feasible) {
+            return Ok((xs, costs, evaluations));
+        }
+    }
+    Err(Error::Infeasible(format!(
+        "scenario `{}` is probably infeasible for the {} encoding: none of {n} random paths \
+         in {attempts} attempts was feasible",
+        eval.problem.name,
+        eval.encoding.name()
+    )))
+}
+
+/// The weighted sum F = F1 + F2 + F3 + F4 (all weights 1, paper eq. (F));
+/// infinite when any objective is.
+#[inline]
+pub fn weighted_sum(f: &Objectives) -> f64 {
+    if feasible(f) { f.iter().sum() } else { f64::INFINITY }
+}
+
+/// The best solution so far of a single-objective search. An infeasible
+/// solution (F = inf) is never accepted, so the front is empty or one
+/// feasible path.
+#[derive(Debug, Clone, Default)]
+pub struct Best {
+    member: Vec<Member>,
+    value: f64,
+}
+
+impl Best {
+    pub fn new() -> Self {
+        Best {
+            member: Vec::new(),
+            value: f64::INFINITY,
+        }
+    }
+
+    /// Take `x` if its F is finite and strictly below the best so far.
+    pub fn offer(&mut self, x: &[f64], cost: &Objectives) -> bool {
+        let f = weighted_sum(cost);
+        if f < self.value {
+            self.value = f;
+            self.member = vec![Member {
+                position: x.to_vec(),
+                cost: *cost,
+            }];
+            true
+        } else {
+            false
+        }
+    }
+
+    /// Offer every member of a population.
+    pub fn offer_all(&mut self, xs: &[Vec<f64>], costs: &[Objectives]) {
+        for (x, c) in xs.iter().zip(costs) {
+            self.offer(x, c);
+        }
+    }
+
+    /// The best position, if any feasible one was seen.
+    pub fn position(&self) -> Option<&[f64]> {
+        self.member.first().map(|m| m.position.as_slice())
+    }
+
+    /// F of the best, inf before the first feasible one.
+    pub fn value(&self) -> f64 {
+        self.value
+    }
+
+    /// The front: the best solution, or nothing.
+    pub fn archive(&self) -> &[Member] {
+        &self.member
+    }
+}
+
+/// One PSO position step of component `k` from velocity `v`: move, clamp,
+/// and negate the velocity of a component that left its range (mirroring,
+/// as in NMOPSO). Returns the new velocity.
+#[inline]
+pub fn mirrored_move(x: &mut f64, v: f64, lo: f64, hi: f64) -> f64 {
+    let moved = *x + v;
+    *x = moved.clamp(lo, hi);
+    if moved < lo || moved > hi { -v } else { v }
+}
+
+/// Simulated binary crossover (Deb and Agrawal 1995) of `a` and `b` with
+/// distribution index `eta`, each component crossed with probability 1/2,
+/// children clamped into `[lower, upper]`. Writes the children over `a`, `b`.
+pub fn sbx(a: &mut [f64], b: &mut [f64], lower: &[f64], upper: &[f64], eta: f64, rng: &mut impl Rng) {
+    for k in 0..a.len() {
+        if rng.random::<f64>() >= 0.5 {
+            continue;
+        }
+        let u: f64 = rng.random();
+        let beta = if u <= 0.5 {
+            (2.0 * u).powf(1.0 / (eta + 1.0))
+        } else {
+            (1.0 / (2.0 * (1.0 - u))).powf(1.0 / (eta + 1.0))
+        };
+        let (x1, x2) = (a[k], b[k]);
+        let c1 = 0.5 * ((1.0 + beta) * x1 + (1.0 - beta) * x2);
+        let c2 = 0.5 * ((1.0 - beta) * x1 + (1.0 + beta) * x2);
+        a[k] = c1.clamp(lower[k], upper[k]);
+        b[k] = c2.clamp(lower[k], upper[k]);
+    }
+}
+
+/// Polynomial mutation (Deb and Goyal 1996) with distribution index `eta`,
+/// each component mutated with probability `rate`; the bounded form, so a
+/// mutant never leaves `[lower, upper]`.
+pub fn polynomial_mutation(
+    x: &mut [f64],
+    lower: &[f64],
+    upper: &[f64],
+    eta: f64,
+    rate: f64,
+    rng: &mut impl Rng,
+) {
+    for k in 0..x.len() {
+        if rng.random::<f64>() >= rate {
+            continue;
+        }
+        let (lo, hi) = (lower[k], upper[k]);
+        let span = hi - lo;
+        if span <= 0.0 {
+            continue;
+        }
+        let (d1, d2) = ((x[k] - lo) / span, (hi - x[k]) / span);
+        let u: f64 = rng.random();
+        let power = 1.0 / (eta + 1.0);
+        let dq = if u < 0.5 {
+            let v = 2.0 * u + (1.0 - 2.0 * u) * (1.0 - d1).powf(eta + 1.0);
+            v.powf(power) - 1.0
+        } else {
+            let v = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * (1.0 - d2).powf(eta + 1.0);
+            1.0 - v.powf(power)
+        };
+        x[k] = (x[k] + dq * span).clamp(lo, hi);
+    }
+}
+
+/// Binary tournament: two uniform picks from `0..n`, the one `better` prefers.
+pub fn tournament(n: usize, better: impl Fn(usize, usize) -> bool, rng: &mut impl Rng) -> usize {
+    let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
+    if better(b, a) { b } else { a }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::stream;
+
+    #[test]
+    fn weighted_sum_is_inf_when_any_objective_is() {
+        assert_eq!(weighted_sum(&[0.1, 0.2, 0.3, 0.4]), 1.0);
+        assert_eq!(weighted_sum(&[0.0, f64::INFINITY, 0.0, 0.0]), f64::INFINITY);
+    }
+
+    #[test]
+    fn an_infeasible_path_never_becomes_the_best() {
+        let mut best = Best::new();
+        assert!(!best.offer(&[1.0], &[f64::INFINITY, 0.0, 0.0, 0.0]));
+        assert!(best.archive().is_empty());
+        assert!(best.offer(&[2.0], &[0.5, 0.5, 0.5, 0.5]));
+        assert!(!best.offer(&[3.0], &[0.5, 0.5, 0.5, 0.5])); // equal is not better
+        assert!(best.offer(&[4.0], &[0.1, 0.5, 0.5, 0.5]));
+        assert_eq!(best.position(), Some(&[4.0][..]));
+        assert!((best.value() - 1.6).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mirrored_move_clamps_and_turns_back() {
+        let mut x = 0.8;
+        assert_eq!(mirrored_move(&mut x, 0.5, 0.0, 1.0), -0.5);
+        assert_eq!(x, 1.0);
+        let mut x = 0.5;
+        assert_eq!(mirrored_move(&mut x, 0.25, 0.0, 1.0), 0.25);
+        assert_eq!(x, 0.75);
+    }
+
+    #[test]
+    fn sbx_children_stay_in_bounds_and_keep_the_parents_mean() {
+        let lower = [0.0, -1.0, 10.0];
+        let upper = [1.0, 1.0, 20.0];
+        let mut rng = stream(7, 1, 2);
+        for _ in 0..10_000 {
+            let p1: Vec<f64> = (0..3).map(|k| lower[k] + (upper[k] - lower[k]) * rng.random::<f64>()).collect();
+            let p2: Vec<f64> = (0..3).map(|k| lower[k] + (upper[k] - lower[k]) * rng.random::<f64>()).collect();
+            let (mut a, mut b) = (p1.clone(), p2.clone());
+            sbx(&mut a, &mut b, &lower, &upper, 20.0, &mut rng);
+            for k in 0..3 {
+                assert!(a[k] >= lower[k] && a[k] <= upper[k]);
+                assert!(b[k] >= lower[k] && b[k] <= upper[k]);
+                // Unclamped SBX is symmetric about the parents' midpoint:
+                // c1 + c2 = x1 + x2. Clamping can only move a child inwards.
+                let inside = |c: f64| c > lower[k] && c < upper[k];
+                if inside(a[k]) && inside(b[k]) {
+                    assert!((a[k] + b[k] - p1[k] - p2[k]).abs() < 1e-9);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn sbx_spread_factor_follows_its_distribution() {
+        // With eta = 1, beta = sqrt(2u) for u <= 1/2, so P(beta <= 1/2) =
+        // P(u <= 1/8) = 1/8 among crossed components; a component crosses
+        // with probability 1/2, so P(|c1 - c2| <= |x1 - x2| / 2) = 1/2 (not
+        // crossed, |c1 - c2| = |x1 - x2|, does not count) * 0 + 1/2 * 1/8.
+        let mut rng = stream(3, 0, 0);
+        let (lower, upper) = ([-100.0], [100.0]);
+        let n = 200_000;
+        let mut narrow = 0;
+        for _ in 0..n {
+            let (mut a, mut b) = ([0.0], [1.0]);
+            sbx(&mut a, &mut b, &lower, &upper, 1.0, &mut rng);
+            if (a[0] - b[0]).abs() < 0.5 {
+                narrow += 1;
+            }
+        }
+        assert!((narrow as f64 / n as f64 - 1.0 / 16.0).abs() < 0.003, "{narrow}");
+    }
+
+    #[test]
+    fn polynomial_mutation_stays_in_bounds_and_leaves_unpicked_components() {
+        let lower = [0.0, 5.0];
+        let upper = [1.0, 6.0];
+        let mut rng = stream(9, 0, 0);
+        for _ in 0..10_000 {
+            let mut x = [rng.random::<f64>(), 5.0 + rng.random::<f64>()];
+            polynomial_mutation(&mut x, &lower, &upper, 20.0, 1.0, &mut rng);
+            assert!((0.0..=1.0).contains(&x[0]) && (5.0..=6.0).contains(&x[1]));
+            // On the bounds themselves it still stays inside.
+            let mut y = [0.0, 6.0];
+            polynomial_mutation(&mut y, &lower, &upper, 20.0, 1.0, &mut rng);
+            assert!((0.0..=1.0).contains(&y[0]) && (5.0..=6.0).contains(&y[1]));
+        }
+        let mut x = [0.3, 5.3];
+        polynomial_mutation(&mut x, &lower, &upper, 20.0, 0.0, &mut rng);
+        assert_eq!(x, [0.3, 5.3]);
+    }
+
+    #[test]
+    fn polynomial_mutation_median_step_matches_its_distribution() {
+        // From the middle (d1 = d2 = 1/2) with eta = 1, u < 1/2 gives
+        // dq = sqrt(2u + (1 - 2u) / 4) - 1; dq <= -1/4 iff 2u + (1-2u)/4 <= 9/16
+        // iff u <= 5/24. So P(x' <= x - span/4) = 5/24.
+        let mut rng = stream(4, 0, 0);
+        let n = 200_000;
+        let mut far_left = 0;
+        for _ in 0..n {
+            let mut x = [0.5];
+            polynomial_mutation(&mut x, &[0.0], &[1.0], 1.0, 1.0, &mut rng);
+            if x[0] <= 0.25 {
+                far_left += 1;
+            }
+        }
+        assert!((far_left as f64 / n as f64 - 5.0 / 24.0).abs() < 0.004, "{far_left}");
+    }
+
+    #[test]
+    fn tournament_prefers_the_better_of_two() {
+        // Smaller index is better: the winner of two uniform picks from 0..4
+        // is their minimum; P(min = 0) = 1 - (3/4)^2 = 7/16.
+        let mut rng = stream(5, 0, 0);
+        let n = 100_000;
+        let zeros = (0..n)
+            .filter(|_| tournament(4, |a, b| a < b, &mut rng) == 0)
+            .count();
+        assert!((zeros as f64 / n as f64 - 7.0 / 16.0).abs() < 0.005);
+    }
+}

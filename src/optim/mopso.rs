@@ -1,0 +1,259 @@
+//! MOPSO (Coello and Lechuga, CEC 2002; the mutation of Coello, Pulido and
+//! Lechuga 2004): PSO with an external repository of non-dominated solutions
+//! over an adaptive hypergrid, leaders by roulette over its cells (fewer
+//! members, more likely) and a mutation whose rate and range shrink over the
+//! run. Runs on any encoding: the paper's baseline is the Cartesian one,
+//! and on [`crate::path::NavEncoding`] it shows what NMOPSO's own mutation
+//! adds to the navigation variables.
+
+use super::baseline::{SHARED_STREAM, evaluate_all, initial_population, mirrored_move};
+use super::{Evaluator, Optimizer, stream};
+use crate::Result;
+use crate::pareto::{Member, Repository, dominates};
+use crate::problem::Objectives;
+use rand::Rng;
+use serde::Serialize;
+
+/// MOPSO settings (those of the reference implementation by Heris, Yarpiz,
+/// which follows Coello et al.).
+#[derive(Debug, Clone, Serialize)]
+pub struct MopsoParams {
+    pub particles: usize,
+    pub repository: usize,
+    pub w: f64,
+    pub w_damp: f64,
+    pub c1: f64,
+    pub c2: f64,
+    pub grid_divisions: usize,
+    /// Leader selection pressure: cell weight `exp(-beta N)`.
+    pub beta: f64,
+    /// Deletion pressure: cell weight `exp(gamma N)`.
+    pub gamma: f64,
+    /// Mutation rate `(1 - t / (T - 1))^(1 / mu)`, also the fraction of the range it spans.
+    pub mu: f64,
+    /// Velocity limit as a fraction of each variable's range.
+    pub velocity_limit: f64,
+    pub init_attempts: usize,
+}
+
+impl Default for MopsoParams {
+    fn default() -> Self {
+        MopsoParams {
+            particles: 100,
+            repository: 50,
+            w: 0.5,
+            w_damp: 0.99,
+            c1: 1.0,
+            c2: 2.0,
+            grid_divisions: 7,
+            beta: 2.0,
+            gamma: 2.0,
+            mu: 0.1,
+            velocity_limit: 0.5,
+            init_attempts: 100,
+        }
+    }
+}
+
+/// Expected cost-function calls of one MOPSO iteration over a run of many:
+/// one per particle plus the mean mutation rate `mu / (1 + mu)` per particle.
+pub fn evaluations_per_iteration(p: &MopsoParams) -> f64 {
+    p.particles as f64 * (1.0 + p.mu / (1.0 + p.mu))
+}
+
+/// Coello's mutation of one random component: uniform within
+/// `+- rate * (upper - lower)` of its value, clamped into the bounds.
+pub fn mutate(x: &mut [f64], lower: &[f64], upper: &[f64], rate: f64, rng: &mut impl Rng) {
+    let j = rng.random_range(0..x.len());
+    let dx = rate * (upper[j] - lower[j]);
+    let (lo, hi) = ((x[j] - dx).max(lower[j]), (x[j] + dx).min(upper[j]));
+    x[j] = lo + (hi - lo) * rng.random::<f64>();
+}
+
+pub struct Mopso<'a> {
+    eval: Evaluator<'a>,
+    name: &'static str,
+    params: MopsoParams,
+    seed: u64,
+    x: Vec<Vec<f64>>,
+    v: Vec<Vec<f64>>,
+    cost: Vec<Objectives>,
+    best_x: Vec<Vec<f64>>,
+    best_cost: Vec<Objectives>,
+    vmax: Vec<f64>,
+    w: f64,
+    repository: Repository,
+    evaluations: u64,
+}
+
+impl<'a> Mopso<'a> {
+    /// `name` tells the encodings apart in front files ("mopso", "mopso-nav").
+    pub fn new(eval: Evaluator<'a>, name: &'static str, params: MopsoParams, seed: u64) -> Self {
+        let vmax = eval
+            .encoding
+            .lower()
+            .iter()
+            .zip(eval.encoding.upper())
+            .map(|(lo, hi)| params.velocity_limit * (hi - lo))
+            .collect();
+        Mopso {
+            eval,
+            name,
+            repository: Repository::new(params.repository, params.grid_divisions, params.beta),
+            w: params.w,
+            params,
+            seed,
+            x: Vec::new(),
+            v: Vec::new(),
+            cost: Vec::new(),
+            best_x: Vec::new(),
+            best_cost: Vec::new(),
+            vmax,
+            evaluations: 0,
+        }
+    }
+
+    fn update_repository(&mut self, phase: u64) {
+        let mut rng = stream(self.seed, phase, u64::MAX);
+        let candidates = self.x.iter().map(Vec::as_slice).zip(&self.cost);
+        self.repository.update(candidates, self.params.gamma, &mut rng);
+    }
+}
+
+/// Dominance replaces, being dominated keeps, otherwise a fair coin.
+fn keep_new(new: &Objectives, old: &Objectives, rng: &mut impl Rng) -> bool {
+    if dominates(new, old) {
+        true
+    } else if dominates(old, new) {
+        false
+    } else {
+        rng.random_bool(0.5)
+    }
+}
+
+impl Optimizer for Mopso<'_> {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn init(&mut self) -> Result<()> {
+        let (x, cost, evaluations) =
+            initial_population(&self.eval, self.params.particles, self.params.init_attempts, self.seed)?;
+        self.evaluations += evaluations;
+        self.v = x.iter().map(|xi| vec![0.0; xi.len()]).collect();
+        self.best_x = x.clone();
+        self.best_cost = cost.clone();
+        self.x = x;
+        self.cost = cost;
+        self.update_repository(0);
+        Ok(())
+    }
+
+    fn step(&mut self, t: usize, iterations: usize) {
+        let phase = t as u64 + 1;
+        let mut rng = stream(self.seed, phase, SHARED_STREAM);
+        let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
+        let p = &self.params;
+        for i in 0..self.x.len() {
+            let leader = self
+                .repository
+                .select_leader(&mut rng)
+                .map_or(&self.best_x[i], |m| &m.position);
+            for k in 0..self.x[i].len() {
+                let (r1, r2): (f64, f64) = (rng.random(), rng.random());
+                let v = self.w * self.v[i][k]
+                    + p.c1 * r1 * (self.best_x[i][k] - self.x[i][k])
+                    + p.c2 * r2 * (leader[k] - self.x[i][k]);
+                let v = v.clamp(-self.vmax[k], self.vmax[k]);
+                self.v[i][k] = mirrored_move(&mut self.x[i][k], v, lower[k], upper[k]);
+            }
+        }
+        self.cost = evaluate_all(&self.eval, &self.x);
+        self.evaluations += self.x.len() as u64;
+
+        let rate = if iterations > 1 {
+            (1.0 - t as f64 / (iterations - 1) as f64).max(0.0).powf(1.0 / p.mu)
+        } else {
+            1.0
+        };
+        let mutants: Vec<usize> = (0..self.x.len())
+            .filter(|_| rng.random::<f64>() < rate)
+            .collect();
+        let trial: Vec<Vec<f64>> = mutants
+            .iter()
+            .map(|&i| {
+                let mut m = self.x[i].clone();
+                mutate(&mut m, lower, upper, rate, &mut rng);
+                m
+            })
+            .collect();
+        let trial_cost = evaluate_all(&self.eval, &trial);
+        self.evaluations += trial.len() as u64;
+        for ((&i, m), c) in mutants.iter().zip(trial).zip(trial_cost) {
+            if keep_new(&c, &self.cost[i], &mut rng) {
+                self.x[i] = m;
+                self.cost[i] = c;
+            }
+        }
+
+        self.update_repository(phase);
+        for i in 0..self.x.len() {
+            if keep_new(&self.cost[i], &self.best_cost[i], &mut rng) {
+                self.best_x[i].clone_from(&self.x[i]);
+                self.best_cost[i] = self.cost[i];
+            }
+        }
+        self.w *= self.params.w_damp;
+    }
+
+    fn archive(&self) -> &[Member] {
+        self.repository.members()
+    }
+
+    fn occupied_cells(&self) -> usize {
+        self.repository.occupied_cells()
+    }
+
+    fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mutation_moves_one_component_within_its_shrinking_range() {
+        let lower = [0.0, 0.0, 0.0];
+        let upper = [10.0, 10.0, 10.0];
+        let mut rng = stream(1, 2, 3);
+        let (mut lo_seen, mut hi_seen) = (f64::INFINITY, f64::NEG_INFINITY);
+        for _ in 0..20_000 {
+            let mut x = [5.0, 5.0, 5.0];
+            // rate 0.2: range +- 0.2 * 10 = +-2 around 5.
+            mutate(&mut x, &lower, &upper, 0.2, &mut rng);
+            let changed: Vec<usize> = (0..3).filter(|&k| x[k] != 5.0).collect();
+            assert!(changed.len() <= 1);
+            for &k in &changed {
+                assert!((3.0..=7.0).contains(&x[k]));
+                lo_seen = lo_seen.min(x[k]);
+                hi_seen = hi_seen.max(x[k]);
+            }
+            // Near a bound the range is cut at the bound.
+            let mut y = [9.5, 9.5, 9.5];
+            mutate(&mut y, &lower, &upper, 0.2, &mut rng);
+            assert!(y.iter().all(|&v| (7.5..=10.0).contains(&v)));
+        }
+        // Uniform over the whole +-2: both ends are reached.
+        assert!(lo_seen < 3.01 && hi_seen > 6.99);
+    }
+
+    #[test]
+    fn evaluations_per_iteration_adds_the_mean_mutation_rate() {
+        // Mean of (1 - s)^(1/mu) over s in [0, 1] is mu / (1 + mu) = 1/11
+        // for mu = 0.1: 100 * (1 + 1/11).
+        let p = MopsoParams::default();
+        assert!((evaluations_per_iteration(&p) - 100.0 * 12.0 / 11.0).abs() < 1e-9);
+    }
+}

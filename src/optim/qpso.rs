@@ -1,0 +1,164 @@
+//! QPSO, quantum-behaved PSO (Sun, Feng and Xu, CEC 2004), on the weighted
+//! sum F. No velocities: each component jumps around a local attractor
+//! `p = phi pbest + (1 - phi) gbest` by `beta |mbest - x| ln(1/u)` either
+//! way, `mbest` being the mean of the personal bests and the
+//! contraction-expansion coefficient `beta` falling linearly from 1 to 0.5
+//! over the run; positions are clamped into the bounds.
+
+use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, weighted_sum};
+use super::{Evaluator, Optimizer, stream};
+use crate::Result;
+use crate::pareto::Member;
+use rand::Rng;
+use serde::Serialize;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct QpsoParams {
+    pub particles: usize,
+    /// Contraction-expansion coefficient at the first iteration.
+    pub beta_start: f64,
+    /// ... and at the last.
+    pub beta_end: f64,
+    pub init_attempts: usize,
+}
+
+impl Default for QpsoParams {
+    fn default() -> Self {
+        QpsoParams {
+            particles: 100,
+            beta_start: 1.0,
+            beta_end: 0.5,
+            init_attempts: 100,
+        }
+    }
+}
+
+/// One QPSO component update, clamped into `[lo, hi]`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn quantum_move(x: f64, pbest: f64, gbest: f64, mbest: f64, beta: f64, lo: f64, hi: f64, rng: &mut impl Rng) -> f64 {
+    let phi: f64 = rng.random();
+    let attractor = phi * pbest + (1.0 - phi) * gbest;
+    // u in (0, 1]: ln(1/u) finite.
+    let u = 1.0 - rng.random::<f64>();
+    let jump = beta * (mbest - x).abs() * (1.0 / u).ln();
+    let y = if rng.random_bool(0.5) { attractor + jump } else { attractor - jump };
+    y.clamp(lo, hi)
+}
+
+pub struct Qpso<'a> {
+    eval: Evaluator<'a>,
+    params: QpsoParams,
+    seed: u64,
+    x: Vec<Vec<f64>>,
+    best_x: Vec<Vec<f64>>,
+    best_f: Vec<f64>,
+    best: Best,
+    evaluations: u64,
+}
+
+impl<'a> Qpso<'a> {
+    pub fn new(eval: Evaluator<'a>, params: QpsoParams, seed: u64) -> Self {
+        Qpso {
+            eval,
+            params,
+            seed,
+            x: Vec::new(),
+            best_x: Vec::new(),
+            best_f: Vec::new(),
+            best: Best::new(),
+            evaluations: 0,
+        }
+    }
+}
+
+impl Optimizer for Qpso<'_> {
+    fn name(&self) -> &'static str {
+        "qpso"
+    }
+
+    fn init(&mut self) -> Result<()> {
+        let (x, cost, evaluations) =
+            initial_population(&self.eval, self.params.particles, self.params.init_attempts, self.seed)?;
+        self.evaluations += evaluations;
+        self.best.offer_all(&x, &cost);
+        self.best_f = cost.iter().map(weighted_sum).collect();
+        self.best_x = x.clone();
+        self.x = x;
+        Ok(())
+    }
+
+    fn step(&mut self, t: usize, iterations: usize) {
+        let mut rng = stream(self.seed, t as u64 + 1, SHARED_STREAM);
+        let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
+        let p = &self.params;
+        let progress = if iterations > 1 { t as f64 / (iterations - 1) as f64 } else { 1.0 };
+        let beta = p.beta_start + (p.beta_end - p.beta_start) * progress.min(1.0);
+        let n = self.best_x.len() as f64;
+        let mbest: Vec<f64> = (0..lower.len())
+            .map(|k| self.best_x.iter().map(|b| b[k]).sum::<f64>() / n)
+            .collect();
+        for i in 0..self.x.len() {
+            let gbest = self.best.position().unwrap_or(&self.best_x[i]);
+            for k in 0..self.x[i].len() {
+                self.x[i][k] = quantum_move(self.x[i][k], self.best_x[i][k], gbest[k], mbest[k], beta, lower[k], upper[k], &mut rng);
+            }
+        }
+        let cost = evaluate_all(&self.eval, &self.x);
+        self.evaluations += cost.len() as u64;
+        for (i, c) in cost.iter().enumerate() {
+            let f = weighted_sum(c);
+            if f < self.best_f[i] {
+                self.best_f[i] = f;
+                self.best_x[i].clone_from(&self.x[i]);
+            }
+        }
+        self.best.offer_all(&self.x, &cost);
+    }
+
+    fn archive(&self) -> &[Member] {
+        self.best.archive()
+    }
+
+    fn occupied_cells(&self) -> usize {
+        self.best.archive().len()
+    }
+
+    fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantum_move_jumps_an_exponential_distance_from_the_attractor() {
+        // pbest = gbest = 0 makes the attractor 0; |y| = beta |mbest - x| E
+        // with E = ln(1/u) exponential of mean 1: mean |y| = 0.75 * 2 = 1.5,
+        // and P(|y| > 1.5) = e^-1.
+        let mut rng = stream(2, 0, 0);
+        let n = 200_000;
+        let (mut sum, mut far) = (0.0, 0usize);
+        for _ in 0..n {
+            let y = quantum_move(1.0, 0.0, 0.0, 3.0, 0.75, -1e9, 1e9, &mut rng);
+            sum += y.abs();
+            far += usize::from(y.abs() > 1.5);
+        }
+        assert!((sum / n as f64 - 1.5).abs() < 0.02);
+        assert!((far as f64 / n as f64 - (-1.0_f64).exp()).abs() < 0.004);
+    }
+
+    #[test]
+    fn quantum_move_stays_in_bounds_and_collapses_when_mbest_is_x() {
+        let mut rng = stream(3, 0, 0);
+        for _ in 0..10_000 {
+            let y = quantum_move(0.5, 0.2, 0.9, -40.0, 1.0, 0.0, 1.0, &mut rng);
+            assert!((0.0..=1.0).contains(&y));
+            // mbest = x: no jump, y on the segment between pbest and gbest.
+            let y = quantum_move(0.5, 0.2, 0.9, 0.5, 1.0, 0.0, 1.0, &mut rng);
+            assert!((0.2..=0.9).contains(&y));
+        }
+    }
+}
