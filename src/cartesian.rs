@@ -43,7 +43,8 @@ impl CartesianEncoding {
 
     /// Where along the start-goal line a node `(x, y, ..)` projects.
     fn along(&self, node: &[f64]) -> f64 {
-        (node[0] - self.start[0]) * self.direction[0] + (node[1] - self.start[1]) * self.direction[1]
+        (node[0] - self.start[0]) * self.direction[0]
+            + (node[1] - self.start[1]) * self.direction[1]
     }
 }
 

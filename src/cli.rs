@@ -32,6 +32,9 @@ pub enum Command {
     Scenarios,
     /// Check a scenario and its DEM and print what was found.
     Validate(ValidateArgs),
+    /// Run NMOPSO and the paper's baselines on scenarios over many seeds and
+    /// write every front, the comparison tables and convergence pictures.
+    Compare(Box<crate::compare::command::CompareArgs>),
 }
 
 #[derive(Debug, Args)]
@@ -180,6 +183,7 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Validate(args) => validate(&args),
+        Command::Compare(args) => crate::compare::command::run(&args),
     }
 }
 

@@ -39,6 +39,10 @@ pub struct ParamsRecord {
     pub encoding: String,
     pub r_min: f64,
     pub r_max: f64,
+    /// A baseline's own settings and its budget (`nmopso compare`); the
+    /// flattened fields above then hold the shared run settings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub algorithm_params: Option<serde_json::Value>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -119,6 +123,7 @@ impl FrontFile {
                 encoding: encoding.name().to_string(),
                 r_min: problem.r_min,
                 r_max: problem.r_max,
+                algorithm_params: None,
             },
             problem: ProblemRecord {
                 frame: problem.frame,

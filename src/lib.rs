@@ -8,6 +8,7 @@
 
 pub mod cartesian;
 pub mod cli;
+pub mod compare;
 pub mod error;
 pub mod front;
 pub mod metrics;

@@ -306,6 +306,35 @@ fn hv3(pts: &mut [&[f64]], r: &[f64]) -> f64 {
     volume
 }
 
+/// Inverted generational distance: the mean, over the points of
+/// `reference`, of the Euclidean distance to the nearest point of `front`
+/// (objectives as given, no normalisation; lower is better). An empty
+/// reference gives `0.0`, an empty front `f64::INFINITY`.
+pub fn igd<P: AsRef<[f64]>, Q: AsRef<[f64]>>(front: &[P], reference: &[Q]) -> f64 {
+    if reference.is_empty() {
+        return 0.0;
+    }
+    let total: f64 = reference
+        .iter()
+        .map(|r| {
+            front
+                .iter()
+                .map(|p| {
+                    let d2: f64 = p
+                        .as_ref()
+                        .iter()
+                        .zip(r.as_ref())
+                        .map(|(a, b)| (a - b) * (a - b))
+                        .sum();
+                    d2
+                })
+                .fold(f64::INFINITY, f64::min)
+                .sqrt()
+        })
+        .sum();
+    total / reference.len() as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -656,5 +685,20 @@ mod tests {
                 hypervolume: 0.0
             }
         );
+    }
+
+    #[test]
+    fn igd_of_hand_worked_fronts() {
+        // Reference (0, 1), (1, 0); front (0, 1), (0.5, 0.5): distances 0 and
+        // |(1, 0) - (0.5, 0.5)| = sqrt(0.5); mean sqrt(0.5) / 2.
+        let reference = [[0.0, 1.0], [1.0, 0.0]];
+        let front = [[0.0, 1.0], [0.5, 0.5]];
+        assert!(close(igd(&front, &reference), 0.5_f64.sqrt() / 2.0));
+        // The reference itself: 0. A 3-4-5 triangle: distance 5.
+        assert_eq!(igd(&reference, &reference), 0.0);
+        assert!(close(igd(&[[3.0, 4.0]], &[[0.0, 0.0]]), 5.0));
+        let none: [[f64; 2]; 0] = [];
+        assert_eq!(igd(&none, &reference), f64::INFINITY);
+        assert_eq!(igd(&front, &none), 0.0);
     }
 }

@@ -9,7 +9,9 @@
 //! Each phase's candidates are drawn from the colony as it was at the start
 //! of the phase and evaluated together, in parallel.
 
-use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, random_position, weighted_sum};
+use super::baseline::{
+    Best, SHARED_STREAM, evaluate_all, initial_population, random_position, weighted_sum,
+};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::pareto::Member;
@@ -44,7 +46,13 @@ pub fn fitness(f: f64) -> f64 {
 
 /// A neighbour of `x` that differs from it in one random component `j`:
 /// `x_j + phi (x_j - other_j)`, `phi` uniform in [-1, 1], clamped.
-pub fn neighbour(x: &[f64], other: &[f64], lower: &[f64], upper: &[f64], rng: &mut impl Rng) -> Vec<f64> {
+pub fn neighbour(
+    x: &[f64],
+    other: &[f64],
+    lower: &[f64],
+    upper: &[f64],
+    rng: &mut impl Rng,
+) -> Vec<f64> {
     let mut v = x.to_vec();
     let j = rng.random_range(0..x.len());
     let phi = rng.random_range(-1.0..=1.0);
@@ -130,8 +138,13 @@ impl Optimizer for Abc<'_> {
 
     fn init(&mut self) -> Result<()> {
         let sources = (self.params.colony / 2).max(2);
-        let (x, cost, evaluations) = initial_population(&self.eval, sources, self.params.init_attempts, self.seed)?;
-        self.evaluations += evaluations;
+        let (x, cost) = initial_population(
+            &self.eval,
+            sources,
+            self.params.init_attempts,
+            self.seed,
+            &mut self.evaluations,
+        )?;
         self.best.offer_all(&x, &cost);
         self.f = cost.iter().map(weighted_sum).collect();
         self.trials = vec![0; x.len()];
@@ -213,7 +226,12 @@ mod tests {
     #[test]
     fn onlooker_roulette_follows_fitness_and_skips_infeasible_sources() {
         // Fitness 1, 0.5, 0 (infeasible), 0.5: probabilities 1/2, 1/4, 0, 1/4.
-        let weights = [fitness(0.0), fitness(1.0), fitness(f64::INFINITY), fitness(1.0)];
+        let weights = [
+            fitness(0.0),
+            fitness(1.0),
+            fitness(f64::INFINITY),
+            fitness(1.0),
+        ];
         let mut rng = stream(2, 0, 0);
         let n = 100_000;
         let mut counts = [0usize; 4];

@@ -38,22 +38,22 @@ pub fn random_position(eval: &Evaluator, rng: &mut impl Rng) -> Vec<f64> {
 
 /// The initial population of `n`: drawn uniformly and redrawn (at most
 /// `attempts` times) until one member is feasible, like NMOPSO's swarm.
-/// Returns positions, their objectives and the evaluations made.
+/// Returns positions and their objectives; adds the calls made to `evaluations`.
 pub fn initial_population(
     eval: &Evaluator,
     n: usize,
     attempts: usize,
     seed: u64,
-) -> Result<(Vec<Vec<f64>>, Vec<Objectives>, u64)> {
-    let mut evaluations = 0;
+    evaluations: &mut u64,
+) -> Result<(Vec<Vec<f64>>, Vec<Objectives>)> {
     for attempt in 0..attempts.max(1) {
         let xs: Vec<Vec<f64>> = (0..n)
             .map(|i| random_position(eval, &mut stream(seed, 0, (attempt * n + i) as u64)))
             .collect();
         let costs = evaluate_all(eval, &xs);
-        evaluations += n as u64;
+        *evaluations += n as u64;
         if costs.iter().any(feasible) {
-            return Ok((xs, costs, evaluations));
+            return Ok((xs, costs));
         }
     }
     Err(Error::Infeasible(format!(
@@ -68,7 +68,11 @@ pub fn initial_population(
 /// infinite when any objective is.
 #[inline]
 pub fn weighted_sum(f: &Objectives) -> f64 {
-    if feasible(f) { f.iter().sum() } else { f64::INFINITY }
+    if feasible(f) {
+        f.iter().sum()
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// The best solution so far of a single-objective search. An infeasible
@@ -139,7 +143,14 @@ pub fn mirrored_move(x: &mut f64, v: f64, lo: f64, hi: f64) -> f64 {
 /// Simulated binary crossover (Deb and Agrawal 1995) of `a` and `b` with
 /// distribution index `eta`, each component crossed with probability 1/2,
 /// children clamped into `[lower, upper]`. Writes the children over `a`, `b`.
-pub fn sbx(a: &mut [f64], b: &mut [f64], lower: &[f64], upper: &[f64], eta: f64, rng: &mut impl Rng) {
+pub fn sbx(
+    a: &mut [f64],
+    b: &mut [f64],
+    lower: &[f64],
+    upper: &[f64],
+    eta: f64,
+    rng: &mut impl Rng,
+) {
     for k in 0..a.len() {
         if rng.random::<f64>() >= 0.5 {
             continue;
@@ -237,8 +248,12 @@ mod tests {
         let upper = [1.0, 1.0, 20.0];
         let mut rng = stream(7, 1, 2);
         for _ in 0..10_000 {
-            let p1: Vec<f64> = (0..3).map(|k| lower[k] + (upper[k] - lower[k]) * rng.random::<f64>()).collect();
-            let p2: Vec<f64> = (0..3).map(|k| lower[k] + (upper[k] - lower[k]) * rng.random::<f64>()).collect();
+            let p1: Vec<f64> = (0..3)
+                .map(|k| lower[k] + (upper[k] - lower[k]) * rng.random::<f64>())
+                .collect();
+            let p2: Vec<f64> = (0..3)
+                .map(|k| lower[k] + (upper[k] - lower[k]) * rng.random::<f64>())
+                .collect();
             let (mut a, mut b) = (p1.clone(), p2.clone());
             sbx(&mut a, &mut b, &lower, &upper, 20.0, &mut rng);
             for k in 0..3 {
@@ -271,7 +286,10 @@ mod tests {
                 narrow += 1;
             }
         }
-        assert!((narrow as f64 / n as f64 - 1.0 / 16.0).abs() < 0.003, "{narrow}");
+        assert!(
+            (narrow as f64 / n as f64 - 1.0 / 16.0).abs() < 0.003,
+            "{narrow}"
+        );
     }
 
     #[test]
@@ -308,7 +326,10 @@ mod tests {
                 far_left += 1;
             }
         }
-        assert!((far_left as f64 / n as f64 - 5.0 / 24.0).abs() < 0.004, "{far_left}");
+        assert!(
+            (far_left as f64 / n as f64 - 5.0 / 24.0).abs() < 0.004,
+            "{far_left}"
+        );
     }
 
     #[test]

@@ -50,7 +50,15 @@ pub fn three_others(n: usize, target: usize, rng: &mut impl Rng) -> [usize; 3] {
 
 /// The DE/rand/1/bin trial of `target` from the members `r`.
 #[allow(clippy::too_many_arguments)]
-pub fn trial(target: &[f64], r: [&[f64]; 3], weight: f64, cr: f64, lower: &[f64], upper: &[f64], rng: &mut impl Rng) -> Vec<f64> {
+pub fn trial(
+    target: &[f64],
+    r: [&[f64]; 3],
+    weight: f64,
+    cr: f64,
+    lower: &[f64],
+    upper: &[f64],
+    rng: &mut impl Rng,
+) -> Vec<f64> {
     let d = target.len();
     let forced = rng.random_range(0..d);
     (0..d)
@@ -94,9 +102,13 @@ impl Optimizer for De<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let (x, cost, evaluations) =
-            initial_population(&self.eval, self.params.population.max(4), self.params.init_attempts, self.seed)?;
-        self.evaluations += evaluations;
+        let (x, cost) = initial_population(
+            &self.eval,
+            self.params.population.max(4),
+            self.params.init_attempts,
+            self.seed,
+            &mut self.evaluations,
+        )?;
         self.best.offer_all(&x, &cost);
         self.f = cost.iter().map(weighted_sum).collect();
         self.x = x;
@@ -111,7 +123,15 @@ impl Optimizer for De<'_> {
             .map(|i| {
                 let [a, b, c] = three_others(n, i, &mut rng);
                 let r = [self.x[a].as_slice(), &self.x[b], &self.x[c]];
-                trial(&self.x[i], r, self.params.weight, self.params.crossover_rate, lower, upper, &mut rng)
+                trial(
+                    &self.x[i],
+                    r,
+                    self.params.weight,
+                    self.params.crossover_rate,
+                    lower,
+                    upper,
+                    &mut rng,
+                )
             })
             .collect();
         let cost = evaluate_all(&self.eval, &trials);
@@ -167,10 +187,16 @@ mod tests {
             assert_eq!(u.iter().filter(|&&v| v == 6.0).count(), 1);
             assert_eq!(u.iter().filter(|&&v| v == 1.0).count(), 3);
             // CR = 1: all of them.
-            assert_eq!(trial(&target, r, 0.5, 1.0, &lower, &upper, &mut rng), vec![6.0; 4]);
+            assert_eq!(
+                trial(&target, r, 0.5, 1.0, &lower, &upper, &mut rng),
+                vec![6.0; 4]
+            );
         }
         // A mutant beyond the bounds is clamped: 9 + 2 (9 - 0) = 27 -> 10.
         let r = [&[9.0; 4][..], &[9.0; 4][..], &[0.0; 4][..]];
-        assert_eq!(trial(&target, r, 2.0, 1.0, &lower, &upper, &mut rng), vec![10.0; 4]);
+        assert_eq!(
+            trial(&target, r, 2.0, 1.0, &lower, &upper, &mut rng),
+            vec![10.0; 4]
+        );
     }
 }

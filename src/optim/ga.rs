@@ -5,7 +5,9 @@
 //! (standard deviation a fraction of its range, clamped), generational
 //! replacement with the best of the previous generation kept (elitism).
 
-use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, tournament, weighted_sum};
+use super::baseline::{
+    Best, SHARED_STREAM, evaluate_all, initial_population, tournament, weighted_sum,
+};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::pareto::Member;
@@ -48,7 +50,14 @@ pub fn arithmetic_crossover(a: &mut [f64], b: &mut [f64], rng: &mut impl Rng) {
 
 /// Gaussian mutation: each component with probability `rate` moves by
 /// `N(0, (scale (hi - lo))^2)`, clamped into its bounds.
-pub fn gaussian_mutation(x: &mut [f64], lower: &[f64], upper: &[f64], rate: f64, scale: f64, rng: &mut impl Rng) {
+pub fn gaussian_mutation(
+    x: &mut [f64],
+    lower: &[f64],
+    upper: &[f64],
+    rate: f64,
+    scale: f64,
+    rng: &mut impl Rng,
+) {
     for k in 0..x.len() {
         if rng.random::<f64>() < rate {
             let z: f64 = rng.sample(StandardNormal);
@@ -87,9 +96,13 @@ impl Optimizer for Ga<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let (x, cost, evaluations) =
-            initial_population(&self.eval, self.params.population.max(2), self.params.init_attempts, self.seed)?;
-        self.evaluations += evaluations;
+        let (x, cost) = initial_population(
+            &self.eval,
+            self.params.population.max(2),
+            self.params.init_attempts,
+            self.seed,
+            &mut self.evaluations,
+        )?;
         self.best.offer_all(&x, &cost);
         self.f = cost.iter().map(weighted_sum).collect();
         self.x = x;
@@ -122,7 +135,9 @@ impl Optimizer for Ga<'_> {
         let mut f: Vec<f64> = cost.iter().map(weighted_sum).collect();
         // Elitism: the previous generation's best replaces the worst child
         // unless some child is already as good.
-        let elite = (0..n).min_by(|&a, &b| self.f[a].total_cmp(&self.f[b])).unwrap_or(0);
+        let elite = (0..n)
+            .min_by(|&a, &b| self.f[a].total_cmp(&self.f[b]))
+            .unwrap_or(0);
         let worst = (0..n).max_by(|&a, &b| f[a].total_cmp(&f[b])).unwrap_or(0);
         let child_best = f.iter().copied().fold(f64::INFINITY, f64::min);
         if self.f[elite] < child_best {

@@ -116,7 +116,8 @@ impl<'a> Mopso<'a> {
     fn update_repository(&mut self, phase: u64) {
         let mut rng = stream(self.seed, phase, u64::MAX);
         let candidates = self.x.iter().map(Vec::as_slice).zip(&self.cost);
-        self.repository.update(candidates, self.params.gamma, &mut rng);
+        self.repository
+            .update(candidates, self.params.gamma, &mut rng);
     }
 }
 
@@ -137,9 +138,13 @@ impl Optimizer for Mopso<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let (x, cost, evaluations) =
-            initial_population(&self.eval, self.params.particles, self.params.init_attempts, self.seed)?;
-        self.evaluations += evaluations;
+        let (x, cost) = initial_population(
+            &self.eval,
+            self.params.particles,
+            self.params.init_attempts,
+            self.seed,
+            &mut self.evaluations,
+        )?;
         self.v = x.iter().map(|xi| vec![0.0; xi.len()]).collect();
         self.best_x = x.clone();
         self.best_cost = cost.clone();
@@ -172,7 +177,9 @@ impl Optimizer for Mopso<'_> {
         self.evaluations += self.x.len() as u64;
 
         let rate = if iterations > 1 {
-            (1.0 - t as f64 / (iterations - 1) as f64).max(0.0).powf(1.0 / p.mu)
+            (1.0 - t as f64 / (iterations - 1) as f64)
+                .max(0.0)
+                .powf(1.0 / p.mu)
         } else {
             1.0
         };

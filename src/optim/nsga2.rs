@@ -6,7 +6,9 @@
 //! population. The front is the feasible first rank, one member per
 //! objective vector.
 
-use super::baseline::{SHARED_STREAM, evaluate_all, initial_population, polynomial_mutation, sbx, tournament};
+use super::baseline::{
+    SHARED_STREAM, evaluate_all, initial_population, polynomial_mutation, sbx, tournament,
+};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::pareto::{Member, dominates, feasible};
@@ -87,6 +89,7 @@ pub fn non_dominated_ranks(costs: &[Objectives]) -> Vec<usize> {
 /// `costs`): infinite at each objective's extremes, otherwise the sum over
 /// objectives of the normalised gap between the two neighbours. Infeasible
 /// points get 0.
+#[allow(clippy::needless_range_loop)] // m indexes the objectives of several points
 pub fn crowding_distance(costs: &[Objectives], front: &[usize]) -> Vec<f64> {
     let mut d = vec![0.0; front.len()];
     if front.iter().any(|&i| !feasible(&costs[i])) {
@@ -186,9 +189,13 @@ impl Optimizer for Nsga2<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let (x, cost, evaluations) =
-            initial_population(&self.eval, self.params.population, self.params.init_attempts, self.seed)?;
-        self.evaluations += evaluations;
+        let (x, cost) = initial_population(
+            &self.eval,
+            self.params.population,
+            self.params.init_attempts,
+            self.seed,
+            &mut self.evaluations,
+        )?;
         self.select(x, cost);
         Ok(())
     }
@@ -200,7 +207,8 @@ impl Optimizer for Nsga2<'_> {
         let rate = p.mutation_rate.unwrap_or(1.0 / lower.len().max(1) as f64);
         let n = self.x.len();
         let better = |a: usize, b: usize| {
-            self.rank[a] < self.rank[b] || (self.rank[a] == self.rank[b] && self.crowd[a] > self.crowd[b])
+            self.rank[a] < self.rank[b]
+                || (self.rank[a] == self.rank[b] && self.crowd[a] > self.crowd[b])
         };
         let mut children: Vec<Vec<f64>> = Vec::with_capacity(p.population + 1);
         while children.len() < p.population {
@@ -236,7 +244,6 @@ impl Optimizer for Nsga2<'_> {
         self.evaluations
     }
 }
-
 
 #[cfg(test)]
 mod tests {

@@ -79,8 +79,19 @@ impl Archive {
     /// Add `x` if it is feasible and no member dominates or equals it; drop
     /// the members it dominates; over `capacity`, drop a uniform member of
     /// the most crowded box.
-    pub fn insert(&mut self, x: &[f64], cost: &Objectives, capacity: usize, rng: &mut impl Rng) -> bool {
-        if !feasible(cost) || self.members.iter().any(|m| dominates(&m.cost, cost) || m.cost == *cost) {
+    pub fn insert(
+        &mut self,
+        x: &[f64],
+        cost: &Objectives,
+        capacity: usize,
+        rng: &mut impl Rng,
+    ) -> bool {
+        if !feasible(cost)
+            || self
+                .members
+                .iter()
+                .any(|m| dominates(&m.cost, cost) || m.cost == *cost)
+        {
             return false;
         }
         self.members.retain(|m| !dominates(cost, &m.cost));
@@ -91,7 +102,12 @@ impl Archive {
         self.regrid();
         if self.members.len() > capacity {
             let most = self.boxes.iter().map(|(_, g)| g.len()).max().unwrap_or(0);
-            let crowded: Vec<&Vec<usize>> = self.boxes.iter().map(|(_, g)| g).filter(|g| g.len() == most).collect();
+            let crowded: Vec<&Vec<usize>> = self
+                .boxes
+                .iter()
+                .map(|(_, g)| g)
+                .filter(|g| g.len() == most)
+                .collect();
             let group = crowded[rng.random_range(0..crowded.len())];
             let victim = group[rng.random_range(0..group.len())];
             self.members.remove(victim);
@@ -108,7 +124,11 @@ impl Archive {
         }
         let a = rng.random_range(0..self.boxes.len());
         let b = rng.random_range(0..self.boxes.len());
-        let winner = if self.boxes[b].1.len() < self.boxes[a].1.len() { b } else { a };
+        let winner = if self.boxes[b].1.len() < self.boxes[a].1.len() {
+            b
+        } else {
+            a
+        };
         let group = &self.boxes[winner].1;
         Some(&self.members[group[rng.random_range(0..group.len())]])
     }
@@ -147,9 +167,13 @@ impl Optimizer for Pesa2<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let (x, cost, evaluations) =
-            initial_population(&self.eval, self.params.internal, self.params.init_attempts, self.seed)?;
-        self.evaluations += evaluations;
+        let (x, cost) = initial_population(
+            &self.eval,
+            self.params.internal,
+            self.params.init_attempts,
+            self.seed,
+            &mut self.evaluations,
+        )?;
         self.incorporate(&x, &cost, 0);
         Ok(())
     }
@@ -162,10 +186,15 @@ impl Optimizer for Pesa2<'_> {
         let rate = p.mutation_rate.unwrap_or(1.0 / lower.len().max(1) as f64);
         let mut children = Vec::with_capacity(p.internal);
         while children.len() < p.internal {
-            let Some(first) = self.archive.select(&mut rng) else { break };
+            let Some(first) = self.archive.select(&mut rng) else {
+                break;
+            };
             let mut a = first.position.clone();
             if rng.random::<f64>() < p.crossover_rate {
-                let mut b = self.archive.select(&mut rng).map_or_else(|| a.clone(), |m| m.position.clone());
+                let mut b = self
+                    .archive
+                    .select(&mut rng)
+                    .map_or_else(|| a.clone(), |m| m.position.clone());
                 sbx(&mut a, &mut b, lower, upper, p.eta_c, &mut rng);
             }
             polynomial_mutation(&mut a, lower, upper, p.eta_m, rate, &mut rng);

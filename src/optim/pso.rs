@@ -4,7 +4,9 @@
 //! c2 = 1.5, velocity limit half the range, mirroring at the bounds. A
 //! particle's best and the global best only ever hold a feasible path.
 
-use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, mirrored_move, weighted_sum};
+use super::baseline::{
+    Best, SHARED_STREAM, evaluate_all, initial_population, mirrored_move, weighted_sum,
+};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::pareto::Member;
@@ -40,7 +42,17 @@ impl Default for PsoParams {
 /// clamped to `+- vmax`.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn velocity(w: f64, v: f64, x: f64, pbest: f64, gbest: f64, c1: f64, c2: f64, vmax: f64, rng: &mut impl Rng) -> f64 {
+pub fn velocity(
+    w: f64,
+    v: f64,
+    x: f64,
+    pbest: f64,
+    gbest: f64,
+    c1: f64,
+    c2: f64,
+    vmax: f64,
+    rng: &mut impl Rng,
+) -> f64 {
     let (r1, r2): (f64, f64) = (rng.random(), rng.random());
     (w * v + c1 * r1 * (pbest - x) + c2 * r2 * (gbest - x)).clamp(-vmax, vmax)
 }
@@ -90,9 +102,13 @@ impl Optimizer for Pso<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let (x, cost, evaluations) =
-            initial_population(&self.eval, self.params.particles, self.params.init_attempts, self.seed)?;
-        self.evaluations += evaluations;
+        let (x, cost) = initial_population(
+            &self.eval,
+            self.params.particles,
+            self.params.init_attempts,
+            self.seed,
+            &mut self.evaluations,
+        )?;
         self.best.offer_all(&x, &cost);
         self.best_f = cost.iter().map(weighted_sum).collect();
         self.v = x.iter().map(|xi| vec![0.0; xi.len()]).collect();
@@ -109,7 +125,17 @@ impl Optimizer for Pso<'_> {
             let gbest = self.best.position().unwrap_or(&self.best_x[i]);
             for k in 0..self.x[i].len() {
                 let x = self.x[i][k];
-                let v = velocity(self.w, self.v[i][k], x, self.best_x[i][k], gbest[k], p.c1, p.c2, self.vmax[k], &mut rng);
+                let v = velocity(
+                    self.w,
+                    self.v[i][k],
+                    x,
+                    self.best_x[i][k],
+                    gbest[k],
+                    p.c1,
+                    p.c2,
+                    self.vmax[k],
+                    &mut rng,
+                );
                 self.v[i][k] = mirrored_move(&mut self.x[i][k], v, lower[k], upper[k]);
             }
         }

@@ -36,13 +36,26 @@ impl Default for QpsoParams {
 /// One QPSO component update, clamped into `[lo, hi]`.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn quantum_move(x: f64, pbest: f64, gbest: f64, mbest: f64, beta: f64, lo: f64, hi: f64, rng: &mut impl Rng) -> f64 {
+pub fn quantum_move(
+    x: f64,
+    pbest: f64,
+    gbest: f64,
+    mbest: f64,
+    beta: f64,
+    lo: f64,
+    hi: f64,
+    rng: &mut impl Rng,
+) -> f64 {
     let phi: f64 = rng.random();
     let attractor = phi * pbest + (1.0 - phi) * gbest;
     // u in (0, 1]: ln(1/u) finite.
     let u = 1.0 - rng.random::<f64>();
     let jump = beta * (mbest - x).abs() * (1.0 / u).ln();
-    let y = if rng.random_bool(0.5) { attractor + jump } else { attractor - jump };
+    let y = if rng.random_bool(0.5) {
+        attractor + jump
+    } else {
+        attractor - jump
+    };
     y.clamp(lo, hi)
 }
 
@@ -78,9 +91,13 @@ impl Optimizer for Qpso<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let (x, cost, evaluations) =
-            initial_population(&self.eval, self.params.particles, self.params.init_attempts, self.seed)?;
-        self.evaluations += evaluations;
+        let (x, cost) = initial_population(
+            &self.eval,
+            self.params.particles,
+            self.params.init_attempts,
+            self.seed,
+            &mut self.evaluations,
+        )?;
         self.best.offer_all(&x, &cost);
         self.best_f = cost.iter().map(weighted_sum).collect();
         self.best_x = x.clone();
@@ -92,7 +109,11 @@ impl Optimizer for Qpso<'_> {
         let mut rng = stream(self.seed, t as u64 + 1, SHARED_STREAM);
         let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
         let p = &self.params;
-        let progress = if iterations > 1 { t as f64 / (iterations - 1) as f64 } else { 1.0 };
+        let progress = if iterations > 1 {
+            t as f64 / (iterations - 1) as f64
+        } else {
+            1.0
+        };
         let beta = p.beta_start + (p.beta_end - p.beta_start) * progress.min(1.0);
         let n = self.best_x.len() as f64;
         let mbest: Vec<f64> = (0..lower.len())
@@ -101,7 +122,16 @@ impl Optimizer for Qpso<'_> {
         for i in 0..self.x.len() {
             let gbest = self.best.position().unwrap_or(&self.best_x[i]);
             for k in 0..self.x[i].len() {
-                self.x[i][k] = quantum_move(self.x[i][k], self.best_x[i][k], gbest[k], mbest[k], beta, lower[k], upper[k], &mut rng);
+                self.x[i][k] = quantum_move(
+                    self.x[i][k],
+                    self.best_x[i][k],
+                    gbest[k],
+                    mbest[k],
+                    beta,
+                    lower[k],
+                    upper[k],
+                    &mut rng,
+                );
             }
         }
         let cost = evaluate_all(&self.eval, &self.x);

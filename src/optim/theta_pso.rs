@@ -6,7 +6,9 @@
 //! by the PSO rule with PSO's settings; bests and the front are kept as the
 //! mapped positions.
 
-use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, mirrored_move, weighted_sum};
+use super::baseline::{
+    Best, SHARED_STREAM, evaluate_all, initial_population, mirrored_move, weighted_sum,
+};
 use super::pso::{PsoParams, velocity};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
@@ -87,13 +89,21 @@ impl Optimizer for ThetaPso<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let (x, cost, evaluations) =
-            initial_population(&self.eval, self.params.particles, self.params.init_attempts, self.seed)?;
-        self.evaluations += evaluations;
+        let (x, cost) = initial_population(
+            &self.eval,
+            self.params.particles,
+            self.params.init_attempts,
+            self.seed,
+            &mut self.evaluations,
+        )?;
         let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
         self.theta = x
             .iter()
-            .map(|xi| (0..xi.len()).map(|k| to_angle(xi[k], lower[k], upper[k])).collect())
+            .map(|xi| {
+                (0..xi.len())
+                    .map(|k| to_angle(xi[k], lower[k], upper[k]))
+                    .collect()
+            })
             .collect();
         self.v = x.iter().map(|xi| vec![0.0; xi.len()]).collect();
         self.best_theta = self.theta.clone();
@@ -112,7 +122,17 @@ impl Optimizer for ThetaPso<'_> {
             let global = self.global_theta.as_deref().unwrap_or(&self.best_theta[i]);
             for k in 0..self.theta[i].len() {
                 let th = self.theta[i][k];
-                let v = velocity(self.w, self.v[i][k], th, self.best_theta[i][k], global[k], p.c1, p.c2, vmax, &mut rng);
+                let v = velocity(
+                    self.w,
+                    self.v[i][k],
+                    th,
+                    self.best_theta[i][k],
+                    global[k],
+                    p.c1,
+                    p.c2,
+                    vmax,
+                    &mut rng,
+                );
                 self.v[i][k] = mirrored_move(&mut self.theta[i][k], v, -FRAC_PI_2, FRAC_PI_2);
                 self.x[i][k] = to_position(self.theta[i][k], lower[k], upper[k]);
             }

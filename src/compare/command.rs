@@ -1,0 +1,169 @@
+//! The `nmopso compare` command: arguments, loading the scenarios, the
+//! parallel run of every job under a progress bar, and writing the report.
+
+use super::report::{self, Header};
+use super::{Algorithm, Budget, Comparison, Outcome, nmopso_evaluations, parse_seeds, plot};
+use crate::cli::ParamArgs;
+use crate::front::write_atomic;
+use crate::scenario::Source;
+use crate::{Error, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Scenario files or built-in names (see `nmopso scenarios`).
+    #[arg(required = true)]
+    pub scenarios: Vec<String>,
+    /// `all` or a comma-separated list of: nmopso, nmopso-no-mutation,
+    /// mopso-nav, mopso, nsga2, pesa2, pso, qpso, theta-pso, abc, de, ga.
+    #[arg(long, default_value = "all")]
+    pub algorithms: String,
+    /// Seeds: a range A..B (inclusive), one seed N, or a list A,B,C.
+    #[arg(long, default_value = "1..30")]
+    pub seeds: String,
+    /// Equal cost-function evaluations (NMOPSO's), or the paper's equal iterations.
+    #[arg(long, value_enum, default_value = "evaluations")]
+    pub budget: Budget,
+    /// Output directory: fronts, compare.md, compare.csv, runs.csv, convergence pictures.
+    #[arg(long, default_value = "compare")]
+    pub out: PathBuf,
+    /// Directory searched first for the scenarios' DEMs.
+    #[arg(long)]
+    pub data_dir: Option<PathBuf>,
+    /// Print nothing but errors.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub params: ParamArgs,
+}
+
+fn progress(jobs: usize, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(jobs as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs  ETA {eta}  {msg}",
+    ) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+pub fn run(args: &CompareArgs) -> Result<()> {
+    let params = args.params.resolve()?;
+    let algorithms = Algorithm::parse_list(&args.algorithms)?;
+    let seeds = parse_seeds(&args.seeds)?;
+    let mut problems = Vec::with_capacity(args.scenarios.len());
+    for name in &args.scenarios {
+        let source = Source::load(name)?;
+        let problem = source.problem(args.data_dir.as_deref(), params.nodes)?;
+        if problems
+            .iter()
+            .any(|p: &crate::problem::Problem| p.name == problem.name)
+        {
+            return Err(Error::field(
+                "command line",
+                "SCENARIO",
+                name,
+                format!("scenario `{}` is given twice", problem.name),
+            ));
+        }
+        problems.push(problem);
+    }
+    let comparison = Comparison {
+        problems: &problems,
+        algorithms,
+        seeds,
+        params,
+        budget: args.budget,
+        out: args.out.clone(),
+    };
+    comparison.prepare()?;
+    let names: Vec<String> = problems.iter().map(|p| p.name.clone()).collect();
+    for name in &names {
+        crate::front::check_writable(&args.out.join(format!("convergence-{name}.svg")))?;
+    }
+
+    let jobs = comparison.jobs();
+    let bar = progress(jobs.len(), args.quiet);
+    let clock = std::time::Instant::now();
+    let outcomes: Vec<Outcome> = jobs
+        .par_iter()
+        .map(|&(s, a, seed)| {
+            let o = comparison.run_one(s, a, seed);
+            bar.inc(1);
+            bar.set_message(format!("{} {} seed {seed}", names[s], a.name()));
+            o
+        })
+        .collect::<Result<Vec<Outcome>>>()?;
+    bar.finish_and_clear();
+    let seconds = clock.elapsed().as_secs_f64();
+
+    let per_scenario: Vec<Vec<report::Summary>> = (0..problems.len())
+        .into_par_iter()
+        .map(|s| {
+            let mine: Vec<&Outcome> = outcomes.iter().filter(|o| o.scenario == s).collect();
+            report::summarise(&mine, &comparison.algorithms)
+        })
+        .collect();
+    let header = Header {
+        scenarios: &names,
+        seeds: &comparison.seeds,
+        budget: args.budget,
+        budget_evaluations: nmopso_evaluations(&comparison.params),
+        particles: comparison.params.particles,
+        iterations: comparison.params.iterations,
+        threads: rayon::current_num_threads(),
+        seconds,
+    };
+    let all: Vec<&Outcome> = outcomes.iter().collect();
+    let out = &args.out;
+    write_atomic(
+        &out.join("compare.md"),
+        report::markdown(&header, &per_scenario).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("compare.csv"),
+        report::csv(&names, &per_scenario).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("runs.csv"),
+        report::runs_csv(&names, &all, &per_scenario).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("convergence.csv"),
+        report::convergence_csv(&names, &per_scenario).as_bytes(),
+    )?;
+    for (name, sums) in names.iter().zip(&per_scenario) {
+        write_atomic(
+            &out.join(format!("convergence-{name}.svg")),
+            plot::convergence_svg(name, sums).as_bytes(),
+        )?;
+    }
+    if !args.quiet {
+        println!(
+            "{} runs ({} scenarios x {} algorithms x {} seeds) in {seconds:.1} s",
+            outcomes.len(),
+            names.len(),
+            comparison.algorithms.len(),
+            comparison.seeds.len()
+        );
+        for (name, sums) in names.iter().zip(&per_scenario) {
+            let line: Vec<String> = sums
+                .iter()
+                .map(|x| {
+                    let mut hv = x.hypervolumes.clone();
+                    hv.sort_by(f64::total_cmp);
+                    format!("{} {:.3}", x.algorithm.name(), report::quantile(&hv, 0.5))
+                })
+                .collect();
+            println!("{name} median hypervolume: {}", line.join(", "));
+        }
+        println!("wrote {}", out.join("compare.md").display());
+    }
+    Ok(())
+}
