@@ -487,7 +487,7 @@ impl Comparison<'_> {
             plan.iterations,
             plan.max_evaluations,
             |s, archive| {
-                if s.evaluations >= next || s.iteration + 1 == plan.iterations {
+                if s.iteration == 0 || s.evaluations >= next || s.iteration + 1 == plan.iterations {
                     let costs: Vec<Objectives> = archive.iter().map(|m| m.cost).collect();
                     checkpoints.push(Checkpoint {
                         evaluations: s.evaluations,
