@@ -2,8 +2,10 @@
 //! that turns arguments into library calls and printed summaries.
 
 use crate::front::{FrontFile, check_writable, write_atomic};
+use crate::geo::{Geo, Georef, georeference};
 use crate::metrics::FrontMetrics;
 use crate::optim::{self, Evaluator, Nmopso};
+use crate::outputs::{self, ExportArgs, Format, PickArg, RenderArgs};
 use crate::params::{Mutation, Params};
 use crate::path::NavEncoding;
 use crate::problem::{Problem, Terrain};
@@ -32,6 +34,10 @@ pub enum Command {
     Scenarios,
     /// Check a scenario and its DEM and print what was found.
     Validate(ValidateArgs),
+    /// Write mission files (QGroundControl, Mission Planner) and GeoJSON from a front file.
+    Export(ExportArgs),
+    /// Draw a front file: top view, side profile and Pareto scatter matrix (PNG, SVG).
+    Render(RenderArgs),
 }
 
 #[derive(Debug, Args)]
@@ -45,9 +51,14 @@ pub struct PlanArgs {
     /// Directory searched first for the scenario's DEM.
     #[arg(long)]
     pub data_dir: Option<PathBuf>,
-    /// Output file [default: <scenario name>.front.json].
+    /// Output file [default: <scenario name>.front.json, or .mcap for --format mcap].
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Output format [default: mcap if --out ends in .mcap, else json].
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
+    #[command(flatten)]
+    pub pick: PickArg,
     /// Print nothing but errors: no progress bar, no summary.
     #[arg(long)]
     pub quiet: bool,
@@ -180,6 +191,8 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Validate(args) => validate(&args),
+        Command::Export(args) => outputs::export(&args),
+        Command::Render(args) => outputs::render(&args),
     }
 }
 
@@ -224,11 +237,15 @@ fn plan(args: &PlanArgs) -> Result<()> {
             ),
         ));
     }
+    let format = Format::resolve(args.format, args.out.as_deref());
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("{}.front.json", problem.name)));
+        .unwrap_or_else(|| format.default_out(&problem.name));
     check_writable(&out)?;
+    let geo = Georef::of(&problem, source.scenario.origin)
+        .map(Geo::new)
+        .transpose()?;
 
     let encoding = nav_encoding(&problem, &params);
     let eval = Evaluator {
@@ -247,12 +264,26 @@ fn plan(args: &PlanArgs) -> Result<()> {
         e => e,
     })?;
 
-    let front = FrontFile::new(&problem, &encoding, &params, args.seed, &run);
-    let json = serde_json::to_vec_pretty(&front).map_err(|e| Error::Write {
-        path: out.clone(),
-        source: std::io::Error::other(e),
-    })?;
-    write_atomic(&out, &json)?;
+    let mut front = FrontFile::new(&problem, &encoding, &params, args.seed, &run);
+    if let Some(geo) = &geo {
+        georeference(&mut front, geo)?;
+    }
+    if format == Format::Mcap {
+        outputs::write_mcap(
+            &front,
+            &problem,
+            &run.history,
+            args.pick.pick,
+            &out,
+            args.quiet,
+        )?;
+    } else {
+        let json = serde_json::to_vec_pretty(&front).map_err(|e| Error::Write {
+            path: out.clone(),
+            source: std::io::Error::other(e),
+        })?;
+        write_atomic(&out, &json)?;
+    }
     if !args.quiet {
         print!(
             "{}",

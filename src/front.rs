@@ -2,11 +2,13 @@
 //! Pareto front with its waypoints, parameters, problem and metrics, and the
 //! atomic writer that never leaves a partial file behind.
 
+use crate::geo::Georef;
 use crate::metrics::{self, FrontMetrics};
 use crate::optim::RunResult;
 use crate::params::Params;
 use crate::path::{Encoding, Point};
-use crate::problem::{Frame, Objectives, Problem, Threat, max_turn_and_climb};
+use crate::problem::{Frame, Objectives, Problem, Terrain, Threat, max_turn_and_climb};
+use crate::scenario::TerrainSpec;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -55,6 +57,13 @@ pub struct ProblemRecord {
     /// Map bounds `[[x_min, x_max], [y_min, y_max]]`.
     pub map: [[f64; 2]; 2],
     pub threats: Vec<Threat>,
+    /// The terrain: the DEM's file name (found again through the data
+    /// directories) or the flat ground. Absent in files from before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain: Option<TerrainSpec>,
+    /// How the frame sits on the Earth; absent when it is not georeferenced.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub georef: Option<Georef>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -69,6 +78,10 @@ pub struct SolutionRecord {
     pub agl: Vec<f64>,
     pub max_turn_deg: f64,
     pub max_climb_deg: f64,
+    /// `n + 2` points `[lat, lon, alt_amsl]` (WGS84 degrees, metres) when
+    /// the scenario is georeferenced.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geo: Option<Vec<[f64; 3]>>,
 }
 
 impl FrontFile {
@@ -103,6 +116,7 @@ impl FrontFile {
                     agl: chain.iter().map(|p| p[2]).collect(),
                     max_turn_deg,
                     max_climb_deg,
+                    geo: None,
                 }
             })
             .collect();
@@ -130,12 +144,74 @@ impl FrontFile {
                 goal: problem.absolute(problem.goal),
                 map: [problem.bounds.x, problem.bounds.y],
                 threats: problem.threats.clone(),
+                terrain: Some(terrain_spec(problem)),
+                georef: None,
             },
             evaluations: run.evaluations,
             elapsed_seconds: run.elapsed_seconds,
             metrics: metrics::front_metrics(&costs, metrics::SD_DIVISIONS, &metrics::HV_REFERENCE),
             solutions,
         }
+    }
+}
+
+/// The terrain of `problem` as a front file records it.
+fn terrain_spec(problem: &Problem) -> TerrainSpec {
+    match &problem.terrain {
+        Terrain::Flat(height) => TerrainSpec::Flat {
+            height: *height,
+            width: problem.bounds.x[1] - problem.bounds.x[0],
+            length: problem.bounds.y[1] - problem.bounds.y[0],
+        },
+        Terrain::Dem(dem) => TerrainSpec::Dem(
+            dem.path()
+                .file_name()
+                .map(|n| n.to_string_lossy().to_string())
+                .unwrap_or_default(),
+        ),
+    }
+}
+
+impl FrontFile {
+    /// Read a front file, checking its `format` before its shape so a file of
+    /// another kind or version gets an error that says so.
+    pub fn read(path: &Path) -> Result<FrontFile> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let value: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
+        let origin = path.display().to_string();
+        match value.get("format") {
+            Some(serde_json::Value::String(f)) if f == FORMAT => {}
+            Some(other) => {
+                return Err(Error::field(
+                    origin,
+                    "format",
+                    other,
+                    format!("not a front file this version reads (expected \"{FORMAT}\")"),
+                ));
+            }
+            None => {
+                return Err(Error::field(
+                    origin,
+                    "format",
+                    "(missing)",
+                    format!("not a front file (expected \"{FORMAT}\")"),
+                ));
+            }
+        }
+        let front: FrontFile = serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
+        if front.solutions.is_empty() {
+            return Err(Error::field(
+                origin,
+                "solutions",
+                "[]",
+                "the front is empty",
+            ));
+        }
+        Ok(front)
     }
 }
 

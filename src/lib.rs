@@ -8,13 +8,19 @@
 
 pub mod cli;
 pub mod error;
+pub mod export;
+pub mod foxglove;
 pub mod front;
+pub mod geo;
 pub mod metrics;
 pub mod optim;
+pub mod outputs;
 pub mod params;
 pub mod pareto;
 pub mod path;
+pub mod pick;
 pub mod problem;
+pub mod render;
 pub mod scenario;
 pub mod terrain;
 

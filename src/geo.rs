@@ -1,0 +1,151 @@
+//! Georeferencing: frame coordinates to WGS84 latitude / longitude (SPEC
+//! section 1, "Frames"). A `grid` point goes to the DEM's model coordinates
+//! (tiepoint and pixel scale) and then through the DEM's projected CRS, named
+//! by its EPSG code; a `local` point is metres east / north of the scenario's
+//! origin, a transverse Mercator projection centred on that origin. Both
+//! projections are done by `proj4rs` (a pure-Rust port of PROJ.4), never by
+//! formulas written here.
+
+use crate::front::FrontFile;
+use crate::problem::{Frame, Problem, Terrain};
+use crate::scenario::Origin;
+use crate::{Error, Result};
+use proj4rs::Proj;
+use serde::{Deserialize, Serialize};
+
+/// What a front file needs to place its frame on the Earth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Georef {
+    /// `grid` frame: the DEM's projected CRS and its raster placement.
+    Grid {
+        /// EPSG code of the DEM's CRS.
+        epsg: u32,
+        /// Model coordinates (E0, N0) of the outer corner of the first cell.
+        tiepoint: [f64; 2],
+        /// Cell size (sx, sy), model units.
+        pixel_scale: [f64; 2],
+    },
+    /// `local` frame: metres east / north of a geographic origin.
+    Local { origin: Origin },
+}
+
+impl Georef {
+    /// The georeferencing of `problem`: its DEM's CRS for a `grid` frame (none
+    /// when the DEM names no EPSG code), `origin` for a `local` one.
+    pub fn of(problem: &Problem, origin: Option<Origin>) -> Option<Georef> {
+        match (problem.frame, &problem.terrain) {
+            (Frame::Grid, Terrain::Dem(dem)) => dem.epsg().map(|epsg| Georef::Grid {
+                epsg,
+                tiepoint: dem.tiepoint(),
+                pixel_scale: dem.pixel_scale(),
+            }),
+            (Frame::Local, _) => origin.map(|origin| Georef::Local { origin }),
+            _ => None,
+        }
+    }
+
+    /// Frame units per metre along x and y (a `grid` pixel is `pixel_scale`
+    /// metres; `local` units are metres).
+    pub fn metres_per_unit(&self) -> [f64; 2] {
+        match self {
+            Georef::Grid { pixel_scale, .. } => *pixel_scale,
+            Georef::Local { .. } => [1.0, 1.0],
+        }
+    }
+}
+
+/// A ready-made conversion from one front's frame to WGS84.
+pub struct Geo {
+    georef: Georef,
+    source: Proj,
+    wgs84: Proj,
+}
+
+fn proj_error(what: &str, e: proj4rs::errors::Error) -> Error {
+    Error::field(
+        "georeferencing",
+        "crs",
+        what,
+        format!("cannot be used: {e}"),
+    )
+}
+
+impl Geo {
+    /// Build the projections of `georef`.
+    ///
+    /// Errors: [`Error::Field`] when the EPSG code is unknown or not a CRS
+    /// that `proj4rs` can invert.
+    pub fn new(georef: Georef) -> Result<Geo> {
+        let source = match georef {
+            Georef::Grid { epsg, .. } => {
+                let code = u16::try_from(epsg).map_err(|_| {
+                    Error::field("georeferencing", "epsg", epsg, "is not an EPSG code")
+                })?;
+                Proj::from_epsg_code(code).map_err(|e| proj_error(&format!("EPSG:{epsg}"), e))?
+            }
+            Georef::Local { origin } => {
+                let def = format!(
+                    "+proj=tmerc +lat_0={} +lon_0={} +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs",
+                    origin.lat, origin.lon
+                );
+                Proj::from_proj_string(&def).map_err(|e| proj_error(&def, e))?
+            }
+        };
+        let wgs84 = Proj::from_proj_string("+proj=longlat +datum=WGS84 +no_defs")
+            .map_err(|e| proj_error("WGS84", e))?;
+        Ok(Geo {
+            georef,
+            source,
+            wgs84,
+        })
+    }
+
+    pub fn georef(&self) -> &Georef {
+        &self.georef
+    }
+
+    /// `[lat, lon]` in degrees of the frame point `(x, y)`.
+    pub fn to_wgs84(&self, x: f64, y: f64) -> Result<[f64; 2]> {
+        let (mx, my) = match self.georef {
+            Georef::Grid {
+                tiepoint: [e0, n0],
+                pixel_scale: [sx, sy],
+                ..
+            } => (e0 + (x - 0.5) * sx, n0 - (y - 0.5) * sy),
+            Georef::Local { .. } => (x, y),
+        };
+        let mut p = if self.source.is_latlong() {
+            (mx.to_radians(), my.to_radians(), 0.0)
+        } else {
+            (mx, my, 0.0)
+        };
+        proj4rs::transform::transform(&self.source, &self.wgs84, &mut p).map_err(|e| {
+            Error::field(
+                "georeferencing",
+                "point",
+                format!("({x}, {y})"),
+                format!("cannot be converted to WGS84: {e}"),
+            )
+        })?;
+        Ok([p.1.to_degrees(), p.0.to_degrees()])
+    }
+
+    /// `[lat, lon, alt]` of every `[x, y, alt]` point.
+    pub fn points(&self, points: &[[f64; 3]]) -> Result<Vec<[f64; 3]>> {
+        points
+            .iter()
+            .map(|p| self.to_wgs84(p[0], p[1]).map(|[lat, lon]| [lat, lon, p[2]]))
+            .collect()
+    }
+}
+
+/// Record the georeferencing of `geo` in `front` and fill every solution's
+/// `geo` (latitude, longitude, altitude above sea level).
+pub fn georeference(front: &mut FrontFile, geo: &Geo) -> Result<()> {
+    for s in &mut front.solutions {
+        s.geo = Some(geo.points(&s.waypoints)?);
+    }
+    front.problem.georef = Some(geo.georef);
+    Ok(())
+}

@@ -1,0 +1,642 @@
+//! Pictures of a front, drawn with `plotters`: the top view of the paper's
+//! figures (shaded terrain, threats with their danger zones, every Pareto
+//! path thin and the picked one bold, start and goal, a colour bar), the side
+//! profile of the picked path (its altitude, the ground under it and the
+//! altitude band) and the Pareto front as a scatter matrix of F1..F4.
+//!
+//! Each figure draws on any plotters backend; PNGs are drawn into a memory
+//! bitmap and encoded with `png`, SVGs into a string, and both are written
+//! with [`write_atomic`], so a failure leaves no partial picture. Text uses
+//! the DejaVu Sans font embedded from `assets/fonts` (licence beside it).
+
+use crate::front::{FrontFile, check_writable, write_atomic};
+use crate::problem::{Frame, Terrain};
+use crate::{Error, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+
+/// Width of the top view's map area, pixels.
+pub const TOP_MAP_WIDTH: u32 = 800;
+/// Side profile size, pixels.
+pub const PROFILE_SIZE: (u32, u32) = (1000, 500);
+/// Scatter matrix size, pixels.
+pub const PARETO_SIZE: (u32, u32) = (1000, 1000);
+/// Top view: left (labels), right (colour bar), top (caption), bottom (labels) margins.
+const TOP_MARGINS: (u32, u32, u32, u32) = (80, 150, 50, 60);
+
+/// Where on the colour ramp flat ground sits.
+const FLAT_SHADE: f64 = 0.3;
+
+const OBJECTIVE_NAMES: [&str; 4] = ["F1 length", "F2 threat", "F3 altitude", "F4 smooth"];
+
+type DrawResult<DB> =
+    std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// Height colour ramp: green lowlands through brown to white peaks; `t` in [0, 1].
+pub fn terrain_rgb(t: f64) -> [f64; 3] {
+    const STOPS: [(f64, [f64; 3]); 4] = [
+        (0.0, [0.20, 0.45, 0.20]),
+        (0.4, [0.55, 0.65, 0.30]),
+        (0.75, [0.55, 0.40, 0.25]),
+        (1.0, [0.95, 0.95, 0.95]),
+    ];
+    let t = t.clamp(0.0, 1.0);
+    for w in STOPS.windows(2) {
+        let ((t0, c0), (t1, c1)) = (w[0], w[1]);
+        if t <= t1 {
+            let u = (t - t0) / (t1 - t0);
+            return std::array::from_fn(|i| c0[i] + u * (c1[i] - c0[i]));
+        }
+    }
+    STOPS[3].1
+}
+
+fn rgb(c: [f64; 3], factor: f64) -> RGBColor {
+    let ch = |v: f64| ((v * factor).clamp(0.0, 1.0) * 255.0).round() as u8;
+    RGBColor(ch(c[0]), ch(c[1]), ch(c[2]))
+}
+
+/// The height range the colour ramp spans.
+fn height_range(terrain: &Terrain) -> (f64, f64) {
+    match terrain {
+        Terrain::Dem(dem) => (dem.min_height().max(0.0), dem.max_height()),
+        Terrain::Flat(h) => (*h - 1.0, *h + 1.0),
+    }
+}
+
+/// What every figure needs.
+pub struct Scene<'a> {
+    pub front: &'a FrontFile,
+    pub terrain: &'a Terrain,
+    pub picked: usize,
+}
+
+impl Scene<'_> {
+    /// Metres per frame unit along x and y: the georeferencing's, the DEM's
+    /// pixel scale without it, 1 for `local`.
+    fn scale(&self) -> [f64; 2] {
+        match (self.front.problem.georef, self.terrain) {
+            (Some(g), _) => g.metres_per_unit(),
+            (None, Terrain::Dem(dem)) => dem.pixel_scale(),
+            (None, Terrain::Flat(_)) => [1.0, 1.0],
+        }
+    }
+
+    fn grid(&self) -> bool {
+        self.front.problem.frame == Frame::Grid
+    }
+
+    /// The plotted y of a frame y: grid rows grow southwards, so they are
+    /// negated to put north up (labels show the row number).
+    fn vy(&self, y: f64) -> f64 {
+        if self.grid() { -y } else { y }
+    }
+
+    /// Size of the top view: the map area is [`TOP_MAP_WIDTH`] wide and as
+    /// high as the map's true aspect ratio makes it (clamped to 300..=1200).
+    pub fn top_size(&self) -> (u32, u32) {
+        let [[x0, x1], [y0, y1]] = self.front.problem.map;
+        let [sx, sy] = self.scale();
+        let ratio = ((y1 - y0) * sy) / ((x1 - x0) * sx);
+        let h = (f64::from(TOP_MAP_WIDTH) * ratio)
+            .round()
+            .clamp(300.0, 1200.0) as u32;
+        let (l, r, t, b) = TOP_MARGINS;
+        (TOP_MAP_WIDTH + l + r, h + t + b)
+    }
+}
+
+/// Vertices of a circle in plotted coordinates.
+fn circle(s: &Scene, cx: f64, cy: f64, r: f64) -> Vec<(f64, f64)> {
+    (0..=72)
+        .map(|k| {
+            let a = std::f64::consts::TAU * f64::from(k) / 72.0;
+            (cx + r * a.cos(), s.vy(cy + r * a.sin()))
+        })
+        .collect()
+}
+
+/// Shaded colour of the terrain at frame `(x, y)`: the height ramp lit from
+/// the north-west; sea (height 0 on a DEM) is blue.
+fn shaded(s: &Scene, x: f64, y: f64, lo: f64, hi: f64) -> RGBColor {
+    let Terrain::Dem(dem) = s.terrain else {
+        return rgb(terrain_rgb(FLAT_SHADE), 1.0);
+    };
+    let h = dem.height_at(x, y);
+    if h <= 0.0 {
+        return RGBColor(170, 200, 230);
+    }
+    let [sx, sy] = dem.pixel_scale();
+    let dzdx = (dem.height_at(x + 1.0, y) - dem.height_at(x - 1.0, y)) / (2.0 * sx);
+    // Row numbers grow southwards: north is y - 1.
+    let dzdn = (dem.height_at(x, y - 1.0) - dem.height_at(x, y + 1.0)) / (2.0 * sy);
+    let n = [-dzdx, -dzdn, 1.0];
+    let light = [-1.0, 1.0, 1.4];
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let cos = (n[0] * light[0] + n[1] * light[1] + n[2] * light[2]) / (norm(n) * norm(light));
+    let flat = light[2] / norm(light);
+    let factor = (0.35 + 0.65 * cos / flat).clamp(0.3, 1.2);
+    rgb(terrain_rgb((h - lo) / (hi - lo)), factor)
+}
+
+/// The corner of the map (a third of each side) that the fewest path points
+/// and threat centres fall in, for the legend.
+fn legend_corner(s: &Scene) -> SeriesLabelPosition {
+    let p = &s.front.problem;
+    let [[x0, x1], [y0, y1]] = p.map;
+    let points = s
+        .front
+        .solutions
+        .iter()
+        .flat_map(|sol| sol.waypoints.iter().map(|w| (w[0], w[1])))
+        .chain(p.threats.iter().map(|t| (t.x, t.y)));
+    // Corners by (left, top) in the picture; grid rows grow downwards.
+    let mut counts = [0usize; 4];
+    for (x, y) in points {
+        let (u, v) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+        let v_top = if s.grid() { v } else { 1.0 - v };
+        let left = u < 1.0 / 3.0;
+        let right = u > 2.0 / 3.0;
+        let top = v_top < 1.0 / 3.0;
+        let bottom = v_top > 2.0 / 3.0;
+        for (k, hit) in [left && top, right && top, left && bottom, right && bottom]
+            .into_iter()
+            .enumerate()
+        {
+            counts[k] += usize::from(hit);
+        }
+    }
+    let corners = [
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::LowerLeft,
+        SeriesLabelPosition::LowerRight,
+    ];
+    let best = (0..4).min_by_key(|&k| counts[k]).unwrap_or(0);
+    corners[best].clone()
+}
+
+fn top_view<DB: DrawingBackend>(
+    s: &Scene,
+    root: &DrawingArea<DB, Shift>,
+    cell: u32,
+) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    let p = &s.front.problem;
+    let [[x0, x1], [y0, y1]] = p.map;
+    let (width, _) = root.dim_in_pixel();
+    let (map_area, bar_area) = root.split_horizontally(width - TOP_MARGINS.1 + 20);
+    let (ya, yb) = if s.grid() { (-y1, -y0) } else { (y0, y1) };
+    let mut chart = ChartBuilder::on(&map_area)
+        .caption(
+            format!(
+                "{}: {} Pareto paths, picked #{} (bold)",
+                s.front.scenario,
+                s.front.solutions.len(),
+                s.picked
+            ),
+            ("sans-serif", 20),
+        )
+        .margin(10)
+        .x_label_area_size(TOP_MARGINS.3 - 10)
+        .y_label_area_size(TOP_MARGINS.0 - 10)
+        .build_cartesian_2d(x0..x1, ya..yb)?;
+    let grid = s.grid();
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(if grid {
+            "x (column, pixels)"
+        } else {
+            "x east (m)"
+        })
+        .y_desc(if grid {
+            "y (row, pixels)"
+        } else {
+            "y north (m)"
+        })
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{:.0}", if grid { -v } else { *v }))
+        .label_style(("sans-serif", 13))
+        .draw()?;
+
+    // Terrain, one rectangle per `cell` pixels.
+    let (lo, hi) = height_range(s.terrain);
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let (nx, ny) = (pw.div_ceil(cell), ph.div_ceil(cell));
+    let (dx, dy) = ((x1 - x0) / f64::from(nx), (yb - ya) / f64::from(ny));
+    let mut cells = Vec::with_capacity((nx * ny) as usize);
+    for j in 0..ny {
+        for i in 0..nx {
+            let (ax, ay) = (x0 + f64::from(i) * dx, ya + f64::from(j) * dy);
+            let (cx, cy) = (ax + dx / 2.0, ay + dy / 2.0);
+            let frame_y = if grid { -cy } else { cy };
+            let c = shaded(s, cx, frame_y, lo, hi);
+            cells.push(Rectangle::new([(ax, ay), (ax + dx, ay + dy)], c.filled()));
+        }
+    }
+    chart.draw_series(cells)?;
+
+    let danger = RGBColor(255, 150, 0);
+    for (k, t) in p.threats.iter().enumerate() {
+        let zone = circle(s, t.x, t.y, t.radius + p.uav_size + p.danger_distance);
+        chart.draw_series([Polygon::new(zone.clone(), danger.mix(0.25))])?;
+        let series = chart.draw_series([PathElement::new(zone, danger.stroke_width(1))])?;
+        if k == 0 {
+            series.label("danger zone").legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 16, y + 5)], danger.mix(0.4).filled())
+            });
+        }
+        let core =
+            chart.draw_series([Polygon::new(circle(s, t.x, t.y, t.radius), RED.mix(0.55))])?;
+        if k == 0 {
+            core.label("threat").legend(|(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 16, y + 5)], RED.mix(0.6).filled())
+            });
+        }
+    }
+
+    let path_of = |i: usize| -> Vec<(f64, f64)> {
+        s.front.solutions[i]
+            .waypoints
+            .iter()
+            .map(|w| (w[0], s.vy(w[1])))
+            .collect()
+    };
+    let grey = RGBColor(40, 40, 40);
+    for i in (0..s.front.solutions.len()).filter(|&i| i != s.picked) {
+        let series =
+            chart.draw_series(LineSeries::new(path_of(i), grey.mix(0.6).stroke_width(1)))?;
+        if i == usize::from(s.picked == 0) {
+            series.label("Pareto paths").legend(move |(x, y)| {
+                PathElement::new([(x, y), (x + 16, y)], grey.stroke_width(1))
+            });
+        }
+    }
+    let blue = RGBColor(20, 60, 230);
+    chart
+        .draw_series(LineSeries::new(path_of(s.picked), blue.stroke_width(4)))?
+        .label(format!("picked #{}", s.picked))
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], blue.stroke_width(4)));
+    chart.draw_series(
+        path_of(s.picked)
+            .into_iter()
+            .map(|c| Circle::new(c, 3, WHITE.filled())),
+    )?;
+    chart
+        .draw_series([TriangleMarker::new(
+            (p.start[0], s.vy(p.start[1])),
+            9,
+            GREEN.filled(),
+        )])?
+        .label("start")
+        .legend(|(x, y)| TriangleMarker::new((x + 8, y), 6, GREEN.filled()));
+    chart
+        .draw_series([Circle::new(
+            (p.goal[0], s.vy(p.goal[1])),
+            8,
+            MAGENTA.filled(),
+        )])?
+        .label("goal")
+        .legend(|(x, y)| Circle::new((x + 8, y), 5, MAGENTA.filled()));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .position(legend_corner(s))
+        .draw()?;
+
+    // Colour bar.
+    let mut bar = ChartBuilder::on(&bar_area)
+        .margin_top(TOP_MARGINS.2 + 10)
+        .margin_bottom(TOP_MARGINS.3)
+        .margin_left(10)
+        .margin_right(8)
+        .set_label_area_size(LabelAreaPosition::Right, 80)
+        .build_cartesian_2d(0.0..1.0, lo..hi)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc("terrain height (m)")
+        .label_style(("sans-serif", 12))
+        .draw()?;
+    let steps = 100;
+    bar.draw_series((0..steps).map(|k| {
+        let a = lo + (hi - lo) * f64::from(k) / f64::from(steps);
+        let b = lo + (hi - lo) * f64::from(k + 1) / f64::from(steps);
+        let t = (a - lo) / (hi - lo);
+        let c = match s.terrain {
+            Terrain::Dem(_) => terrain_rgb(t),
+            Terrain::Flat(_) => terrain_rgb(FLAT_SHADE),
+        };
+        Rectangle::new([(0.0, a), (1.0, b)], rgb(c, 1.0).filled())
+    }))?;
+    root.present()
+}
+
+/// Distance along the picked path (metres) and the ground under it, sampled
+/// finely, plus the waypoints' distances.
+fn profile_data(s: &Scene) -> (Vec<(f64, f64)>, Vec<f64>) {
+    let w = &s.front.solutions[s.picked].waypoints;
+    let [sx, sy] = s.scale();
+    let mut ground = Vec::new();
+    let mut at = vec![0.0];
+    let mut d = 0.0;
+    const SAMPLES: usize = 60;
+    for pair in w.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let len = ((b[0] - a[0]) * sx).hypot((b[1] - a[1]) * sy);
+        for k in 0..SAMPLES {
+            let u = k as f64 / SAMPLES as f64;
+            let (x, y) = (a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]));
+            ground.push((d + u * len, s.terrain.height_at(x, y)));
+        }
+        d += len;
+        at.push(d);
+    }
+    if let Some(last) = w.last() {
+        ground.push((d, s.terrain.height_at(last[0], last[1])));
+    }
+    (ground, at)
+}
+
+fn profile<DB: DrawingBackend>(
+    s: &Scene,
+    root: &DrawingArea<DB, Shift>,
+    _cell: u32,
+) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    let p = &s.front.problem;
+    let sol = &s.front.solutions[s.picked];
+    let (ground, at) = profile_data(s);
+    let alt: Vec<(f64, f64)> = at
+        .iter()
+        .zip(&sol.waypoints)
+        .map(|(&d, w)| (d, w[2]))
+        .collect();
+    let length = at.last().copied().unwrap_or(1.0).max(1e-9);
+    let g_min = ground
+        .iter()
+        .map(|g| g.1)
+        .fold(f64::INFINITY, f64::min)
+        .min(0.0);
+    let top = ground
+        .iter()
+        .map(|g| g.1 + p.altitude_max)
+        .chain(alt.iter().map(|a| a.1))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let top = top + 0.08 * (top - g_min);
+    let o = sol.objectives;
+    let mut chart = ChartBuilder::on(root)
+        .caption(
+            format!(
+                "{}: side profile of path #{} (F1 {:.4}, F2 {:.4}, F3 {:.4}, F4 {:.4})",
+                s.front.scenario, s.picked, o[0], o[1], o[2], o[3]
+            ),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..length, g_min..top)?;
+    chart
+        .configure_mesh()
+        .x_desc("distance along the path (m)")
+        .y_desc("altitude above sea level (m)")
+        .label_style(("sans-serif", 13))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    let band: Vec<(f64, f64)> = ground
+        .iter()
+        .map(|g| (g.0, g.1 + p.altitude_max))
+        .chain(ground.iter().rev().map(|g| (g.0, g.1 + p.altitude_min)))
+        .collect();
+    let sky = RGBColor(120, 170, 255);
+    chart
+        .draw_series([Polygon::new(band, sky.mix(0.3))])?
+        .label(format!(
+            "altitude band {}..{} m above ground",
+            p.altitude_min, p.altitude_max
+        ))
+        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], sky.mix(0.4).filled()));
+    let brown = RGBColor(140, 100, 60);
+    chart
+        .draw_series(AreaSeries::new(ground, g_min, brown.mix(0.7)).border_style(brown))?
+        .label("ground")
+        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], brown.filled()));
+    let blue = RGBColor(20, 60, 230);
+    chart
+        .draw_series(LineSeries::new(alt.clone(), blue.stroke_width(3)))?
+        .label("path altitude")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], blue.stroke_width(3)));
+    chart.draw_series(alt.into_iter().map(|c| Circle::new(c, 4, blue.filled())))?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    root.present()
+}
+
+/// An axis range around `lo..hi` with a margin, never empty.
+fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
+    let pad = if hi > lo {
+        0.06 * (hi - lo)
+    } else {
+        0.05 * lo.abs().max(1e-3)
+    };
+    (lo - pad)..(hi + pad)
+}
+
+fn pareto<DB: DrawingBackend>(
+    s: &Scene,
+    root: &DrawingArea<DB, Shift>,
+    _cell: u32,
+) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    let (title, body) = root.split_vertically(40);
+    title.draw_text(
+        &format!(
+            "{}: Pareto front, {} solutions (picked #{} in red)",
+            s.front.scenario,
+            s.front.solutions.len(),
+            s.picked
+        ),
+        &("sans-serif", 20).into_text_style(&title),
+        (20, 10),
+    )?;
+    let costs: Vec<[f64; 4]> = s.front.solutions.iter().map(|x| x.objectives).collect();
+    let range = |i: usize| {
+        let lo = costs.iter().map(|c| c[i]).fold(f64::INFINITY, f64::min);
+        let hi = costs.iter().map(|c| c[i]).fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    };
+    let panels = body.split_evenly((4, 4));
+    for (k, panel) in panels.iter().enumerate() {
+        let (row, col) = (k / 4, k % 4);
+        if row == col {
+            let (lo, hi) = range(row);
+            panel.draw_text(
+                OBJECTIVE_NAMES[row],
+                &("sans-serif", 18).into_text_style(panel),
+                (40, 90),
+            )?;
+            panel.draw_text(
+                &format!("{lo:.4} .. {hi:.4}"),
+                &("sans-serif", 13).into_text_style(panel),
+                (40, 120),
+            )?;
+            continue;
+        }
+        let ((xl, xh), (yl, yh)) = (range(col), range(row));
+        let mut chart = ChartBuilder::on(panel)
+            .margin(6)
+            .x_label_area_size(28)
+            .y_label_area_size(48)
+            .build_cartesian_2d(padded(xl, xh), padded(yl, yh))?;
+        chart
+            .configure_mesh()
+            .x_labels(4)
+            .y_labels(4)
+            .x_desc(OBJECTIVE_NAMES[col])
+            .y_desc(OBJECTIVE_NAMES[row])
+            .label_style(("sans-serif", 10))
+            .axis_desc_style(("sans-serif", 11))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+        chart.draw_series(
+            costs
+                .iter()
+                .map(|c| Circle::new((c[col], c[row]), 3, RGBColor(60, 60, 60).filled())),
+        )?;
+        let c = costs[s.picked];
+        chart.draw_series([Circle::new((c[col], c[row]), 6, RED.filled())])?;
+    }
+    root.present()
+}
+
+/// A figure: its file stem suffix, its size, its drawing.
+#[derive(Clone, Copy)]
+pub enum Figure {
+    Top,
+    Profile,
+    Pareto,
+}
+
+impl Figure {
+    pub const ALL: [Figure; 3] = [Figure::Top, Figure::Profile, Figure::Pareto];
+
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Figure::Top => "top",
+            Figure::Profile => "profile",
+            Figure::Pareto => "pareto",
+        }
+    }
+
+    pub fn size(self, s: &Scene) -> (u32, u32) {
+        match self {
+            Figure::Top => s.top_size(),
+            Figure::Profile => PROFILE_SIZE,
+            Figure::Pareto => PARETO_SIZE,
+        }
+    }
+
+    /// Draw on `root`; `cell` is the terrain's raster step in pixels.
+    fn draw<DB: DrawingBackend>(
+        self,
+        s: &Scene,
+        root: &DrawingArea<DB, Shift>,
+        cell: u32,
+    ) -> DrawResult<DB> {
+        match self {
+            Figure::Top => top_view(s, root, cell),
+            Figure::Profile => profile(s, root, cell),
+            Figure::Pareto => pareto(s, root, cell),
+        }
+    }
+}
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The bytes are a font embedded at build time; a failure here would
+        // show as missing text, never as a crash.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+fn draw_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Write {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(format!("cannot draw: {e}")),
+    }
+}
+
+/// The figure as PNG bytes.
+pub fn png(figure: Figure, s: &Scene, path: &Path) -> Result<Vec<u8>> {
+    register_font();
+    let (w, h) = figure.size(s);
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        figure.draw(s, &root, 1).map_err(|e| draw_error(path, e))?;
+    }
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header().map_err(|e| draw_error(path, e))?;
+        writer
+            .write_image_data(&rgb)
+            .map_err(|e| draw_error(path, e))?;
+    }
+    Ok(out)
+}
+
+/// The figure as an SVG document (terrain drawn in 8-pixel cells to keep it small).
+pub fn svg(figure: Figure, s: &Scene, path: &Path) -> Result<String> {
+    register_font();
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, figure.size(s)).into_drawing_area();
+        figure.draw(s, &root, 8).map_err(|e| draw_error(path, e))?;
+    }
+    Ok(out)
+}
+
+/// Write every figure of `s` into `dir` as `<scenario>-<figure>.png` (and
+/// `.svg` with `svg`); returns the files written. Every target is checked
+/// before anything is drawn.
+pub fn render_all(s: &Scene, dir: &Path, with_svg: bool) -> Result<Vec<PathBuf>> {
+    if !dir.is_dir() {
+        return Err(Error::Write {
+            path: dir.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such directory"),
+        });
+    }
+    let exts: &[&str] = if with_svg { &["png", "svg"] } else { &["png"] };
+    let mut targets = Vec::new();
+    for f in Figure::ALL {
+        for ext in exts {
+            let path = dir.join(format!("{}-{}.{ext}", s.front.scenario, f.suffix()));
+            check_writable(&path)?;
+            targets.push((f, *ext, path));
+        }
+    }
+    for (f, ext, path) in &targets {
+        if *ext == "png" {
+            write_atomic(path, &png(*f, s, path)?)?;
+        } else {
+            write_atomic(path, svg(*f, s, path)?.as_bytes())?;
+        }
+    }
+    Ok(targets.into_iter().map(|t| t.2).collect())
+}
