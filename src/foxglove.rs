@@ -104,20 +104,15 @@ fn entity(id: &str, metadata: &[(&str, String)], mut primitives: Value) -> Value
 /// [`MESH_SIDE`] vertices a side, coloured by height; flat ground as one quad.
 fn terrain_entity(front: &FrontFile, problem: &Problem, f: &SceneFrame) -> Value {
     let [[x0, x1], [y0, y1]] = front.problem.map;
-    let (cols, rows, height): (usize, usize, Box<dyn Fn(f64, f64) -> f64>) = match &problem.terrain
-    {
+    let (cols, rows) = match &problem.terrain {
         Terrain::Dem(dem) => {
             let step = dem.columns().max(dem.rows()).div_ceil(MESH_SIDE).max(1);
             (
                 dem.columns().div_ceil(step).max(2),
                 dem.rows().div_ceil(step).max(2),
-                Box::new(move |x, y| dem.height_at(x, y)),
             )
         }
-        Terrain::Flat(h) => {
-            let h = *h;
-            (2, 2, Box::new(move |_, _| h))
-        }
+        Terrain::Flat(_) => (2, 2),
     };
     let (lo, hi) = match &problem.terrain {
         Terrain::Dem(dem) => (dem.min_height().max(0.0), dem.max_height()),
@@ -129,7 +124,7 @@ fn terrain_entity(front: &FrontFile, problem: &Problem, f: &SceneFrame) -> Value
         for c in 0..cols {
             let x = x0 + (x1 - x0) * c as f64 / (cols - 1) as f64;
             let y = y0 + (y1 - y0) * r as f64 / (rows - 1) as f64;
-            let z = height(x, y);
+            let z = problem.terrain.height_at(x, y);
             points.push(f.point(x, y, z));
             let t = if hi > lo { (z - lo) / (hi - lo) } else { 0.3 };
             let [cr, cg, cb] = terrain_rgb(t);

@@ -23,12 +23,6 @@ pub enum Pick {
     Weights([f64; 4]),
 }
 
-impl Default for Pick {
-    fn default() -> Self {
-        Pick::Knee
-    }
-}
-
 impl fmt::Display for Pick {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
