@@ -243,9 +243,16 @@ fn plan(args: &PlanArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| format.default_out(&problem.name));
     check_writable(&out)?;
-    let geo = Georef::of(&problem, source.scenario.origin)
-        .map(Geo::new)
-        .transpose()?;
+    // A CRS that cannot be used costs the latitudes, not the plan.
+    let geo = Georef::of(&problem, source.scenario.origin).and_then(|g| match Geo::new(g) {
+        Ok(geo) => Some(geo),
+        Err(e) => {
+            if !args.quiet {
+                eprintln!("warning: {e}; the front will have no latitude / longitude");
+            }
+            None
+        }
+    });
 
     let encoding = nav_encoding(&problem, &params);
     let eval = Evaluator {

@@ -12,7 +12,7 @@
 use crate::front::FrontFile;
 use crate::optim::IterationStatus;
 use crate::problem::{Frame, Problem, Terrain};
-use crate::render::terrain_rgb;
+use crate::render::{height_range, terrain_rgb};
 use crate::{Error, Result};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -114,10 +114,7 @@ fn terrain_entity(front: &FrontFile, problem: &Problem, f: &SceneFrame) -> Value
         }
         Terrain::Flat(_) => (2, 2),
     };
-    let (lo, hi) = match &problem.terrain {
-        Terrain::Dem(dem) => (dem.min_height().max(0.0), dem.max_height()),
-        Terrain::Flat(h) => (*h, *h),
-    };
+    let (lo, hi) = height_range(&problem.terrain);
     let mut points = Vec::with_capacity(cols * rows);
     let mut colors = Vec::with_capacity(cols * rows);
     for r in 0..rows {
@@ -126,7 +123,7 @@ fn terrain_entity(front: &FrontFile, problem: &Problem, f: &SceneFrame) -> Value
             let y = y0 + (y1 - y0) * r as f64 / (rows - 1) as f64;
             let z = problem.terrain.height_at(x, y);
             points.push(f.point(x, y, z));
-            let t = if hi > lo { (z - lo) / (hi - lo) } else { 0.3 };
+            let t = (z - lo) / (hi - lo);
             let [cr, cg, cb] = terrain_rgb(t);
             colors.push(color(cr, cg, cb, 1.0));
         }

@@ -59,10 +59,13 @@ fn rgb(c: [f64; 3], factor: f64) -> RGBColor {
     RGBColor(ch(c[0]), ch(c[1]), ch(c[2]))
 }
 
-/// The height range the colour ramp spans.
-fn height_range(terrain: &Terrain) -> (f64, f64) {
+/// The height range the colour ramp spans (never empty).
+pub fn height_range(terrain: &Terrain) -> (f64, f64) {
     match terrain {
-        Terrain::Dem(dem) => (dem.min_height().max(0.0), dem.max_height()),
+        Terrain::Dem(dem) => {
+            let lo = dem.min_height().max(0.0);
+            (lo, dem.max_height().max(lo + 1.0))
+        }
         Terrain::Flat(h) => (*h - 1.0, *h + 1.0),
     }
 }

@@ -912,3 +912,78 @@ fn bad_input_gives_one_line_exit_2_and_no_file() {
         "nothing half-written"
     );
 }
+
+/// A 20 x 20 single-band DEM (heights 10 m) whose GeoKeys name EPSG code
+/// `epsg` as its projected CRS.
+fn write_dem(path: &Path, epsg: u16) {
+    use tiff::encoder::{TiffEncoder, colortype};
+    use tiff::tags::Tag;
+    let (columns, rows) = (20u32, 20u32);
+    let heights = vec![10.0f32; (columns * rows) as usize];
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    {
+        let mut tiff = TiffEncoder::new(&mut bytes).unwrap();
+        let mut image = tiff
+            .new_image::<colortype::Gray32Float>(columns, rows)
+            .unwrap();
+        let dir = image.encoder();
+        dir.write_tag(Tag::ModelPixelScaleTag, &[5.0f64, 5.0, 0.0][..])
+            .unwrap();
+        dir.write_tag(
+            Tag::ModelTiepointTag,
+            &[0.0f64, 0.0, 0.0, 400000.0, 9000000.0, 0.0][..],
+        )
+        .unwrap();
+        // Version 1.1.0, one key: ProjectedCSTypeGeoKey (3072) = epsg.
+        dir.write_tag(
+            Tag::GeoKeyDirectoryTag,
+            &[1u16, 1, 0, 1, 3072, 0, 1, epsg][..],
+        )
+        .unwrap();
+        image.write_data(&heights).unwrap();
+    }
+    std::fs::write(path, bytes.into_inner()).unwrap();
+}
+
+#[test]
+fn a_crs_proj4rs_does_not_know_costs_the_latitudes_not_the_plan() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    write_dem(&dir.join("odd.tif"), 1);
+    let scenario = serde_json::json!({
+        "name": "odd", "frame": "grid", "terrain": { "dem": "odd.tif" },
+        "start": [2, 2, 150], "goal": [19, 19, 150],
+        "altitude": { "min": 100, "max": 200 },
+        "uav": { "size": 1, "danger_distance": 1 },
+        "threats": [], "nodes": 4
+    });
+    std::fs::write(dir.join("odd.json"), scenario.to_string()).unwrap();
+    let out = run(
+        dir,
+        &[
+            "plan",
+            "odd.json",
+            "--particles",
+            "10",
+            "--iterations",
+            "3",
+            "--out",
+            "odd.front.json",
+        ],
+    );
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.starts_with("warning: ") && err.contains("EPSG:1"),
+        "{err}"
+    );
+    let front = read_json(&dir.join("odd.front.json"));
+    assert!(front["problem"].get("georef").is_none());
+    assert!(front["solutions"][0].get("geo").is_none());
+    ok(&run(dir, &["render", "odd.front.json", "--quiet"]));
+    assert_eq!(png_size(&dir.join("odd-top.png")).0, 1030);
+    bad(
+        &run(dir, &["export", "odd.front.json", "--mission", "o.plan"]),
+        &["not georeferenced"],
+    );
+}
