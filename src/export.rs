@@ -63,23 +63,17 @@ pub struct Mission {
     pub items: Vec<Item>,
 }
 
-/// The `geo` points of solution `index`, or an error naming the file.
+/// The `geo` points of solution `index` (as many as its waypoints, which
+/// [`FrontFile::read`] checked), or an error naming the file.
 pub fn geo_points<'a>(s: &'a SolutionRecord, origin: &str, index: usize) -> Result<&'a [[f64; 3]]> {
-    match &s.geo {
-        Some(g) if g.len() == s.waypoints.len() && g.len() == s.agl.len() => Ok(g),
-        Some(g) => Err(Error::field(
-            origin,
-            format!("solutions[{index}].geo"),
-            format!("{} points", g.len()),
-            format!("does not match the {} waypoints", s.waypoints.len()),
-        )),
-        None => Err(Error::field(
+    s.geo.as_deref().ok_or_else(|| {
+        Error::field(
             origin,
             format!("solutions[{index}].geo"),
             "(missing)",
-            "the front is not georeferenced (its DEM has no CRS, or its local scenario no origin), so it has no latitude / longitude",
-        )),
-    }
+            "the front is not georeferenced (its DEM has no usable CRS, or its local scenario no origin), so it has no latitude / longitude",
+        )
+    })
 }
 
 impl Mission {
@@ -94,10 +88,18 @@ impl Mission {
             .zip(&s.agl)
             .map(|(w, h)| w[2] - h)
             .collect();
+        let (Some(first), Some(&home_ground)) = (geo.first(), ground.first()) else {
+            return Err(Error::field(
+                origin,
+                format!("solutions[{index}].geo"),
+                "[]",
+                "the path has no points",
+            ));
+        };
         let home = Item {
-            lat: geo[0][0],
-            lon: geo[0][1],
-            alt: ground[0],
+            lat: first[0],
+            lon: first[1],
+            alt: home_ground,
         };
         let items = geo
             .iter()

@@ -211,6 +211,26 @@ impl FrontFile {
                 "the front is empty",
             ));
         }
+        let [[x0, x1], [y0, y1]] = front.problem.map;
+        if ![x0, x1, y0, y1].iter().all(|v| v.is_finite()) || x1 <= x0 || y1 <= y0 {
+            return Err(Error::field(
+                origin,
+                "problem.map",
+                format!("[[{x0}, {x1}], [{y0}, {y1}]]"),
+                "must be finite with max > min",
+            ));
+        }
+        for (i, s) in front.solutions.iter().enumerate() {
+            let n = s.waypoints.len();
+            if n < 2 || s.agl.len() != n || s.geo.as_ref().is_some_and(|g| g.len() != n) {
+                return Err(Error::field(
+                    origin,
+                    format!("solutions[{i}]"),
+                    format!("{n} waypoints"),
+                    "needs at least 2 waypoints and one `agl` (and `geo`) entry for each",
+                ));
+            }
+        }
         Ok(front)
     }
 }

@@ -782,7 +782,15 @@ fn bad_input_gives_one_line_exit_2_and_no_file() {
     let mut dem = front.clone();
     dem["problem"]["terrain"] = serde_json::json!({"dem": "Missing.tif"});
     std::fs::write(dir.join("nodem.json"), dem.to_string()).unwrap();
+    let mut short = front.clone();
+    short["solutions"][0]["waypoints"] = serde_json::json!([[5.0, 5.0, 10.0]]);
+    std::fs::write(dir.join("short.json"), short.to_string()).unwrap();
+    let mut flat_map = front.clone();
+    flat_map["problem"]["map"] = serde_json::json!([[0.0, 0.0], [0.0, 100.0]]);
+    std::fs::write(dir.join("flatmap.json"), flat_map.to_string()).unwrap();
     let known = [
+        "short.json",
+        "flatmap.json",
         "f.json",
         "v2.json",
         "scenario.json",
@@ -794,6 +802,14 @@ fn bad_input_gives_one_line_exit_2_and_no_file() {
     bad(
         &run(dir, &["export", "v2.json", "--geojson", "o.geojson"]),
         &["v2.json", "format", "nmopso-front/2", "nmopso-front/1"],
+    );
+    bad(
+        &run(dir, &["export", "short.json", "--mission", "o.plan"]),
+        &["short.json", "solutions[0]", "1 waypoints"],
+    );
+    bad(
+        &run(dir, &["render", "flatmap.json"]),
+        &["flatmap.json", "problem.map", "max > min"],
     );
     bad(
         &run(dir, &["render", "scenario.json"]),
