@@ -6,13 +6,13 @@
 //! file itself on `/front`.
 //!
 //! The scene is in metres with z up: a `grid` frame's x grows east from the
-//! first column and its y north from the last row (pixel size from the
-//! georeferencing, 1 m without it); a `local` frame is used as it is.
+//! first column and its y north from the last row (cells of the DEM's pixel
+//! size); a `local` frame is used as it is.
 
 use crate::front::FrontFile;
 use crate::optim::IterationStatus;
 use crate::problem::{Frame, Problem, Terrain};
-use crate::render::{height_range, terrain_rgb};
+use crate::render::{frame_scale, height_range, terrain_rgb};
 use crate::{Error, Result};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -41,10 +41,10 @@ struct SceneFrame {
 }
 
 impl SceneFrame {
-    fn new(front: &FrontFile) -> SceneFrame {
+    fn new(front: &FrontFile, problem: &Problem) -> SceneFrame {
         let p = &front.problem;
         SceneFrame {
-            scale: p.georef.map_or([1.0, 1.0], |g| g.metres_per_unit()),
+            scale: frame_scale(&problem.terrain),
             grid: p.frame == Frame::Grid,
             x_min: p.map[0][0],
             y_max: p.map[1][1],
@@ -150,7 +150,7 @@ fn terrain_entity(front: &FrontFile, problem: &Problem, f: &SceneFrame) -> Value
 
 /// The whole scene: terrain, threats, paths, start and goal.
 pub fn scene(front: &FrontFile, problem: &Problem, picked: usize) -> Value {
-    let f = SceneFrame::new(front);
+    let f = SceneFrame::new(front, problem);
     let p = &front.problem;
     let top = front
         .solutions
@@ -336,7 +336,6 @@ pub fn mcap(
     let json_bytes = |v: &Value| serde_json::to_vec(v).map_err(|e| mcap_error(path, e));
     let mut w = mcap::WriteOptions::new()
         .compression(None)
-        .profile("")
         .create(Cursor::new(Vec::new()))
         .map_err(err)?;
     let no_meta = BTreeMap::new();

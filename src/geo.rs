@@ -44,15 +44,6 @@ impl Georef {
             _ => None,
         }
     }
-
-    /// Frame units per metre along x and y (a `grid` pixel is `pixel_scale`
-    /// metres; `local` units are metres).
-    pub fn metres_per_unit(&self) -> [f64; 2] {
-        match self {
-            Georef::Grid { pixel_scale, .. } => *pixel_scale,
-            Georef::Local { .. } => [1.0, 1.0],
-        }
-    }
 }
 
 /// A ready-made conversion from one front's frame to WGS84.
@@ -99,10 +90,6 @@ impl Geo {
             source,
             wgs84,
         })
-    }
-
-    pub fn georef(&self) -> &Georef {
-        &self.georef
     }
 
     /// `[lat, lon]` in degrees of the frame point `(x, y)`.

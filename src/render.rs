@@ -70,6 +70,15 @@ pub fn height_range(terrain: &Terrain) -> (f64, f64) {
     }
 }
 
+/// Metres per frame unit along x and y: a DEM's pixel size (`grid`), 1 for
+/// `local`.
+pub fn frame_scale(terrain: &Terrain) -> [f64; 2] {
+    match terrain {
+        Terrain::Dem(dem) => dem.pixel_scale(),
+        Terrain::Flat(_) => [1.0, 1.0],
+    }
+}
+
 /// What every figure needs.
 pub struct Scene<'a> {
     pub front: &'a FrontFile,
@@ -78,14 +87,8 @@ pub struct Scene<'a> {
 }
 
 impl Scene<'_> {
-    /// Metres per frame unit along x and y: the georeferencing's, the DEM's
-    /// pixel scale without it, 1 for `local`.
     fn scale(&self) -> [f64; 2] {
-        match (self.front.problem.georef, self.terrain) {
-            (Some(g), _) => g.metres_per_unit(),
-            (None, Terrain::Dem(dem)) => dem.pixel_scale(),
-            (None, Terrain::Flat(_)) => [1.0, 1.0],
-        }
+        frame_scale(self.terrain)
     }
 
     fn grid(&self) -> bool {
