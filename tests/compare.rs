@@ -138,10 +138,21 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
         let p = problem(scenario);
         for name in names {
             for seed in 1..=2 {
-                let front = read_front(
-                    &out.join(scenario)
-                        .join(format!("{name}.seed{seed}.front.json")),
-                );
+                let path = out
+                    .join(scenario)
+                    .join(format!("{name}.seed{seed}.front.json"));
+                let front = read_front(&path);
+                if !front.solutions.is_empty() {
+                    // What `export` and `render` accept, georeferenced like `plan`'s.
+                    FrontFile::read(&path).expect("readable by export and render");
+                    let n = p.nodes + 2;
+                    assert!(
+                        front
+                            .solutions
+                            .iter()
+                            .all(|s| s.geo.as_ref().map(Vec::len) == Some(n))
+                    );
+                }
                 assert_eq!(front.algorithm, name);
                 assert_eq!(front.seed, seed);
                 assert_feasible(&front, &p);

@@ -5,6 +5,7 @@ use super::report::{self, Header};
 use super::{Algorithm, Budget, Comparison, Outcome, nmopso_evaluations, parse_seeds, plot};
 use crate::cli::ParamArgs;
 use crate::front::write_atomic;
+use crate::geo::Georef;
 use crate::scenario::Source;
 use crate::{Error, Result};
 use clap::Args;
@@ -58,9 +59,11 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let algorithms = Algorithm::parse_list(&args.algorithms)?;
     let seeds = parse_seeds(&args.seeds)?;
     let mut problems = Vec::with_capacity(args.scenarios.len());
+    let mut georefs = Vec::with_capacity(args.scenarios.len());
     for name in &args.scenarios {
         let source = Source::load(name)?;
         let problem = source.problem(args.data_dir.as_deref(), params.nodes)?;
+        georefs.push(Georef::of(&problem, source.scenario.origin));
         if problems
             .iter()
             .any(|p: &crate::problem::Problem| p.name == problem.name)
@@ -76,6 +79,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     }
     let comparison = Comparison {
         problems: &problems,
+        georefs,
         algorithms,
         seeds,
         params,

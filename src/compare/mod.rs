@@ -13,6 +13,7 @@ pub mod report;
 use crate::cartesian::CartesianEncoding;
 use crate::cli::nav_encoding;
 use crate::front::{FrontFile, check_writable, write_atomic};
+use crate::geo::{Geo, Georef, georeference};
 use crate::metrics::{self, HV_REFERENCE};
 use crate::optim::abc::{Abc, AbcParams};
 use crate::optim::de::{De, DeParams};
@@ -416,6 +417,8 @@ pub struct Outcome {
 /// A comparison to run.
 pub struct Comparison<'p> {
     pub problems: &'p [Problem],
+    /// How each problem's frame maps to latitude and longitude, if it does.
+    pub georefs: Vec<Option<Georef>>,
     pub algorithms: Vec<Algorithm>,
     pub seeds: Vec<u64>,
     pub params: Params,
@@ -539,6 +542,10 @@ impl Comparison<'_> {
             "max_evaluations": (plan.max_evaluations != u64::MAX).then_some(plan.max_evaluations),
             "settings": settings.json(algorithm, &self.params),
         }));
+        // A CRS that cannot be used costs the latitudes, not the run (as in `plan`).
+        if let Some(geo) = self.georefs[scenario].and_then(|g| Geo::new(g).ok()) {
+            georeference(&mut front, &geo)?;
+        }
         let file = front_path(&self.out, &problem.name, algorithm, seed);
         let json = serde_json::to_vec_pretty(&front).map_err(|e| Error::Write {
             path: file.clone(),
