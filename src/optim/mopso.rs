@@ -7,9 +7,11 @@
 //! adds to the navigation variables.
 
 use super::baseline::{SHARED_STREAM, evaluate_all, initial_population, mirrored_move};
+use super::nmopso::keep_new;
+use super::pso::velocity;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
-use crate::pareto::{Member, Repository, dominates};
+use crate::pareto::{Member, Repository};
 use crate::problem::Objectives;
 use rand::Rng;
 use serde::Serialize;
@@ -121,17 +123,6 @@ impl<'a> Mopso<'a> {
     }
 }
 
-/// Dominance replaces, being dominated keeps, otherwise a fair coin.
-fn keep_new(new: &Objectives, old: &Objectives, rng: &mut impl Rng) -> bool {
-    if dominates(new, old) {
-        true
-    } else if dominates(old, new) {
-        false
-    } else {
-        rng.random_bool(0.5)
-    }
-}
-
 impl Optimizer for Mopso<'_> {
     fn name(&self) -> &'static str {
         self.name
@@ -165,11 +156,18 @@ impl Optimizer for Mopso<'_> {
                 .select_leader(&mut rng)
                 .map_or(&self.best_x[i], |m| &m.position);
             for k in 0..self.x[i].len() {
-                let (r1, r2): (f64, f64) = (rng.random(), rng.random());
-                let v = self.w * self.v[i][k]
-                    + p.c1 * r1 * (self.best_x[i][k] - self.x[i][k])
-                    + p.c2 * r2 * (leader[k] - self.x[i][k]);
-                let v = v.clamp(-self.vmax[k], self.vmax[k]);
+                let (x, pbest) = (self.x[i][k], self.best_x[i][k]);
+                let v = velocity(
+                    self.w,
+                    self.v[i][k],
+                    x,
+                    pbest,
+                    leader[k],
+                    p.c1,
+                    p.c2,
+                    self.vmax[k],
+                    &mut rng,
+                );
                 self.v[i][k] = mirrored_move(&mut self.x[i][k], v, lower[k], upper[k]);
             }
         }

@@ -176,7 +176,7 @@ pub fn mutate(
 }
 
 /// Replace `old` by `new` if it dominates, keep `old` if dominated, else a fair coin.
-fn keep_new(new: &Objectives, old: &Objectives, rng: &mut impl Rng) -> bool {
+pub(crate) fn keep_new(new: &Objectives, old: &Objectives, rng: &mut impl Rng) -> bool {
     if dominates(new, old) {
         true
     } else if dominates(old, new) {
