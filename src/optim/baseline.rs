@@ -271,10 +271,11 @@ mod tests {
 
     #[test]
     fn sbx_spread_factor_follows_its_distribution() {
-        // With eta = 1, beta = sqrt(2u) for u <= 1/2, so P(beta <= 1/2) =
-        // P(u <= 1/8) = 1/8 among crossed components; a component crosses
-        // with probability 1/2, so P(|c1 - c2| <= |x1 - x2| / 2) = 1/2 (not
-        // crossed, |c1 - c2| = |x1 - x2|, does not count) * 0 + 1/2 * 1/8.
+        // Parents 0 and 1 give children 0.5 (1 -+ beta), so |c1 - c2| = beta.
+        // With eta = 1, beta = sqrt(2u) for u <= 1/2 (else beta >= 1), so
+        // P(beta < 1/2) = P(u < 1/8) = 1/8 for a crossed component; a
+        // component is crossed with probability 1/2 (else |c1 - c2| = 1):
+        // P(|c1 - c2| < 1/2) = 1/16.
         let mut rng = stream(3, 0, 0);
         let (lower, upper) = ([-100.0], [100.0]);
         let n = 200_000;
