@@ -32,6 +32,9 @@ pub enum Command {
     Scenarios,
     /// Check a scenario and its DEM and print what was found.
     Validate(ValidateArgs),
+    /// Run a parameter sweep (`sweep SWEEP.json --out results.jsonl`), or
+    /// summarise results (`sweep summarize results*.jsonl --by a,b`).
+    Sweep(Box<crate::sweep::command::SweepArgs>),
 }
 
 #[derive(Debug, Args)]
@@ -180,6 +183,7 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Validate(args) => validate(&args),
+        Command::Sweep(args) => crate::sweep::command::run(&args),
     }
 }
 

@@ -16,6 +16,7 @@ pub mod pareto;
 pub mod path;
 pub mod problem;
 pub mod scenario;
+pub mod sweep;
 pub mod terrain;
 
 pub use error::{Error, Result};

@@ -1,0 +1,844 @@
+//! Batch parameter sweeps: the Cartesian product of algorithms x scenarios x
+//! parameter values x seeds described by a `SWEEP.json`, run in parallel
+//! (rayon over runs), one JSON line appended to a results file per finished
+//! run. Every run has a stable id (FNV-1a 64 of a canonical JSON string of its
+//! algorithm, scenario, parameters and seed), so a rerun skips what is done
+//! and `--shard K/N` splits the same sweep across machines without new code.
+//! [`summary`] merges results files into a table.
+//!
+//! ```text
+//! { "scenarios": ["christmas-1", "my.json"],
+//!   "seeds": "1..30",                        // or [1, 2, 5]
+//!   "params": { "particles": [50, 100],
+//!               "kappa": { "from": 1, "to": 4, "steps": 4 } },
+//!   "algorithms": ["nmopso"] }               // optional
+//! ```
+
+pub mod command;
+pub mod summary;
+
+use crate::cli::nav_encoding;
+use crate::front::{FrontFile, check_writable, write_atomic};
+use crate::optim::{self, Evaluator, Nmopso, RunResult};
+use crate::params::Params;
+use crate::problem::Problem;
+use crate::scenario::{Scenario, Source};
+use crate::{Error, Result};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use std::collections::{BTreeMap, HashMap, HashSet};
+use std::io::{BufRead, Seek, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The algorithms a sweep may name. A new optimiser is one more name here and
+/// one more arm in [`run_algorithm`].
+pub const ALGORITHMS: &[&str] = &["nmopso"];
+
+/// Most runs one sweep may describe.
+pub const MAX_RUNS: u64 = 100_000_000;
+
+/// Most seeds a `"A..B"` range may expand to.
+const MAX_SEEDS: u64 = 10_000_000;
+
+/// Most values a `{from, to, steps}` range may expand to.
+const MAX_STEPS: u64 = 100_000;
+
+/// The sweep file as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    scenarios: Vec<String>,
+    seeds: Value,
+    #[serde(default)]
+    params: Map<String, Value>,
+    #[serde(default)]
+    algorithms: Option<Vec<String>>,
+}
+
+/// One scenario of a sweep: what the file named, and its content.
+#[derive(Debug, Clone)]
+pub struct SweepScenario {
+    /// The name or path as written in the sweep file; reported in result lines.
+    pub label: String,
+    pub source: Source,
+}
+
+/// A validated sweep: every axis of the Cartesian product.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    pub algorithms: Vec<String>,
+    pub scenarios: Vec<SweepScenario>,
+    /// Swept parameters in name order, each with its values.
+    pub params: Vec<(String, Vec<Value>)>,
+    pub seeds: Vec<u64>,
+}
+
+/// One run of a sweep.
+#[derive(Debug, Clone)]
+pub struct RunSpec {
+    /// Position in the sweep's enumeration (algorithms, scenarios, parameter
+    /// values in name order, seeds; the last varies fastest).
+    pub index: u64,
+    pub algorithm: String,
+    pub scenario: usize,
+    pub params: Params,
+    pub seed: u64,
+    pub run_id: String,
+}
+
+/// The metrics of one run, in the order of the result line and of summaries.
+pub const METRICS: [&str; 13] = [
+    "front_size",
+    "f1_min",
+    "f1_mean",
+    "f2_min",
+    "f2_mean",
+    "f3_min",
+    "f3_mean",
+    "f4_min",
+    "f4_mean",
+    "hypervolume",
+    "sd",
+    "evaluations",
+    "wall_seconds",
+];
+
+/// Result-line fields that may differ between two runs of the same id.
+pub const VOLATILE: [&str; 1] = ["wall_seconds"];
+
+/// One line of a results file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ResultLine {
+    pub run_id: String,
+    pub algorithm: String,
+    /// The scenario as named in the sweep file.
+    pub scenario: String,
+    /// Every parameter used (`nodes` resolved).
+    pub params: Params,
+    pub seed: u64,
+    /// Set when the run failed (no feasible start); the metrics are then absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// The [`METRICS`], by name.
+    #[serde(flatten)]
+    pub metrics: BTreeMap<String, Value>,
+}
+
+/// 64-bit FNV-1a: tiny, fixed, the same on every platform.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The stable id of a run: 16 hex digits of FNV-1a 64 over the canonical
+/// JSON `{"algorithm":..,"params":{..},"scenario":{..},"seed":..}` (keys
+/// sorted, serde_json's shortest round-trip number format), so it depends on
+/// the scenario's content, every parameter and the seed, never on paths,
+/// thread counts or the order of the sweep file.
+pub fn run_id(algorithm: &str, scenario: &Scenario, params: &Params, seed: u64) -> String {
+    let canonical = serde_json::json!({
+        "algorithm": algorithm,
+        "params": params,
+        "scenario": scenario,
+        "seed": seed,
+    });
+    // serde_json's Map is a BTreeMap (no `preserve_order`): keys come out sorted.
+    format!("{:016x}", fnv1a64(canonical.to_string().as_bytes()))
+}
+
+fn field(
+    origin: &str,
+    field: impl Into<String>,
+    value: &Value,
+    reason: impl Into<String>,
+) -> Error {
+    Error::field(origin, field, value, reason)
+}
+
+/// `"A..B"` (inclusive), a single integer, or a list of integers.
+fn parse_seeds(origin: &str, v: &Value) -> Result<Vec<u64>> {
+    let bad = |reason: &str| field(origin, "seeds", v, reason);
+    let seeds = match v {
+        Value::String(s) => {
+            let (a, b) = s
+                .split_once("..")
+                .ok_or_else(|| bad("must be \"A..B\" (inclusive) or a list of integers"))?;
+            let parse = |t: &str| t.trim().parse::<u64>();
+            match (parse(a), parse(b.trim_start_matches('='))) {
+                (Ok(a), Ok(b)) if a <= b && b - a < MAX_SEEDS => (a..=b).collect(),
+                (Ok(a), Ok(b)) if a > b => return Err(bad("the range is empty (A > B)")),
+                (Ok(_), Ok(_)) => {
+                    return Err(bad(&format!("more than {MAX_SEEDS} seeds")));
+                }
+                _ => return Err(bad("A and B must be non-negative integers")),
+            }
+        }
+        Value::Number(n) => vec![
+            n.as_u64()
+                .ok_or_else(|| bad("must be a non-negative integer"))?,
+        ],
+        Value::Array(list) => {
+            let mut seeds = Vec::with_capacity(list.len());
+            for (i, s) in list.iter().enumerate() {
+                seeds.push(s.as_u64().ok_or_else(|| {
+                    field(
+                        origin,
+                        format!("seeds[{i}]"),
+                        s,
+                        "must be a non-negative integer",
+                    )
+                })?);
+            }
+            seeds
+        }
+        _ => return Err(bad("must be \"A..B\" (inclusive) or a list of integers")),
+    };
+    if seeds.is_empty() {
+        return Err(bad("no seeds"));
+    }
+    let unique: HashSet<u64> = seeds.iter().copied().collect();
+    if unique.len() != seeds.len() {
+        return Err(bad("a seed appears twice"));
+    }
+    Ok(seeds)
+}
+
+/// A value list, or `{"from": a, "to": b, "steps": n}` (n evenly spaced
+/// values, both ends included).
+fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
+    let place = format!("params.{name}");
+    let known = parameter_names();
+    if !known.iter().any(|k| k == name) {
+        return Err(field(
+            origin,
+            place,
+            v,
+            format!("unknown parameter; known: {}", known.join(", ")),
+        ));
+    }
+    let values = match v {
+        Value::Array(list) => list.clone(),
+        Value::Object(range) => {
+            for key in range.keys() {
+                if !["from", "to", "steps"].contains(&key.as_str()) {
+                    return Err(field(
+                        origin,
+                        format!("{place}.{key}"),
+                        &range[key],
+                        "unknown key; a range is {\"from\": a, \"to\": b, \"steps\": n}",
+                    ));
+                }
+            }
+            let number = |key: &str| -> Result<f64> {
+                let x = range.get(key).unwrap_or(&Value::Null);
+                x.as_f64()
+                    .filter(|f| f.is_finite())
+                    .ok_or_else(|| field(origin, format!("{place}.{key}"), x, "must be a number"))
+            };
+            let (from, to) = (number("from")?, number("to")?);
+            let s = range.get("steps").unwrap_or(&Value::Null);
+            let steps = s
+                .as_u64()
+                .filter(|n| (1..=MAX_STEPS).contains(n))
+                .ok_or_else(|| {
+                    field(
+                        origin,
+                        format!("{place}.steps"),
+                        s,
+                        format!("must be an integer in 1..={MAX_STEPS}"),
+                    )
+                })?;
+            if steps == 1 && from != to {
+                return Err(field(
+                    origin,
+                    format!("{place}.steps"),
+                    s,
+                    "1 step needs from == to",
+                ));
+            }
+            let integral = ["from", "to"]
+                .iter()
+                .all(|k| range.get(*k).is_some_and(Value::is_u64));
+            (0..steps)
+                .map(|i| {
+                    let t = if steps == 1 {
+                        0.0
+                    } else {
+                        i as f64 / (steps - 1) as f64
+                    };
+                    let x = if i + 1 == steps {
+                        to
+                    } else {
+                        from + (to - from) * t
+                    };
+                    // An integer parameter needs integer values: keep them integers.
+                    if integral && x.fract() == 0.0 {
+                        Value::from(x as u64)
+                    } else {
+                        Value::from(x)
+                    }
+                })
+                .collect()
+        }
+        _ => {
+            return Err(field(
+                origin,
+                place,
+                v,
+                "must be a list of values or {\"from\": a, \"to\": b, \"steps\": n}",
+            ));
+        }
+    };
+    if values.is_empty() {
+        return Err(field(origin, place, v, "the value list is empty"));
+    }
+    for (i, value) in values.iter().enumerate() {
+        params_with(origin, &[(name, value)]).map_err(|e| match e {
+            Error::Field { reason, .. }
+            | Error::Json {
+                message: reason, ..
+            } => field(origin, format!("{place}[{i}]"), value, reason),
+            e => e,
+        })?;
+    }
+    Ok(values)
+}
+
+/// The parameter names of `--params` files, in their order.
+pub fn parameter_names() -> Vec<String> {
+    let all = Params {
+        nodes: Some(1),
+        ..Params::default()
+    };
+    match serde_json::to_value(all) {
+        Ok(Value::Object(map)) => map.keys().cloned().collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// The default parameters with `values` set by name, validated.
+fn params_with(origin: &str, values: &[(&str, &Value)]) -> Result<Params> {
+    let object: Map<String, Value> = values
+        .iter()
+        .map(|(k, v)| (k.to_string(), (*v).clone()))
+        .collect();
+    let params: Params = serde_json::from_value(Value::Object(object)).map_err(|e| {
+        let message = e.to_string();
+        let message = match message.rfind(" at line ") {
+            Some(i) => message[..i].to_string(),
+            None => message,
+        };
+        Error::field(origin, "params", "", message)
+    })?;
+    params.validate(origin)?;
+    Ok(params)
+}
+
+impl Sweep {
+    /// Read and validate a sweep file; scenarios are loaded (not their DEMs).
+    pub fn from_file(path: &Path) -> Result<Sweep> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let file: SweepFile = serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
+        let origin = path.display().to_string();
+        let o = origin.as_str();
+
+        let algorithms = file
+            .algorithms
+            .unwrap_or_else(|| vec!["nmopso".to_string()]);
+        if algorithms.is_empty() {
+            return Err(field(
+                o,
+                "algorithms",
+                &Value::from(Vec::<String>::new()),
+                "the list is empty",
+            ));
+        }
+        for (i, a) in algorithms.iter().enumerate() {
+            if !ALGORITHMS.contains(&a.as_str()) {
+                return Err(Error::field(
+                    o,
+                    format!("algorithms[{i}]"),
+                    a,
+                    format!("unknown algorithm; known: {}", ALGORITHMS.join(", ")),
+                ));
+            }
+        }
+
+        if file.scenarios.is_empty() {
+            return Err(field(
+                o,
+                "scenarios",
+                &Value::from(Vec::<String>::new()),
+                "the list is empty",
+            ));
+        }
+        // Scenario files are looked up relative to the sweep file first.
+        let base = path.parent().unwrap_or(Path::new(""));
+        let mut scenarios = Vec::with_capacity(file.scenarios.len());
+        for name in &file.scenarios {
+            let beside = base.join(name);
+            let arg = if !Path::new(name).exists() && beside.exists() {
+                beside.display().to_string()
+            } else {
+                name.clone()
+            };
+            scenarios.push(SweepScenario {
+                label: name.clone(),
+                source: Source::load(&arg)?,
+            });
+        }
+
+        let mut params = Vec::with_capacity(file.params.len());
+        for (name, v) in &file.params {
+            params.push((name.clone(), parse_values(o, name, v)?));
+        }
+        let seeds = parse_seeds(o, &file.seeds)?;
+        let sweep = Sweep {
+            algorithms,
+            scenarios,
+            params,
+            seeds,
+        };
+        if sweep.len().is_none_or(|n| n > MAX_RUNS) {
+            return Err(Error::field(
+                o,
+                "params",
+                "",
+                format!("the sweep has more than {MAX_RUNS} runs"),
+            ));
+        }
+        Ok(sweep)
+    }
+
+    /// Number of runs of the Cartesian product (`None` on overflow).
+    pub fn len(&self) -> Option<u64> {
+        let mut n = (self.algorithms.len() as u64).checked_mul(self.scenarios.len() as u64)?;
+        for (_, values) in &self.params {
+            n = n.checked_mul(values.len() as u64)?;
+        }
+        n.checked_mul(self.seeds.len() as u64)
+    }
+
+    /// Whether the sweep has no runs (never, once validated).
+    pub fn is_empty(&self) -> bool {
+        self.len() == Some(0)
+    }
+
+    /// Run number `index` (mixed radix, the seed varying fastest).
+    pub fn run(&self, index: u64) -> Result<RunSpec> {
+        let mut rest = index;
+        let mut digit = |n: usize| {
+            let d = (rest % n as u64) as usize;
+            rest /= n as u64;
+            d
+        };
+        let seed = self.seeds[digit(self.seeds.len())];
+        let mut chosen: Vec<(&str, &Value)> = Vec::with_capacity(self.params.len());
+        for (name, values) in self.params.iter().rev() {
+            chosen.push((name, &values[digit(values.len())]));
+        }
+        let scenario = digit(self.scenarios.len());
+        let algorithm = self.algorithms[digit(self.algorithms.len())].clone();
+        // Every value was validated alone, and no parameter's range depends
+        // on another's, so this only fails on a sweep built by hand.
+        let params = params_with("sweep", &chosen)?;
+        let source = &self.scenarios[scenario].source;
+        let mut resolved = params.clone();
+        resolved.nodes = Some(params.nodes.unwrap_or(source.scenario.nodes));
+        let run_id = run_id(&algorithm, &source.scenario, &resolved, seed);
+        Ok(RunSpec {
+            index,
+            algorithm,
+            scenario,
+            params: resolved,
+            seed,
+            run_id,
+        })
+    }
+}
+
+/// `K/N`: run only the runs whose index mod N is K.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub k: u64,
+    pub n: u64,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Shard, String> {
+        let err = || format!("`{s}`: a shard is K/N with 0 <= K < N, e.g. 0/4");
+        let (k, n) = s.split_once('/').ok_or_else(err)?;
+        let (k, n) = (
+            k.trim().parse::<u64>().map_err(|_| err())?,
+            n.trim().parse::<u64>().map_err(|_| err())?,
+        );
+        if n == 0 || k >= n {
+            return Err(err());
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+/// Run `algorithm` on one problem.
+pub fn run_algorithm(
+    algorithm: &str,
+    eval: Evaluator,
+    params: &Params,
+    seed: u64,
+) -> Result<RunResult> {
+    match algorithm {
+        "nmopso" => optim::run(
+            &mut Nmopso::new(eval, params, seed),
+            params.iterations,
+            |_| {},
+        ),
+        other => Err(Error::field(
+            "sweep",
+            "algorithm",
+            other,
+            format!("unknown algorithm; known: {}", ALGORITHMS.join(", ")),
+        )),
+    }
+}
+
+/// What a results file already holds.
+#[derive(Debug, Default)]
+pub struct Existing {
+    pub run_ids: HashSet<String>,
+    /// Byte length of the complete lines; anything after is a torn last line.
+    pub valid_len: u64,
+    /// Whether the file ends in a torn (unterminated) line.
+    pub torn: bool,
+}
+
+/// Read the run ids of `path` (missing file: none). A complete line that is
+/// not a result line is an error naming the file and line; an unterminated
+/// last line (a write cut short) is reported as torn.
+pub fn read_existing(path: &Path) -> Result<Existing> {
+    let mut run_ids = HashSet::new();
+    let (valid_len, torn) = match for_each_line(path, |_, line| {
+        run_ids.insert(line.run_id);
+        Ok(())
+    }) {
+        Err(Error::Read { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
+            (0, false)
+        }
+        r => r?,
+    };
+    Ok(Existing {
+        run_ids,
+        valid_len,
+        torn,
+    })
+}
+
+/// Call `f` with the 1-based number and content of every complete line of
+/// results file `path`; returns the byte length of the complete lines and
+/// whether an unterminated (torn) last line follows them.
+pub fn for_each_line(
+    path: &Path,
+    mut f: impl FnMut(usize, ResultLine) -> Result<()>,
+) -> Result<(u64, bool)> {
+    let read_err = |source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(read_err)?;
+    let mut reader = std::io::BufReader::new(file);
+    let mut line = Vec::new();
+    let (mut number, mut valid_len) = (0, 0);
+    loop {
+        line.clear();
+        let n = reader.read_until(b'\n', &mut line).map_err(read_err)?;
+        if n == 0 {
+            return Ok((valid_len, false));
+        }
+        if line.last() != Some(&b'\n') {
+            return Ok((valid_len, true));
+        }
+        number += 1;
+        f(number, parse_line(path, number, &line)?)?;
+        valid_len += n as u64;
+    }
+}
+
+/// Parse line `number` (1-based) of results file `path`.
+pub fn parse_line(path: &Path, number: usize, line: &[u8]) -> Result<ResultLine> {
+    serde_json::from_slice(line).map_err(|e| match Error::json(path, &e) {
+        Error::Json {
+            path,
+            column,
+            message,
+            ..
+        } => Error::Json {
+            path,
+            line: number,
+            column,
+            message: format!("not a sweep result line: {message}"),
+        },
+        e => e,
+    })
+}
+
+/// Options of [`execute`].
+#[derive(Debug, Clone)]
+pub struct Options {
+    pub out: PathBuf,
+    pub shard: Shard,
+    pub keep_fronts: Option<PathBuf>,
+    pub data_dir: Option<PathBuf>,
+    pub quiet: bool,
+}
+
+/// What [`execute`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Outcome {
+    /// Runs of this shard.
+    pub runs: u64,
+    /// Runs found in the results file already.
+    pub skipped: u64,
+    /// Runs made now.
+    pub done: u64,
+    /// Runs made now that found no feasible start.
+    pub failed: u64,
+}
+
+fn progress_bar(total: u64, skipped: u64, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs done, {prefix} skipped  {msg}ETA {eta}",
+    ) {
+        bar.set_style(style);
+    }
+    bar.set_prefix(skipped.to_string());
+    bar
+}
+
+/// Build the problem of every (scenario, nodes) the shard needs, once each.
+fn problems(
+    sweep: &Sweep,
+    todo: &[u64],
+    data_dir: Option<&Path>,
+) -> Result<HashMap<(usize, usize), Problem>> {
+    let mut map = HashMap::new();
+    for &i in todo {
+        let run = sweep.run(i)?;
+        let nodes = run.params.nodes.unwrap_or(0);
+        if let std::collections::hash_map::Entry::Vacant(e) = map.entry((run.scenario, nodes)) {
+            let source = &sweep.scenarios[run.scenario].source;
+            e.insert(source.problem(data_dir, Some(nodes))?);
+        }
+    }
+    Ok(map)
+}
+
+/// Run the sweep's runs of `options.shard` that `options.out` does not hold
+/// yet, appending one line per finished run.
+pub fn execute(sweep: &Sweep, options: &Options) -> Result<Outcome> {
+    let out = &options.out;
+    let write_err = |source| Error::Write {
+        path: out.clone(),
+        source,
+    };
+    let total = sweep.len().unwrap_or(0);
+    let existing = read_existing(out)?;
+    let shard = options.shard;
+    let mine = (shard.k..total).step_by(shard.n as usize);
+    let runs = mine.clone().count() as u64;
+    let mut todo = Vec::new();
+    for i in mine {
+        if !existing.run_ids.contains(&sweep.run(i)?.run_id) {
+            todo.push(i);
+        }
+    }
+    let skipped = runs - todo.len() as u64;
+    // Load every DEM and check every output before the first run.
+    let problems = problems(sweep, &todo, options.data_dir.as_deref())?;
+    if let Some(dir) = &options.keep_fronts {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+            path: dir.clone(),
+            source,
+        })?;
+        check_writable(&dir.join("probe.front.json"))?;
+    }
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(out)
+        .map_err(write_err)?;
+    if existing.torn {
+        // Cut the unterminated last line so the next line starts clean.
+        file.set_len(existing.valid_len).map_err(write_err)?;
+        if !options.quiet {
+            eprintln!(
+                "{}: dropped a torn last line (a run cut short); it runs again",
+                out.display()
+            );
+        }
+    }
+    file.seek(std::io::SeekFrom::End(0)).map_err(write_err)?;
+    let file = Mutex::new(file);
+
+    let bar = progress_bar(todo.len() as u64, skipped, options.quiet);
+    let failed = AtomicU64::new(0);
+    todo.par_iter().try_for_each(|&i| -> Result<()> {
+        let spec = sweep.run(i)?;
+        let nodes = spec.params.nodes.unwrap_or(0);
+        let problem = &problems[&(spec.scenario, nodes)];
+        let line = run_one(sweep, &spec, problem, options.keep_fronts.as_deref())?;
+        if line.error.is_some() {
+            let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
+            bar.set_message(format!("{n} without a feasible start  "));
+        }
+        let mut text =
+            serde_json::to_string(&line).map_err(|e| write_err(std::io::Error::other(e)))?;
+        text.push('\n');
+        // One write of the whole line: a kill leaves whole lines or a torn last one.
+        let mut f = file
+            .lock()
+            .map_err(|_| write_err(std::io::Error::other("lock poisoned")))?;
+        f.write_all(text.as_bytes()).map_err(write_err)?;
+        f.flush().map_err(write_err)?;
+        drop(f);
+        bar.inc(1);
+        Ok(())
+    })?;
+    bar.finish_and_clear();
+    let file = file
+        .into_inner()
+        .map_err(|_| write_err(std::io::Error::other("lock poisoned")))?;
+    file.sync_all().map_err(write_err)?;
+    Ok(Outcome {
+        runs,
+        skipped,
+        done: todo.len() as u64,
+        failed: failed.into_inner(),
+    })
+}
+
+/// Make one run and its result line (and front file).
+fn run_one(
+    sweep: &Sweep,
+    spec: &RunSpec,
+    problem: &Problem,
+    fronts: Option<&Path>,
+) -> Result<ResultLine> {
+    let encoding = nav_encoding(problem, &spec.params);
+    let eval = Evaluator {
+        problem,
+        encoding: &encoding,
+    };
+    let mut line = ResultLine {
+        run_id: spec.run_id.clone(),
+        algorithm: spec.algorithm.clone(),
+        scenario: sweep.scenarios[spec.scenario].label.clone(),
+        params: spec.params.clone(),
+        seed: spec.seed,
+        error: None,
+        metrics: BTreeMap::new(),
+    };
+    let run = match run_algorithm(&spec.algorithm, eval, &spec.params, spec.seed) {
+        Ok(run) => run,
+        Err(Error::Infeasible(why)) => {
+            line.error = Some(why);
+            return Ok(line);
+        }
+        Err(e) => return Err(e),
+    };
+    let front = FrontFile::new(problem, &encoding, &spec.params, spec.seed, &run);
+    let m = &front.metrics;
+    let mut put = |k: &str, v: Value| line.metrics.insert(k.to_string(), v);
+    put("front_size", m.size.into());
+    for (i, o) in m.objectives.iter().enumerate() {
+        put(&format!("f{}_min", i + 1), o.min.into());
+        put(&format!("f{}_mean", i + 1), o.mean.into());
+    }
+    put("hypervolume", m.hypervolume.into());
+    put("sd", m.sd.into());
+    put("evaluations", run.evaluations.into());
+    put("wall_seconds", run.elapsed_seconds.into());
+    if let Some(dir) = fronts {
+        let target = dir.join(format!("{}.front.json", spec.run_id));
+        let json = serde_json::to_vec_pretty(&front).map_err(|e| Error::Write {
+            path: target.clone(),
+            source: std::io::Error::other(e),
+        })?;
+        write_atomic(&target, &json)?;
+    }
+    Ok(line)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a64_matches_the_published_test_vectors() {
+        // From the FNV reference (Fowler, Noll, Vo): test vectors for FNV-1a 64.
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
+    }
+
+    #[test]
+    fn ranges_include_both_ends_and_keep_integers() {
+        let v = parse_values(
+            "t",
+            "particles",
+            &serde_json::json!({"from": 50, "to": 200, "steps": 4}),
+        )
+        .unwrap();
+        assert_eq!(
+            v,
+            vec![
+                Value::from(50u64),
+                100u64.into(),
+                150u64.into(),
+                200u64.into()
+            ]
+        );
+        let v = parse_values(
+            "t",
+            "kappa",
+            &serde_json::json!({"from": 1, "to": 2, "steps": 3}),
+        )
+        .unwrap();
+        assert_eq!(
+            v,
+            vec![Value::from(1u64), Value::from(1.5), Value::from(2u64)]
+        );
+        assert_eq!(
+            parse_seeds("t", &Value::from("3..5")).unwrap(),
+            vec![3, 4, 5]
+        );
+        assert_eq!(
+            parse_seeds("t", &Value::from("3..=5")).unwrap(),
+            vec![3, 4, 5]
+        );
+        assert!(parse_seeds("t", &serde_json::json!([1, 1])).is_err());
+    }
+
+    #[test]
+    fn shards_parse_and_reject_nonsense() {
+        assert_eq!("2/5".parse::<Shard>(), Ok(Shard { k: 2, n: 5 }));
+        assert!("5/5".parse::<Shard>().is_err());
+        assert!("0/0".parse::<Shard>().is_err());
+        assert!("a/b".parse::<Shard>().is_err());
+    }
+}

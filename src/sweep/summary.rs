@@ -1,0 +1,229 @@
+//! `nmopso sweep summarize`: merge results files (the shards of one sweep, or
+//! reruns), refuse duplicates that disagree, group the runs by some of their
+//! fields and tabulate mean, sample standard deviation and median of every
+//! metric per group as CSV.
+
+use super::{METRICS, ResultLine, VOLATILE, fnv1a64, for_each_line, parameter_names};
+use crate::metrics::stats;
+use crate::{Error, Result};
+use serde_json::Value;
+use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// Fields a summary can group by besides the parameters.
+const RUN_FIELDS: [&str; 3] = ["algorithm", "scenario", "seed"];
+
+/// The runs of one group.
+#[derive(Debug, Clone, Default)]
+struct Group {
+    key: Vec<Value>,
+    runs: usize,
+    failed: usize,
+    /// One column per entry of [`METRICS`].
+    values: Vec<Vec<f64>>,
+}
+
+/// What [`summarize`] read.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Merged {
+    /// Distinct runs.
+    pub runs: usize,
+    /// Lines that repeated a run already read, with the same result.
+    pub duplicates: usize,
+    /// Files whose unterminated last line was left out.
+    pub torn: Vec<PathBuf>,
+}
+
+fn key_value(line: &ResultLine, params: &Value, by: &str) -> Value {
+    match by {
+        "algorithm" => Value::from(line.algorithm.clone()),
+        "scenario" => Value::from(line.scenario.clone()),
+        "seed" => Value::from(line.seed),
+        p => params.get(p).cloned().unwrap_or(Value::Null),
+    }
+}
+
+/// Numbers before strings, numbers by value, strings alphabetically.
+fn compare(a: &Value, b: &Value) -> Ordering {
+    match (a.as_f64(), b.as_f64()) {
+        (Some(x), Some(y)) => x.total_cmp(&y),
+        (Some(_), None) => Ordering::Less,
+        (None, Some(_)) => Ordering::Greater,
+        (None, None) => a.to_string().cmp(&b.to_string()),
+    }
+}
+
+/// Fingerprint of everything two lines of one run must agree on.
+fn fingerprint(line: &ResultLine) -> u64 {
+    // Serialising a result line cannot fail: every map key is a string.
+    let mut value = serde_json::to_value(line).unwrap_or_default();
+    if let Some(map) = value.as_object_mut() {
+        for k in VOLATILE {
+            map.remove(k);
+        }
+    }
+    fnv1a64(value.to_string().as_bytes())
+}
+
+/// The median of `values` (sorted in place); 0 when empty.
+pub fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    match n {
+        0 => 0.0,
+        _ if n % 2 == 1 => values[n / 2],
+        _ => 0.5 * (values[n / 2 - 1] + values[n / 2]),
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn csv_value(v: &Value) -> String {
+    match v {
+        Value::String(s) => csv_field(s),
+        Value::Null => String::new(),
+        v => csv_field(&v.to_string()),
+    }
+}
+
+/// Read `files`, group their runs by the fields `by` and return the CSV table
+/// (header `by..., runs, failed, <metric>_mean, <metric>_std, <metric>_median ...`).
+pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
+    let known: Vec<String> = RUN_FIELDS
+        .iter()
+        .map(|s| s.to_string())
+        .chain(parameter_names())
+        .collect();
+    for b in by {
+        if !known.contains(b) {
+            return Err(Error::field(
+                "command line",
+                "--by",
+                b,
+                format!("unknown field; known: {}", known.join(", ")),
+            ));
+        }
+    }
+    let mut seen: HashMap<String, (String, u64)> = HashMap::new();
+    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut groups: Vec<Group> = Vec::new();
+    let mut merged = Merged {
+        runs: 0,
+        duplicates: 0,
+        torn: Vec::new(),
+    };
+    for file in files {
+        let (_, torn) = for_each_line(file, |number, line| {
+            let place = format!("{}:{number}", file.display());
+            let print = fingerprint(&line);
+            if let Some((first, other)) = seen.get(&line.run_id) {
+                if *other != print {
+                    return Err(Error::Json {
+                        path: file.clone(),
+                        line: number,
+                        column: 1,
+                        message: format!(
+                            "run {} disagrees with the same run at {first}",
+                            line.run_id
+                        ),
+                    });
+                }
+                merged.duplicates += 1;
+                return Ok(());
+            }
+            seen.insert(line.run_id.clone(), (place, print));
+            merged.runs += 1;
+            let params = serde_json::to_value(&line.params).unwrap_or(Value::Null);
+            let key: Vec<Value> = by.iter().map(|b| key_value(&line, &params, b)).collect();
+            let id = Value::from(key.clone()).to_string();
+            let g = *index.entry(id).or_insert_with(|| {
+                groups.push(Group {
+                    key,
+                    values: vec![Vec::new(); METRICS.len()],
+                    ..Group::default()
+                });
+                groups.len() - 1
+            });
+            let group = &mut groups[g];
+            group.runs += 1;
+            if line.error.is_some() {
+                group.failed += 1;
+                return Ok(());
+            }
+            for (column, name) in group.values.iter_mut().zip(METRICS) {
+                let v = line
+                    .metrics
+                    .get(name)
+                    .and_then(Value::as_f64)
+                    .ok_or_else(|| Error::Json {
+                        path: file.clone(),
+                        line: number,
+                        column: 1,
+                        message: format!(
+                            "not a sweep result line: `{name}` missing or not a number"
+                        ),
+                    })?;
+                column.push(v);
+            }
+            Ok(())
+        })?;
+        if torn {
+            merged.torn.push(file.clone());
+        }
+    }
+    groups.sort_by(|a, b| {
+        a.key
+            .iter()
+            .zip(&b.key)
+            .map(|(x, y)| compare(x, y))
+            .find(|o| o.is_ne())
+            .unwrap_or(Ordering::Equal)
+    });
+
+    let mut header: Vec<String> = by.iter().map(|b| csv_field(b)).collect();
+    header.extend(["runs".to_string(), "failed".to_string()]);
+    for m in METRICS {
+        header.extend([
+            format!("{m}_mean"),
+            format!("{m}_std"),
+            format!("{m}_median"),
+        ]);
+    }
+    let mut csv = header.join(",") + "\n";
+    for mut g in groups {
+        let mut row: Vec<String> = g.key.iter().map(csv_value).collect();
+        row.extend([g.runs.to_string(), g.failed.to_string()]);
+        for column in &mut g.values {
+            if column.is_empty() {
+                row.extend([String::new(), String::new(), String::new()]);
+            } else {
+                let s = stats(column);
+                row.extend([
+                    s.mean.to_string(),
+                    s.std.to_string(),
+                    median(column).to_string(),
+                ]);
+            }
+        }
+        csv += &(row.join(",") + "\n");
+    }
+    Ok((csv, merged))
+}
+
+/// Where a summary goes: a file (written atomically) or stdout.
+pub fn write(csv: &str, out: Option<&Path>) -> Result<()> {
+    match out {
+        Some(path) => crate::front::write_atomic(path, csv.as_bytes()),
+        None => {
+            print!("{csv}");
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,425 @@
+//! End-to-end tests of `nmopso sweep` and `nmopso sweep summarize` through
+//! the binary, on the flat built-in `field` (no DEM needed) with tiny budgets.
+
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_nmopso");
+
+fn nmopso(dir: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .env_remove("NMOPSO_DATA_DIR")
+        .output()
+        .expect("binary runs")
+}
+
+fn ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "exit {:?}, stderr: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Exit code 2 and one `error:` line on stderr that contains every `needle`.
+fn bad_input(out: &Output, needles: &[&str]) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
+    assert_eq!(err.lines().count(), 1, "stderr: {err}");
+    assert!(err.starts_with("error: "), "stderr: {err}");
+    for n in needles {
+        assert!(err.contains(n), "`{n}` not in: {err}");
+    }
+}
+
+/// 2 particle counts x 2 kappas x 3 seeds = 12 runs of 10 iterations.
+fn sweep_json() -> Value {
+    json!({
+        "scenarios": ["field"],
+        "seeds": "1..3",
+        "params": {
+            "particles": [8, 12],
+            "iterations": [10],
+            "kappa": { "from": 1, "to": 3, "steps": 2 }
+        }
+    })
+}
+
+fn write(dir: &Path, name: &str, v: &Value) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, v.to_string()).expect("write");
+    p
+}
+
+/// The lines of a results file by run id, without the wall time (which
+/// legitimately differs between two runs of the same id).
+fn by_id(path: &Path) -> BTreeMap<String, Value> {
+    let text = std::fs::read_to_string(path).expect("results file");
+    assert!(text.is_empty() || text.ends_with('\n'), "torn last line");
+    let mut map = BTreeMap::new();
+    for line in text.lines() {
+        let mut v: Value = serde_json::from_str(line).expect("JSON line");
+        v.as_object_mut().expect("object").remove("wall_seconds");
+        let id = v["run_id"].as_str().expect("run_id").to_string();
+        assert!(
+            map.insert(id, v).is_none(),
+            "a run id twice in {}",
+            path.display()
+        );
+    }
+    map
+}
+
+#[test]
+fn sweep_writes_one_line_per_run_with_every_parameter() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    write(dir.path(), "s.json", &sweep_json());
+    ok(&nmopso(
+        dir.path(),
+        &[
+            "sweep",
+            "s.json",
+            "--out",
+            "r.jsonl",
+            "--quiet",
+            "--keep-fronts",
+            "fronts",
+        ],
+    ));
+    let lines = by_id(&dir.path().join("r.jsonl"));
+    assert_eq!(lines.len(), 12);
+    let mut combos = std::collections::BTreeSet::new();
+    for (id, line) in &lines {
+        assert_eq!(id.len(), 16);
+        assert_eq!(line["scenario"], "field");
+        assert_eq!(line["algorithm"], "nmopso");
+        assert_eq!(line["params"]["iterations"], 10);
+        assert_eq!(line["params"]["nodes"], 10);
+        combos.insert((
+            line["params"]["particles"].to_string(),
+            line["params"]["kappa"].to_string(),
+            line["seed"].to_string(),
+        ));
+        // Every run evaluates its swarm at least once per iteration and at init.
+        let particles = line["params"]["particles"].as_u64().expect("particles");
+        assert!(line["evaluations"].as_u64().expect("evaluations") >= particles * 11);
+        // The kept front file is that run's: same size and hypervolume.
+        let front: Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(format!("fronts/{id}.front.json")))
+                .expect("front kept"),
+        )
+        .expect("front JSON");
+        assert_eq!(front["seed"], line["seed"]);
+        assert_eq!(front["metrics"]["size"], line["front_size"]);
+        assert_eq!(front["metrics"]["hypervolume"], line["hypervolume"]);
+    }
+    // kappa 1..3 in 2 steps is {1, 3}: the product has all 2 x 2 x 3 combinations.
+    assert_eq!(combos.len(), 12);
+    assert!(combos.contains(&("12".into(), "3.0".into(), "2".into())));
+}
+
+#[test]
+fn union_of_shards_equals_the_unsharded_sweep() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    write(dir.path(), "s.json", &sweep_json());
+    ok(&nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "all.jsonl", "--quiet"],
+    ));
+    let all = by_id(&dir.path().join("all.jsonl"));
+    let mut union = BTreeMap::new();
+    for k in 0..3 {
+        let out = format!("shard{k}.jsonl");
+        ok(&nmopso(
+            dir.path(),
+            &[
+                "sweep",
+                "s.json",
+                "--out",
+                &out,
+                "--shard",
+                &format!("{k}/3"),
+                "--quiet",
+            ],
+        ));
+        let shard = by_id(&dir.path().join(&out));
+        assert_eq!(shard.len(), 4, "12 runs split 4 / 4 / 4");
+        for (id, line) in shard {
+            assert!(union.insert(id, line).is_none(), "shards overlap");
+        }
+    }
+    assert_eq!(union, all);
+}
+
+#[test]
+fn interrupted_and_resumed_equals_uninterrupted() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    write(dir.path(), "s.json", &sweep_json());
+    ok(&nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "full.jsonl", "--quiet"],
+    ));
+    let full_text = std::fs::read_to_string(dir.path().join("full.jsonl")).expect("full");
+    // A kill after 5 finished runs, in the middle of writing the 6th line.
+    let lines: Vec<&str> = full_text.split_inclusive('\n').collect();
+    let cut = lines[..5].concat() + &lines[5][..lines[5].len() / 2];
+    std::fs::write(dir.path().join("cut.jsonl"), &cut).expect("write");
+    let out = nmopso(dir.path(), &["sweep", "s.json", "--out", "cut.jsonl"]);
+    ok(&out);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("12 runs, 5 already in cut.jsonl, 7 made now"),
+        "{stdout}"
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("torn last line"));
+    let resumed = by_id(&dir.path().join("cut.jsonl"));
+    assert_eq!(resumed, by_id(&dir.path().join("full.jsonl")));
+    // The five lines that were whole are untouched, byte for byte.
+    let text = std::fs::read_to_string(dir.path().join("cut.jsonl")).expect("cut");
+    assert!(text.starts_with(&lines[..5].concat()));
+    // A third run has nothing left to do.
+    let again = nmopso(dir.path(), &["sweep", "s.json", "--out", "cut.jsonl"]);
+    assert!(String::from_utf8_lossy(&again.stdout).contains("12 already in cut.jsonl, 0 made now"));
+}
+
+#[test]
+fn run_ids_depend_on_content_not_on_the_sweep_files_layout() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    write(dir.path(), "a.json", &sweep_json());
+    // The same runs written differently: parameters in another order, seeds as
+    // a list, kappa as a list, the field scenario as a file.
+    let scenario = json!({
+        "name": "field", "frame": "local",
+        "origin": { "lat": -33.876399, "lon": 151.192293 },
+        "terrain": { "flat": { "height": 0, "width": 100, "length": 100 } },
+        "start": [5, 5, 10], "goal": [95, 95, 10],
+        "altitude": { "min": 5, "max": 30 },
+        "uav": { "size": 0.5, "danger_distance": 5 },
+        "threats": [
+            { "x": 30, "y": 28, "radius": 8 }, { "x": 58, "y": 42, "radius": 10 },
+            { "x": 36, "y": 70, "radius": 9 }, { "x": 76, "y": 74, "radius": 7 }
+        ],
+        "nodes": 10
+    });
+    write(dir.path(), "field-copy.json", &scenario);
+    write(
+        dir.path(),
+        "b.json",
+        &json!({
+            "params": { "kappa": [3.0, 1], "iterations": [10], "particles": [12, 8] },
+            "seeds": [3, 1, 2],
+            "scenarios": ["field-copy.json"],
+            "algorithms": ["nmopso"]
+        }),
+    );
+    ok(&nmopso(
+        dir.path(),
+        &["sweep", "a.json", "--out", "a.jsonl", "--quiet"],
+    ));
+    ok(&nmopso(
+        dir.path(),
+        &["sweep", "b.json", "--out", "b.jsonl", "--quiet"],
+    ));
+    let a = by_id(&dir.path().join("a.jsonl"));
+    let b = by_id(&dir.path().join("b.jsonl"));
+    let ids = |m: &BTreeMap<String, Value>| m.keys().cloned().collect::<Vec<_>>();
+    assert_eq!(ids(&a), ids(&b));
+    // Same ids, same results (the scenario label differs, nothing else).
+    for (id, line) in &a {
+        let mut other = b[id].clone();
+        other["scenario"] = "field".into();
+        assert_eq!(*line, other);
+    }
+}
+
+/// Three hand-made lines: two runs with 50 particles (hypervolume 0.5 and
+/// 0.8, F1 min 0.1 and 0.2), one with 100 (hypervolume 0.9), and a repeat of
+/// the first from another shard.
+fn hand_made(dir: &Path) -> [PathBuf; 2] {
+    let line = |id: &str, particles: u64, seed: u64, hv: f64, f1: f64| {
+        let mut params = json!({
+            "particles": 100, "iterations": 500, "repository": 50, "nodes": 10, "w": 1.0,
+            "w_damp": 0.98, "c1": 1.5, "c2": 1.5, "grid_divisions": 7, "kappa": 2.0,
+            "gamma": 2.0, "delta": 5.0, "mu": 0.5, "mutation": "paper", "velocity_limit": 0.5,
+            "theta_max": std::f64::consts::FRAC_PI_4, "psi_max": std::f64::consts::FRAC_PI_4, "init_attempts": 100
+        });
+        params["particles"] = particles.into();
+        json!({
+            "run_id": id, "algorithm": "nmopso", "scenario": "field", "params": params,
+            "seed": seed, "front_size": 10, "f1_min": f1, "f1_mean": 0.3, "f2_min": 0.0,
+            "f2_mean": 0.0, "f3_min": 0.1, "f3_mean": 0.2, "f4_min": 0.01, "f4_mean": 0.02,
+            "hypervolume": hv, "sd": 1.0, "evaluations": 1000, "wall_seconds": 0.5
+        })
+        .to_string()
+    };
+    let a = dir.join("a.jsonl");
+    let b = dir.join("b.jsonl");
+    std::fs::write(
+        &a,
+        format!(
+            "{}\n{}\n",
+            line("0000000000000001", 50, 1, 0.5, 0.1),
+            line("0000000000000002", 50, 2, 0.8, 0.2)
+        ),
+    )
+    .expect("write");
+    let mut repeat: Value =
+        serde_json::from_str(&line("0000000000000001", 50, 1, 0.5, 0.1)).expect("json");
+    repeat["wall_seconds"] = 0.7.into(); // only the wall time may differ
+    std::fs::write(
+        &b,
+        format!("{}\n{repeat}\n", line("0000000000000003", 100, 1, 0.9, 0.3)),
+    )
+    .expect("write");
+    [a, b]
+}
+
+#[test]
+fn summarize_hand_made_lines_gives_hand_computed_statistics() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    hand_made(dir.path());
+    let out = nmopso(
+        dir.path(),
+        &[
+            "sweep",
+            "summarize",
+            "a.jsonl",
+            "b.jsonl",
+            "--by",
+            "particles",
+            "--out",
+            "s.csv",
+        ],
+    );
+    ok(&out);
+    let csv = std::fs::read_to_string(dir.path().join("s.csv")).expect("csv");
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    let col = |name: &str| rows[0].iter().position(|c| *c == name).expect(name);
+    assert_eq!(rows.len(), 3, "{csv}");
+    let num = |r: usize, name: &str| rows[r][col(name)].parse::<f64>().expect("number");
+    // particles 50: hypervolume 0.5, 0.8 -> mean 0.65, sample std
+    // sqrt(2 * 0.15^2 / 1) = 0.212132..., median 0.65.
+    assert_eq!(rows[1][col("particles")], "50");
+    assert_eq!(rows[1][col("runs")], "2");
+    assert!((num(1, "hypervolume_mean") - 0.65).abs() < 1e-12);
+    assert!((num(1, "hypervolume_std") - 0.212_132_034_355_964_3).abs() < 1e-12);
+    assert!((num(1, "hypervolume_median") - 0.65).abs() < 1e-12);
+    assert!((num(1, "f1_min_mean") - 0.15).abs() < 1e-12);
+    // particles 100: one run, std 0.
+    assert_eq!(rows[2][col("particles")], "100");
+    assert_eq!(rows[2][col("runs")], "1");
+    assert!((num(2, "hypervolume_mean") - 0.9).abs() < 1e-12);
+    assert_eq!(num(2, "hypervolume_std"), 0.0);
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("3 runs from 2 files (1 duplicate lines merged)")
+    );
+}
+
+#[test]
+fn summarize_refuses_duplicates_that_disagree() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let [a, _] = hand_made(dir.path());
+    let text = std::fs::read_to_string(&a).expect("a");
+    let first = text
+        .lines()
+        .next()
+        .expect("line")
+        .replace("\"hypervolume\":0.5", "\"hypervolume\":0.6");
+    std::fs::write(dir.path().join("c.jsonl"), format!("{first}\n")).expect("write");
+    let out = nmopso(
+        dir.path(),
+        &["sweep", "summarize", "a.jsonl", "c.jsonl", "--out", "s.csv"],
+    );
+    bad_input(&out, &["c.jsonl: line 1", "0000000000000001", "a.jsonl:1"]);
+    assert!(!dir.path().join("s.csv").exists());
+}
+
+#[test]
+fn bad_sweep_input_names_the_place() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let cases: Vec<(Value, Vec<&str>)> = vec![
+        (
+            json!({"scenarios": ["field"], "seeds": "1..2", "params": {"particlez": [5]}}),
+            vec!["s.json", "params.particlez", "unknown parameter"],
+        ),
+        (
+            json!({"scenarios": ["field"], "seeds": "1..2", "params": {"kappa": []}}),
+            vec!["s.json", "params.kappa", "empty"],
+        ),
+        (
+            json!({"scenarios": ["field"], "seeds": "1..2", "params": {"particles": [5, 0]}}),
+            vec!["s.json", "params.particles[1]", "= 0", "1..="],
+        ),
+        (
+            json!({"scenarios": ["field"], "seeds": "1..2", "params": {"velocity_limit": {"from": 0.5, "to": 2, "steps": 3}}}),
+            vec!["params.velocity_limit[1]", "(0, 1]"],
+        ),
+        (
+            json!({"scenarios": ["field"], "seeds": "1..2", "params": {"kappa": {"from": 1, "to": 2}}}),
+            vec!["params.kappa.steps"],
+        ),
+        (
+            json!({"scenarios": ["field"], "seeds": "5..2"}),
+            vec!["`seeds`", "empty"],
+        ),
+        (
+            json!({"scenarios": ["field"], "seeds": "1..2", "algorithms": ["nmopso", "nsga2"]}),
+            vec!["algorithms[1]", "nsga2", "known: nmopso"],
+        ),
+        (
+            json!({"scenarios": ["nowhere.json"], "seeds": "1..2"}),
+            vec!["nowhere.json"],
+        ),
+        (
+            json!({"scenarios": [], "seeds": "1..2"}),
+            vec!["`scenarios`", "empty"],
+        ),
+    ];
+    for (sweep, needles) in cases {
+        write(dir.path(), "s.json", &sweep);
+        let out = nmopso(
+            dir.path(),
+            &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+        );
+        bad_input(&out, &needles);
+        assert!(
+            !dir.path().join("r.jsonl").exists(),
+            "no output after bad input"
+        );
+    }
+}
+
+#[test]
+fn a_malformed_line_in_the_results_file_is_an_error_not_overwritten() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    write(dir.path(), "s.json", &sweep_json());
+    let garbage = "{\"run_id\": \"x\"}\nnot json\n";
+    std::fs::write(dir.path().join("r.jsonl"), garbage).expect("write");
+    let out = nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+    );
+    bad_input(&out, &["r.jsonl: line 1", "not a sweep result line"]);
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("r.jsonl")).expect("r"),
+        garbage
+    );
+    let out = nmopso(dir.path(), &["sweep", "summarize", "r.jsonl"]);
+    bad_input(&out, &["r.jsonl: line 1"]);
+    let out = nmopso(
+        dir.path(),
+        &["sweep", "summarize", "r.jsonl", "--by", "colour"],
+    );
+    bad_input(&out, &["--by", "colour", "unknown field"]);
+    let out = nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "r.jsonl", "--shard", "3/3"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+}
