@@ -241,9 +241,13 @@ fn plan(args: &PlanArgs) -> Result<()> {
     };
     let mut optimizer = Nmopso::new(eval, &params, args.seed);
     let bar = progress_bar(params.iterations, args.quiet);
-    let run = optim::run(&mut optimizer, params.iterations, |s| {
-        bar.set_position(s.iteration as u64 + 1);
-        bar.set_message(format!("front {}", s.repository_size));
+    // The whole run on a rayon worker: each iteration's parallel swarm step
+    // then starts without a cross-thread handoff (and its two context switches).
+    let run = rayon::scope(|_| {
+        optim::run(&mut optimizer, params.iterations, |s| {
+            bar.set_position(s.iteration as u64 + 1);
+            bar.set_message(format!("front {}", s.repository_size));
+        })
     });
     bar.finish_and_clear();
     let run = run.map_err(|e| match e {

@@ -5,7 +5,7 @@
 //! navigation-variable chain (eqs. pathN, TranspositionMatrix, CartPosition).
 //! A Cartesian encoding (eq. pathX) slots in beside it for the baselines.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 /// A point `(x, y, h)`: horizontal position and height above ground.
 pub type Point = [f64; 3];
@@ -55,8 +55,9 @@ pub trait Encoding: Sync {
 /// terrain (SPEC section 1).
 #[derive(Debug, Clone)]
 pub struct NavEncoding {
-    start: Vector3<f64>,
-    start_rotation: Matrix3<f64>,
+    start: [f64; 3],
+    /// Row-major `Rz(yaw) Ry(-pitch)` of the start frame.
+    start_rotation: [[f64; 3]; 3],
     bounds: Bounds,
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -78,12 +79,32 @@ pub fn segment_limits(start: Point, goal: Point, n: usize) -> [f64; 2] {
     [r_max / 9.0, r_max]
 }
 
-/// `Rz(psi) Ry(-theta)` multiplied out, one matrix product per step.
+/// `Rz(psi) Ry(-theta)` multiplied out, row-major, one matrix product per step.
 #[inline]
-fn turn_then_climb(psi: f64, theta: f64) -> Matrix3<f64> {
+fn turn_then_climb(psi: f64, theta: f64) -> [[f64; 3]; 3] {
     let (sp, cp) = psi.sin_cos();
     let (st, ct) = theta.sin_cos();
-    Matrix3::new(cp * ct, -sp, -cp * st, sp * ct, cp, -sp * st, st, 0.0, ct)
+    [
+        [cp * ct, -sp, -cp * st],
+        [sp * ct, cp, -sp * st],
+        [st, 0.0, ct],
+    ]
+}
+
+/// The 3 x 3 product `a b`, each entry summed `a_i0 b_0j + a_i1 b_1j + a_i2 b_2j`
+/// left to right: the order (and so the bits) of nalgebra's small-matrix
+/// product, which this replaces on the hot path. The multiplication by the
+/// structural zero of [`turn_then_climb`] is kept so signed zeros match too.
+#[inline(always)]
+fn product(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let row = |r: &[f64; 3]| {
+        [
+            r[0] * b[0][0] + r[1] * b[1][0] + r[2] * b[2][0],
+            r[0] * b[0][1] + r[1] * b[1][1] + r[2] * b[2][1],
+            r[0] * b[0][2] + r[1] * b[1][2] + r[2] * b[2][2],
+        ]
+    };
+    [row(&a[0]), row(&a[1]), row(&a[2])]
 }
 
 impl NavEncoding {
@@ -109,7 +130,7 @@ impl NavEncoding {
             upper.extend_from_slice(&[r_max, theta_max, psi_max]);
         }
         NavEncoding {
-            start: s,
+            start,
             start_rotation: turn_then_climb(yaw, pitch),
             bounds,
             lower,
@@ -137,11 +158,21 @@ impl Encoding for NavEncoding {
     /// only: the chain continues from the unclamped frame.
     fn decode(&self, x: &[f64], out: &mut [Point]) {
         let mut rotation = self.start_rotation;
-        let mut position = self.start;
+        let mut p = self.start;
+        let b = &self.bounds;
         for (nav, node) in x.chunks_exact(3).zip(out.iter_mut()) {
-            rotation *= turn_then_climb(nav[PSI], nav[THETA]);
-            position += rotation.column(0) * nav[R];
-            *node = self.bounds.clamp(position);
+            rotation = product(&rotation, &turn_then_climb(nav[PSI], nav[THETA]));
+            let r = nav[R];
+            p = [
+                p[0] + rotation[0][0] * r,
+                p[1] + rotation[1][0] * r,
+                p[2] + rotation[2][0] * r,
+            ];
+            *node = [
+                p[0].clamp(b.x[0], b.x[1]),
+                p[1].clamp(b.y[0], b.y[1]),
+                p[2].clamp(b.h[0], b.h[1]),
+            ];
         }
     }
 }

@@ -129,25 +129,128 @@ impl Problem {
     /// Fill `abs` with start, the interior `nodes` and goal in `(x, y, z_abs)`.
     pub fn absolute_path(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) {
         abs.clear();
-        abs.push(self.absolute(self.start));
-        abs.extend(nodes.iter().map(|&p| self.absolute(p)));
-        abs.push(self.absolute(self.goal));
+        abs.reserve(nodes.len() + 2);
+        // One match on the terrain per path, not per point.
+        match &self.terrain {
+            Terrain::Flat(h) => {
+                let lift = |p: &Point| [p[0], p[1], p[2] + *h];
+                abs.push(lift(&self.start));
+                abs.extend(nodes.iter().map(lift));
+                abs.push(lift(&self.goal));
+            }
+            Terrain::Dem(dem) => {
+                let lift = |p: &Point| [p[0], p[1], p[2] + dem.height_at(p[0], p[1])];
+                abs.push(lift(&self.start));
+                abs.extend(nodes.iter().map(lift));
+                abs.push(lift(&self.goal));
+            }
+        }
     }
 
     /// F1..F4 of the path through the interior `nodes` (`(x, y, h)`).
+    ///
+    /// The same values, bit for bit, as [`path_length_cost`],
+    /// [`threat_cost`], [`altitude_cost`] and [`smoothness_cost`] (the
+    /// readable reference versions; a test holds them equal), computed in
+    /// fewer instructions: F1 and F4 share one pass over the segments, and F2
+    /// skips segment-threat pairs whose bounding boxes are far apart.
     pub fn evaluate(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) -> Objectives {
         self.absolute_path(nodes, abs);
+        let (f1, f4) = length_and_smoothness(abs, self.r_min);
         [
-            path_length_cost(abs, self.r_min),
-            threat_cost(abs, &self.threats, self.uav_size, self.danger_distance),
+            f1,
+            threat_cost_culled(abs, &self.threats, self.uav_size, self.danger_distance),
             altitude_cost(
                 nodes.iter().map(|p| p[2]),
                 self.bounds.h[0],
                 self.bounds.h[1],
             ),
-            smoothness_cost(abs),
+            f4,
         ]
     }
+}
+
+/// F1 and F4 in one pass that computes each segment once; equal to
+/// `(path_length_cost(abs, r_min), smoothness_cost(abs))` bit for bit (same
+/// operations in the same order). A zero-length segment, where F4 has to look
+/// past it, falls back to [`smoothness_cost`].
+fn length_and_smoothness(abs: &[[f64; 3]], r_min: f64) -> (f64, f64) {
+    let n = abs.len().saturating_sub(2);
+    if n == 0 {
+        return (path_length_cost(abs, r_min), smoothness_cost(abs));
+    }
+    let mut total = 0.0;
+    let mut short = false;
+    let mut turns = 0.0;
+    let mut previous = sub(abs[1], abs[0]);
+    let mut zero = is_zero(previous);
+    for k in 0..=n {
+        let segment = if k == 0 {
+            previous
+        } else {
+            sub(abs[k + 1], abs[k])
+        };
+        let len = norm(segment);
+        short |= len < r_min;
+        total += len;
+        if k > 0 {
+            zero |= is_zero(segment);
+            turns += angle_between(previous, segment);
+            previous = segment;
+        }
+    }
+    let f1 = if short {
+        f64::INFINITY
+    } else if total > 0.0 {
+        1.0 - norm(sub(abs[n + 1], abs[0])) / total
+    } else {
+        0.0
+    };
+    let f4 = if zero {
+        smoothness_cost(abs)
+    } else {
+        turns / (n as f64 * std::f64::consts::PI)
+    };
+    (f1, f4)
+}
+
+/// [`threat_cost`] with a conservative bounding-box test in front of each
+/// segment-threat distance: a pair whose boxes are farther apart than the
+/// danger zone (plus a margin of 1e-9 relative and 1e-6 frame units, far
+/// above the rounding error of the distance for any map under 1e9 units)
+/// contributes 0 there too, so the sum, taken in the same order, is bit for
+/// bit the same.
+fn threat_cost_culled(abs: &[[f64; 3]], threats: &[Threat], size: f64, danger: f64) -> f64 {
+    let segments = abs.len().saturating_sub(1);
+    if threats.is_empty() || segments == 0 {
+        return 0.0;
+    }
+    let mut sum = 0.0;
+    for t in threats {
+        let collide = size + t.radius;
+        let safe = collide + danger;
+        let reach = safe * (1.0 + 1e-9) + 1e-6;
+        let (x0, x1, y0, y1) = (t.x - reach, t.x + reach, t.y - reach, t.y + reach);
+        for w in abs.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if (a[0] < x0 && b[0] < x0)
+                || (a[0] > x1 && b[0] > x1)
+                || (a[1] < y0 && b[1] < y0)
+                || (a[1] > y1 && b[1] > y1)
+            {
+                continue;
+            }
+            let d2 = distance_to_segment_squared(t.x, t.y, a, b);
+            if d2 >= safe * safe {
+                continue;
+            }
+            if d2 <= collide * collide {
+                return f64::INFINITY;
+            }
+            sum += 1.0 - (d2.sqrt() - collide) / danger;
+        }
+    }
+    sum / (threats.len() * segments) as f64
 }
 
 #[inline]
@@ -266,11 +369,24 @@ pub fn smoothness_cost(abs: &[[f64; 3]]) -> f64 {
     }
     let seg = |k: usize| sub(abs[k + 1], abs[k]);
     let mut sum = 0.0;
+    // The last non-zero segment before point j, and the index of the first
+    // non-zero one from j on (n + 1: none); both only move forward, so the
+    // whole pass is linear in n however many segments are zero.
+    let mut incoming = None;
+    let mut next = 0;
     for j in 1..=n {
-        let incoming = (0..j).rev().map(seg).find(|v| !is_zero(*v));
-        let outgoing = (j..=n).map(seg).find(|v| !is_zero(*v));
-        if let (Some(a), Some(b)) = (incoming, outgoing) {
-            sum += angle_between(a, b);
+        let before = seg(j - 1);
+        if !is_zero(before) {
+            incoming = Some(before);
+        }
+        if next < j {
+            next = j;
+            while next <= n && is_zero(seg(next)) {
+                next += 1;
+            }
+        }
+        if let (Some(a), true) = (incoming, next <= n) {
+            sum += angle_between(a, seg(next));
         }
     }
     sum / (n as f64 * std::f64::consts::PI)
