@@ -1,9 +1,10 @@
-//! Criterion benches of the hot path and of a whole run on christmas-3:
-//! `cargo bench --bench planner` (needs the DEMs: set NMOPSO_DATA_DIR).
+//! Criterion benches of the hot path, of one NMOPSO iteration, of a whole
+//! run and of a 100-run sweep: `cargo bench --bench planner` (needs the
+//! DEMs: set NMOPSO_DATA_DIR).
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use nmopso::cli::nav_encoding;
-use nmopso::optim::{self, Evaluator, Nmopso, stream};
+use nmopso::optim::{self, Evaluator, Nmopso, Optimizer, stream};
 use nmopso::params::Params;
 use nmopso::path::Encoding;
 use nmopso::problem::{Problem, Scratch};
@@ -83,5 +84,114 @@ fn whole_run(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, evaluation, whole_run);
+/// A pool of `threads` workers; work run through `install` starts on a
+/// worker, as in `nmopso plan` and `nmopso sweep`.
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool")
+}
+
+fn iteration(c: &mut Criterion) {
+    let params = Params::default();
+    let problem = problem("christmas-4");
+    let encoding = nav_encoding(&problem, &params);
+    let eval = Evaluator {
+        problem: &problem,
+        encoding: &encoding,
+    };
+    let mut group = c.benchmark_group("iteration");
+    for threads in [1, 2] {
+        let pool = pool(threads);
+        // Iteration 250 of 500 of a paper-budget run: a full repository and
+        // the mid-run mutation rate.
+        let mut opt = Nmopso::new(eval, &params, 1);
+        pool.install(|| {
+            opt.init().expect("feasible");
+            for t in 0..250 {
+                opt.step(t, params.iterations);
+            }
+        });
+        group.throughput(Throughput::Elements(params.particles as u64));
+        group.bench_function(
+            format!("christmas-4/one iteration of 100 particles, {threads} threads"),
+            |b| {
+                b.iter_batched_ref(
+                    || opt.clone(),
+                    |o| pool.install(|| o.step(250, params.iterations)),
+                    BatchSize::SmallInput,
+                )
+            },
+        );
+    }
+    group.finish();
+}
+
+fn whole_run_threads(c: &mut Criterion) {
+    let params = Params::default();
+    let problem = problem("christmas-4");
+    let encoding = nav_encoding(&problem, &params);
+    let eval = Evaluator {
+        problem: &problem,
+        encoding: &encoding,
+    };
+    let mut group = c.benchmark_group("run");
+    group.sample_size(20);
+    for threads in [1, 2] {
+        let pool = pool(threads);
+        group.bench_function(
+            format!("christmas-4/paper budget (100 x 500), {threads} threads"),
+            |b| {
+                b.iter(|| {
+                    pool.install(|| {
+                        let mut opt = Nmopso::new(eval, &params, 1);
+                        optim::run(&mut opt, params.iterations, |_| {}).expect("feasible")
+                    })
+                })
+            },
+        );
+    }
+    group.finish();
+}
+
+fn sweep_100(c: &mut Criterion) {
+    use nmopso::sweep::{Options, Shard, Sweep, SweepScenario, execute};
+    let sweep = Sweep {
+        algorithms: vec!["nmopso".to_string()],
+        scenarios: vec![SweepScenario {
+            label: "christmas-4".to_string(),
+            source: Source::load("christmas-4").expect("built-in"),
+        }],
+        params: Vec::new(),
+        seeds: (1..=100).collect(),
+    };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let options = Options {
+        out: dir.path().join("results.jsonl"),
+        shard: Shard { k: 0, n: 1 },
+        keep_fronts: None,
+        data_dir: None,
+        quiet: true,
+    };
+    let mut group = c.benchmark_group("sweep");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(100));
+    group.bench_function("christmas-4/100 paper-budget runs, all cores", |b| {
+        b.iter(|| {
+            let _ = std::fs::remove_file(&options.out);
+            execute(&sweep, &options).expect("sweep")
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    evaluation,
+    iteration,
+    whole_run,
+    whole_run_threads,
+    sweep_100
+);
 criterion_main!(benches);

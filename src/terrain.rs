@@ -82,9 +82,16 @@ fn sanitise(cells: impl ExactSizeIterator<Item = (f64, bool)>) -> Sanitised {
 /// baseline x86_64 and made lookups about 1.5x slower in a tight loop. After
 /// the clamp the two agree for every f64: they differ only below 0.5 (both
 /// clamp to 1) and for odd integers at or above 2^52 (both clamp to n).
+///
+/// The clamp happens in f64 first (`max` and `min` map NaN to the bound), so
+/// the cast sees a value in [1.5, n + 0.5] and its saturating fix-ups are
+/// never taken; the integer `max(1)` only guards n == 0. Same index as
+/// `((v + 0.5) as usize).min(n).max(1) - 1` for every v (the argument above,
+/// applied to the clamped value), in fewer instructions.
 #[inline(always)]
 fn grid_index(v: f64, n: usize) -> usize {
-    ((v + 0.5) as usize).min(n).max(1) - 1
+    let clamped = v.max(1.0).min(n as f64);
+    ((clamped + 0.5) as i64 as usize).max(1) - 1
 }
 
 impl Dem {

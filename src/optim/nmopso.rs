@@ -29,6 +29,7 @@ struct Particle {
 }
 
 /// The NMOPSO optimiser over one evaluator.
+#[derive(Clone)]
 pub struct Nmopso<'a> {
     eval: Evaluator<'a>,
     params: Params,
@@ -108,24 +109,28 @@ impl<'a> Nmopso<'a> {
 impl Particle {
     /// Move by eq. (MOPSO2), evaluate, mutate, update the personal best.
     /// Returns the number of evaluations made.
-    #[allow(clippy::needless_range_loop)] // x, v, best_x and leader move in lockstep
     fn step(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut impl Rng) -> u64 {
         let leader = shared
             .repository
             .select_leader(rng)
             .map(|m| m.position.as_slice())
             .unwrap_or(&self.best_x);
-        for k in 0..self.x.len() {
+        // Zipped slices rather than indices: no bounds checks in the loop.
+        let bounds = shared.vmax.iter().zip(shared.lower).zip(shared.upper);
+        let state = self.x.iter_mut().zip(self.v.iter_mut());
+        let targets = self.best_x.iter().zip(leader);
+        for (((x, v), (&best, &lead)), ((&vmax, &lo), &hi)) in state.zip(targets).zip(bounds) {
             let (r1, r2): (f64, f64) = (rng.random(), rng.random());
-            let v = shared.w * self.v[k]
-                + shared.c1 * r1 * (self.best_x[k] - self.x[k])
-                + shared.c2 * r2 * (leader[k] - self.x[k]);
-            let v = v.clamp(-shared.vmax[k], shared.vmax[k]);
-            let x = self.x[k] + v;
-            let (lo, hi) = (shared.lower[k], shared.upper[k]);
+            let step = shared.w * *v + shared.c1 * r1 * (best - *x) + shared.c2 * r2 * (lead - *x);
+            let step = step.clamp(-vmax, vmax);
+            let moved = *x + step;
             // Mirroring: a component that left its range turns back next time.
-            self.v[k] = if x < lo || x > hi { -v } else { v };
-            self.x[k] = x.clamp(lo, hi);
+            *v = if moved < lo || moved > hi {
+                -step
+            } else {
+                step
+            };
+            *x = moved.clamp(lo, hi);
         }
         self.cost = eval.cost(&self.x, &mut self.scratch);
         let mut evaluations = 1;

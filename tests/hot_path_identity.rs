@@ -1,0 +1,225 @@
+//! The optimised hot path gives the same bits as the plain reference code:
+//! `Problem::evaluate` against the four objective functions one by one, the
+//! navigation chain against the nalgebra matrix chain it replaced, and the
+//! linear `smoothness_cost` against the direct nearest-non-zero search. Random
+//! paths, clamped paths with repeated points, and threats on the edge of the
+//! bounding-box cull.
+
+use nalgebra::{Matrix3, Vector3};
+use nmopso::optim::stream;
+use nmopso::path::{Bounds, Encoding, NavEncoding, Point};
+use nmopso::problem::{
+    Frame, Problem, Terrain, Threat, altitude_cost, angle_between, path_length_cost,
+    smoothness_cost, threat_cost,
+};
+use nmopso::scenario::Source;
+use rand::Rng;
+use std::path::Path;
+
+const DATA_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data");
+
+fn bits(f: [f64; 4]) -> [u64; 4] {
+    f.map(f64::to_bits)
+}
+
+fn reference(problem: &Problem, nodes: &[Point]) -> [f64; 4] {
+    let mut abs = Vec::new();
+    problem.absolute_path(nodes, &mut abs);
+    [
+        path_length_cost(&abs, problem.r_min),
+        threat_cost(
+            &abs,
+            &problem.threats,
+            problem.uav_size,
+            problem.danger_distance,
+        ),
+        altitude_cost(
+            nodes.iter().map(|p| p[2]),
+            problem.bounds.h[0],
+            problem.bounds.h[1],
+        ),
+        smoothness_cost(&abs),
+    ]
+}
+
+/// The chain as it was written with nalgebra before the hand-written product.
+fn nalgebra_decode(start: Point, goal: Point, bounds: Bounds, x: &[f64]) -> Vec<Point> {
+    let turn_then_climb = |psi: f64, theta: f64| {
+        let (sp, cp) = psi.sin_cos();
+        let (st, ct) = theta.sin_cos();
+        Matrix3::new(cp * ct, -sp, -cp * st, sp * ct, cp, -sp * st, st, 0.0, ct)
+    };
+    let s = Vector3::from(start);
+    let d = Vector3::from(goal) - s;
+    let mut rotation = turn_then_climb(d.y.atan2(d.x), d.z.atan2(d.x.hypot(d.y)));
+    let mut position = s;
+    x.chunks_exact(3)
+        .map(|nav| {
+            rotation *= turn_then_climb(nav[2], nav[1]);
+            position += rotation.column(0) * nav[0];
+            bounds.clamp(position)
+        })
+        .collect()
+}
+
+fn problems() -> Vec<Problem> {
+    let mut out = vec![
+        Source::load("field")
+            .and_then(|s| s.problem(None, None))
+            .expect("built-in field"),
+    ];
+    for name in ["christmas-1", "christmas-4"] {
+        let source = Source::load(name).expect("built-in");
+        out.push(
+            source
+                .problem(Some(Path::new(DATA_DIR)), None)
+                .expect("the shared DEMs"),
+        );
+    }
+    out
+}
+
+#[test]
+fn evaluate_and_decode_match_the_reference_bit_for_bit() {
+    for problem in problems() {
+        let enc = NavEncoding::new(
+            problem.start,
+            problem.goal,
+            problem.nodes,
+            problem.bounds,
+            std::f64::consts::FRAC_PI_4,
+            std::f64::consts::FRAC_PI_4,
+        );
+        let (lo, hi) = (enc.lower(), enc.upper());
+        let mut rng = stream(7, 0, 0);
+        let mut nodes = vec![[0.0; 3]; enc.nodes()];
+        let mut abs = Vec::new();
+        let mut feasible = 0;
+        for i in 0..20_000 {
+            // Every fourth vector pushes components past their bounds, so
+            // nodes pile up on the map's edge: repeated points, zero segments.
+            let stretch = if i % 4 == 0 { 3.0 } else { 1.0 };
+            let x: Vec<f64> = lo
+                .iter()
+                .zip(hi)
+                .map(|(&a, &b)| {
+                    let mid = 0.5 * (a + b);
+                    mid + stretch * (b - a) * (rng.random::<f64>() - 0.5)
+                })
+                .collect();
+            enc.decode(&x, &mut nodes);
+            assert_eq!(
+                nodes,
+                nalgebra_decode(problem.start, problem.goal, problem.bounds, &x),
+                "{}: chain differs",
+                problem.name
+            );
+            let fast = problem.evaluate(&nodes, &mut abs);
+            assert_eq!(
+                bits(fast),
+                bits(reference(&problem, &nodes)),
+                "{}: {fast:?}",
+                problem.name
+            );
+            feasible += usize::from(fast.iter().all(|v| v.is_finite()));
+        }
+        assert!(feasible > 0, "{}: no feasible path tried", problem.name);
+    }
+}
+
+#[test]
+fn threats_at_the_edge_of_the_cull_give_the_reference_value() {
+    // One segment along y = 0 from x = 0 to 100; threats whose danger zone
+    // (D + R + S = 1 + 5 + 10 = 16) ends just before, at and just after it.
+    let abs_nodes: Vec<Point> = vec![[50.0, 0.0, 150.0]];
+    let bounds = Bounds {
+        x: [-1000.0, 1000.0],
+        y: [-1000.0, 1000.0],
+        h: [100.0, 200.0],
+    };
+    for offset in [-1e-9, -1e-12, 0.0, 1e-12, 1e-9, 1e-7, 1e-3] {
+        let d = 16.0 + offset;
+        let threats = vec![
+            Threat {
+                x: 50.0,
+                y: d,
+                radius: 5.0,
+            },
+            Threat {
+                x: -d,
+                y: 0.0,
+                radius: 5.0,
+            },
+            Threat {
+                x: 100.0 + d,
+                y: 0.0,
+                radius: 5.0,
+            },
+            Threat {
+                x: 100.0 + d * std::f64::consts::FRAC_1_SQRT_2,
+                y: -d * std::f64::consts::FRAC_1_SQRT_2,
+                radius: 5.0,
+            },
+        ];
+        let problem = Problem::new(
+            "edge".into(),
+            Frame::Local,
+            Terrain::Flat(0.0),
+            threats,
+            [0.0, 0.0, 150.0],
+            [100.0, 0.0, 150.0],
+            bounds,
+            1,
+            1.0,
+            10.0,
+        );
+        let mut abs = Vec::new();
+        let fast = problem.evaluate(&abs_nodes, &mut abs);
+        assert_eq!(
+            bits(fast),
+            bits(reference(&problem, &abs_nodes)),
+            "offset {offset}"
+        );
+    }
+}
+
+/// F4 as first written: for each interior point, search backwards and
+/// forwards for the nearest non-zero segment (quadratic with many zeros).
+fn smoothness_by_search(abs: &[[f64; 3]]) -> f64 {
+    let n = abs.len() - 2;
+    let seg = |k: usize| {
+        let (a, b) = (abs[k], abs[k + 1]);
+        [b[0] - a[0], b[1] - a[1], b[2] - a[2]]
+    };
+    let nonzero = |v: &[f64; 3]| *v != [0.0; 3];
+    let mut sum = 0.0;
+    for j in 1..=n {
+        let incoming = (0..j).rev().map(seg).find(nonzero);
+        let outgoing = (j..=n).map(seg).find(nonzero);
+        if let (Some(a), Some(b)) = (incoming, outgoing) {
+            sum += angle_between(a, b);
+        }
+    }
+    sum / (n as f64 * std::f64::consts::PI)
+}
+
+#[test]
+fn linear_smoothness_equals_the_nearest_non_zero_search() {
+    let mut rng = stream(3, 0, 0);
+    for _ in 0..2_000 {
+        let n = rng.random_range(1..40);
+        // Points drawn from a handful of places, so runs of repeats are common.
+        let places: Vec<[f64; 3]> = (0..4)
+            .map(|_| [rng.random(), rng.random(), rng.random()])
+            .collect();
+        let spread = if rng.random_bool(0.5) { 1 } else { 4 };
+        let abs: Vec<[f64; 3]> = (0..n + 2)
+            .map(|_| places[rng.random_range(0..spread)])
+            .collect();
+        assert_eq!(
+            smoothness_cost(&abs).to_bits(),
+            smoothness_by_search(&abs).to_bits(),
+            "{abs:?}"
+        );
+    }
+}
