@@ -80,9 +80,6 @@ pub struct Sweep {
 /// One run of a sweep.
 #[derive(Debug, Clone)]
 pub struct RunSpec {
-    /// Position in the sweep's enumeration (algorithms, scenarios, parameter
-    /// values in name order, seeds; the last varies fastest).
-    pub index: u64,
     pub algorithm: String,
     pub scenario: usize,
     pub params: Params,
@@ -435,7 +432,8 @@ impl Sweep {
         self.len() == Some(0)
     }
 
-    /// Run number `index` (mixed radix, the seed varying fastest).
+    /// Run number `index` of the enumeration algorithms, scenarios,
+    /// parameter values (by name), seeds, the last varying fastest.
     pub fn run(&self, index: u64) -> Result<RunSpec> {
         let mut rest = index;
         let mut digit = |n: usize| {
@@ -458,7 +456,6 @@ impl Sweep {
         resolved.nodes = Some(params.nodes.unwrap_or(source.scenario.nodes));
         let run_id = run_id(&algorithm, &source.scenario, &resolved, seed);
         Ok(RunSpec {
-            index,
             algorithm,
             scenario,
             params: resolved,
