@@ -64,26 +64,6 @@ fn evaluation(c: &mut Criterion) {
     group.finish();
 }
 
-fn whole_run(c: &mut Criterion) {
-    let params = Params::default();
-    let problem = problem("christmas-3");
-    let encoding = nav_encoding(&problem, &params);
-    let eval = Evaluator {
-        problem: &problem,
-        encoding: &encoding,
-    };
-    let mut group = c.benchmark_group("run");
-    group.sample_size(20);
-    group.bench_function("christmas-3/paper budget (100 x 500)", |b| {
-        b.iter_batched(
-            || Nmopso::new(eval, &params, 1),
-            |mut opt| optim::run(&mut opt, params.iterations, |_| {}).expect("feasible"),
-            BatchSize::PerIteration,
-        )
-    });
-    group.finish();
-}
-
 /// A pool of `threads` workers; work run through `install` starts on a
 /// worker, as in `nmopso plan` and `nmopso sweep`.
 fn pool(threads: usize) -> rayon::ThreadPool {
@@ -128,29 +108,31 @@ fn iteration(c: &mut Criterion) {
     group.finish();
 }
 
-fn whole_run_threads(c: &mut Criterion) {
+fn whole_run(c: &mut Criterion) {
     let params = Params::default();
-    let problem = problem("christmas-4");
-    let encoding = nav_encoding(&problem, &params);
-    let eval = Evaluator {
-        problem: &problem,
-        encoding: &encoding,
-    };
     let mut group = c.benchmark_group("run");
     group.sample_size(20);
-    for threads in [1, 2] {
-        let pool = pool(threads);
-        group.bench_function(
-            format!("christmas-4/paper budget (100 x 500), {threads} threads"),
-            |b| {
-                b.iter(|| {
-                    pool.install(|| {
-                        let mut opt = Nmopso::new(eval, &params, 1);
-                        optim::run(&mut opt, params.iterations, |_| {}).expect("feasible")
+    for name in ["christmas-3", "christmas-4"] {
+        let problem = problem(name);
+        let encoding = nav_encoding(&problem, &params);
+        let eval = Evaluator {
+            problem: &problem,
+            encoding: &encoding,
+        };
+        for threads in [1, 2] {
+            let pool = pool(threads);
+            group.bench_function(
+                format!("{name}/paper budget (100 x 500), {threads} threads"),
+                |b| {
+                    b.iter(|| {
+                        pool.install(|| {
+                            let mut opt = Nmopso::new(eval, &params, 1);
+                            optim::run(&mut opt, params.iterations, |_| {}).expect("feasible")
+                        })
                     })
-                })
-            },
-        );
+                },
+            );
+        }
     }
     group.finish();
 }
@@ -186,12 +168,5 @@ fn sweep_100(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(
-    benches,
-    evaluation,
-    iteration,
-    whole_run,
-    whole_run_threads,
-    sweep_100
-);
+criterion_group!(benches, evaluation, iteration, whole_run, sweep_100);
 criterion_main!(benches);

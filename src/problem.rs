@@ -150,16 +150,15 @@ impl Problem {
     /// F1..F4 of the path through the interior `nodes` (`(x, y, h)`).
     ///
     /// The same values, bit for bit, as [`path_length_cost`],
-    /// [`threat_cost`], [`altitude_cost`] and [`smoothness_cost`] (the
-    /// readable reference versions; a test holds them equal), computed in
-    /// fewer instructions: F1 and F4 share one pass over the segments, and F2
-    /// skips segment-threat pairs whose bounding boxes are far apart.
+    /// [`threat_cost`], [`altitude_cost`] and [`smoothness_cost`] one by one
+    /// (a test holds them equal), with F1 and F4 sharing one pass over the
+    /// segments.
     pub fn evaluate(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) -> Objectives {
         self.absolute_path(nodes, abs);
         let (f1, f4) = length_and_smoothness(abs, self.r_min);
         [
             f1,
-            threat_cost_culled(abs, &self.threats, self.uav_size, self.danger_distance),
+            threat_cost(abs, &self.threats, self.uav_size, self.danger_distance),
             altitude_cost(
                 nodes.iter().map(|p| p[2]),
                 self.bounds.h[0],
@@ -214,45 +213,6 @@ fn length_and_smoothness(abs: &[[f64; 3]], r_min: f64) -> (f64, f64) {
     (f1, f4)
 }
 
-/// [`threat_cost`] with a conservative bounding-box test in front of each
-/// segment-threat distance: a pair whose boxes are farther apart than the
-/// danger zone (plus a margin of 1e-9 relative and 1e-6 frame units, far
-/// above the rounding error of the distance for any map under 1e9 units)
-/// contributes 0 there too, so the sum, taken in the same order, is bit for
-/// bit the same.
-fn threat_cost_culled(abs: &[[f64; 3]], threats: &[Threat], size: f64, danger: f64) -> f64 {
-    let segments = abs.len().saturating_sub(1);
-    if threats.is_empty() || segments == 0 {
-        return 0.0;
-    }
-    let mut sum = 0.0;
-    for t in threats {
-        let collide = size + t.radius;
-        let safe = collide + danger;
-        let reach = safe * (1.0 + 1e-9) + 1e-6;
-        let (x0, x1, y0, y1) = (t.x - reach, t.x + reach, t.y - reach, t.y + reach);
-        for w in abs.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            if (a[0] < x0 && b[0] < x0)
-                || (a[0] > x1 && b[0] > x1)
-                || (a[1] < y0 && b[1] < y0)
-                || (a[1] > y1 && b[1] > y1)
-            {
-                continue;
-            }
-            let d2 = distance_to_segment_squared(t.x, t.y, a, b);
-            if d2 >= safe * safe {
-                continue;
-            }
-            if d2 <= collide * collide {
-                return f64::INFINITY;
-            }
-            sum += 1.0 - (d2.sqrt() - collide) / danger;
-        }
-    }
-    sum / (threats.len() * segments) as f64
-}
-
 #[inline]
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
@@ -301,6 +261,13 @@ pub fn distance_to_segment(cx: f64, cy: f64, a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// F2, eqs. (F2, ColisionT), averaged over `K (n + 1)` segment-threat pairs.
+///
+/// Most segments are far from most threats, so a pair whose bounding boxes
+/// are farther apart than the danger zone is skipped before its distance is
+/// computed. The test is conservative (a margin of 1e-9 relative and 1e-6
+/// frame units, far above the rounding error of the distance for any map
+/// under 1e9 units): a skipped pair would have contributed 0, so the sum,
+/// taken pair by pair in threat order, is the same to the bit as without it.
 pub fn threat_cost(abs: &[[f64; 3]], threats: &[Threat], size: f64, danger: f64) -> f64 {
     let segments = abs.len().saturating_sub(1);
     if threats.is_empty() || segments == 0 {
@@ -310,9 +277,19 @@ pub fn threat_cost(abs: &[[f64; 3]], threats: &[Threat], size: f64, danger: f64)
     for t in threats {
         let collide = size + t.radius;
         let safe = collide + danger;
+        let reach = safe * (1.0 + 1e-9) + 1e-6;
+        let (x0, x1, y0, y1) = (t.x - reach, t.x + reach, t.y - reach, t.y + reach);
         for w in abs.windows(2) {
-            // Most segments are far from most threats: compare squares first.
-            let d2 = distance_to_segment_squared(t.x, t.y, w[0], w[1]);
+            let (a, b) = (w[0], w[1]);
+            if (a[0] < x0 && b[0] < x0)
+                || (a[0] > x1 && b[0] > x1)
+                || (a[1] < y0 && b[1] < y0)
+                || (a[1] > y1 && b[1] > y1)
+            {
+                continue;
+            }
+            // Compare squares first: no square root for a pair out of range.
+            let d2 = distance_to_segment_squared(t.x, t.y, a, b);
             if d2 >= safe * safe {
                 continue;
             }

@@ -1,7 +1,8 @@
 //! The optimised hot path gives the same bits as the plain reference code:
-//! `Problem::evaluate` against the four objective functions one by one, the
-//! navigation chain against the nalgebra matrix chain it replaced, and the
-//! linear `smoothness_cost` against the direct nearest-non-zero search. Random
+//! `Problem::evaluate` against the four objective functions one by one, F2's
+//! culled pair loop against every pair, the navigation chain against the
+//! nalgebra matrix chain it replaced, and the linear `smoothness_cost`
+//! against the direct nearest-non-zero search. Random
 //! paths, clamped paths with repeated points, and threats on the edge of the
 //! bounding-box cull.
 
@@ -22,17 +23,57 @@ fn bits(f: [f64; 4]) -> [u64; 4] {
     f.map(f64::to_bits)
 }
 
+/// F2 as first written: every segment-threat pair, no cull.
+fn threat_by_every_pair(abs: &[[f64; 3]], threats: &[Threat], size: f64, danger: f64) -> f64 {
+    let segments = abs.len() - 1;
+    if threats.is_empty() {
+        return 0.0;
+    }
+    let mut sum = 0.0;
+    for t in threats {
+        let (collide, safe) = (size + t.radius, size + t.radius + danger);
+        for w in abs.windows(2) {
+            let (dx, dy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
+            let (px, py) = (t.x - w[0][0], t.y - w[0][1]);
+            let len2 = dx * dx + dy * dy;
+            let s = if len2 > 0.0 {
+                ((px * dx + py * dy) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let (ex, ey) = (px - s * dx, py - s * dy);
+            let d2 = ex * ex + ey * ey;
+            if d2 >= safe * safe {
+                continue;
+            }
+            if d2 <= collide * collide {
+                return f64::INFINITY;
+            }
+            sum += 1.0 - (d2.sqrt() - collide) / danger;
+        }
+    }
+    sum / (threats.len() * segments) as f64
+}
+
 fn reference(problem: &Problem, nodes: &[Point]) -> [f64; 4] {
     let mut abs = Vec::new();
     problem.absolute_path(nodes, &mut abs);
+    let f2 = threat_cost(
+        &abs,
+        &problem.threats,
+        problem.uav_size,
+        problem.danger_distance,
+    );
+    let uncut = threat_by_every_pair(
+        &abs,
+        &problem.threats,
+        problem.uav_size,
+        problem.danger_distance,
+    );
+    assert_eq!(f2.to_bits(), uncut.to_bits(), "the cull changed F2");
     [
         path_length_cost(&abs, problem.r_min),
-        threat_cost(
-            &abs,
-            &problem.threats,
-            problem.uav_size,
-            problem.danger_distance,
-        ),
+        f2,
         altitude_cost(
             nodes.iter().map(|p| p[2]),
             problem.bounds.h[0],
