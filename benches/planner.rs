@@ -168,5 +168,11 @@ fn sweep_100(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, evaluation, iteration, whole_run, sweep_100);
+// No plots: with plotters' font support in the build (the render command),
+// criterion's plotting backend looks for a system font and panics without one.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = evaluation, iteration, whole_run, sweep_100
+}
 criterion_main!(benches);

@@ -151,18 +151,9 @@ pub fn run_id(algorithm: &str, scenario: &Scenario, params: &Params, seed: u64) 
     format!("{:016x}", fnv1a64(canonical.to_string().as_bytes()))
 }
 
-fn field(
-    origin: &str,
-    field: impl Into<String>,
-    value: &Value,
-    reason: impl Into<String>,
-) -> Error {
-    Error::field(origin, field, value, reason)
-}
-
 /// `"A..B"` (inclusive), a single integer, or a list of integers.
 fn parse_seeds(origin: &str, v: &Value) -> Result<Vec<u64>> {
-    let bad = |reason: &str| field(origin, "seeds", v, reason);
+    let bad = |reason: &str| Error::field(origin, "seeds", v, reason);
     let seeds = match v {
         Value::String(s) => {
             let (a, b) = s
@@ -186,7 +177,7 @@ fn parse_seeds(origin: &str, v: &Value) -> Result<Vec<u64>> {
             let mut seeds = Vec::with_capacity(list.len());
             for (i, s) in list.iter().enumerate() {
                 seeds.push(s.as_u64().ok_or_else(|| {
-                    field(
+                    Error::field(
                         origin,
                         format!("seeds[{i}]"),
                         s,
@@ -214,7 +205,7 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
     let place = format!("params.{name}");
     let known = parameter_names();
     if !known.iter().any(|k| k == name) {
-        return Err(field(
+        return Err(Error::field(
             origin,
             place,
             v,
@@ -226,7 +217,7 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
         Value::Object(range) => {
             for key in range.keys() {
                 if !["from", "to", "steps"].contains(&key.as_str()) {
-                    return Err(field(
+                    return Err(Error::field(
                         origin,
                         format!("{place}.{key}"),
                         &range[key],
@@ -236,9 +227,9 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
             }
             let number = |key: &str| -> Result<f64> {
                 let x = range.get(key).unwrap_or(&Value::Null);
-                x.as_f64()
-                    .filter(|f| f.is_finite())
-                    .ok_or_else(|| field(origin, format!("{place}.{key}"), x, "must be a number"))
+                x.as_f64().filter(|f| f.is_finite()).ok_or_else(|| {
+                    Error::field(origin, format!("{place}.{key}"), x, "must be a number")
+                })
             };
             let (from, to) = (number("from")?, number("to")?);
             let s = range.get("steps").unwrap_or(&Value::Null);
@@ -246,7 +237,7 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
                 .as_u64()
                 .filter(|n| (1..=MAX_STEPS).contains(n))
                 .ok_or_else(|| {
-                    field(
+                    Error::field(
                         origin,
                         format!("{place}.steps"),
                         s,
@@ -254,7 +245,7 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
                     )
                 })?;
             if steps == 1 && from != to {
-                return Err(field(
+                return Err(Error::field(
                     origin,
                     format!("{place}.steps"),
                     s,
@@ -286,7 +277,7 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
                 .collect()
         }
         _ => {
-            return Err(field(
+            return Err(Error::field(
                 origin,
                 place,
                 v,
@@ -295,21 +286,20 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
         }
     };
     if values.is_empty() {
-        return Err(field(origin, place, v, "the value list is empty"));
+        return Err(Error::field(origin, place, v, "the value list is empty"));
     }
     for (i, value) in values.iter().enumerate() {
         params_with(origin, &[(name, value)]).map_err(|e| match e {
-            Error::Field { reason, .. }
-            | Error::Json {
-                message: reason, ..
-            } => field(origin, format!("{place}[{i}]"), value, reason),
+            Error::Field { reason, .. } => {
+                Error::field(origin, format!("{place}[{i}]"), value, reason)
+            }
             e => e,
         })?;
     }
     Ok(values)
 }
 
-/// The parameter names of `--params` files, in their order.
+/// The parameter names of `--params` files, sorted.
 pub fn parameter_names() -> Vec<String> {
     let all = Params {
         nodes: Some(1),
@@ -327,14 +317,8 @@ fn params_with(origin: &str, values: &[(&str, &Value)]) -> Result<Params> {
         .iter()
         .map(|(k, v)| (k.to_string(), (*v).clone()))
         .collect();
-    let params: Params = serde_json::from_value(Value::Object(object)).map_err(|e| {
-        let message = e.to_string();
-        let message = match message.rfind(" at line ") {
-            Some(i) => message[..i].to_string(),
-            None => message,
-        };
-        Error::field(origin, "params", "", message)
-    })?;
+    let params: Params = serde_json::from_value(Value::Object(object))
+        .map_err(|e| Error::field(origin, "params", "", e.to_string()))?;
     params.validate(origin)?;
     Ok(params)
 }
@@ -354,12 +338,7 @@ impl Sweep {
             .algorithms
             .unwrap_or_else(|| vec!["nmopso".to_string()]);
         if algorithms.is_empty() {
-            return Err(field(
-                o,
-                "algorithms",
-                &Value::from(Vec::<String>::new()),
-                "the list is empty",
-            ));
+            return Err(Error::field(o, "algorithms", "[]", "the list is empty"));
         }
         for (i, a) in algorithms.iter().enumerate() {
             if !ALGORITHMS.contains(&a.as_str()) {
@@ -373,12 +352,7 @@ impl Sweep {
         }
 
         if file.scenarios.is_empty() {
-            return Err(field(
-                o,
-                "scenarios",
-                &Value::from(Vec::<String>::new()),
-                "the list is empty",
-            ));
+            return Err(Error::field(o, "scenarios", "[]", "the list is empty"));
         }
         // Scenario files are looked up relative to the sweep file first.
         let base = path.parent().unwrap_or(Path::new(""));
@@ -618,7 +592,7 @@ fn progress_bar(total: u64, skipped: u64, quiet: bool) -> ProgressBar {
     }
     let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
     if let Ok(style) = ProgressStyle::with_template(
-        "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs done, {prefix} skipped  {msg}ETA {eta}",
+        "{spinner} [{elapsed_precise}] {bar:25} {pos}/{len} runs, {prefix} skipped, {msg}ETA {eta}",
     ) {
         bar.set_style(style);
     }
@@ -701,7 +675,7 @@ pub fn execute(sweep: &Sweep, options: &Options) -> Result<Outcome> {
         let line = run_one(sweep, &spec, problem, options.keep_fronts.as_deref())?;
         if line.error.is_some() {
             let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
-            bar.set_message(format!("{n} without a feasible start  "));
+            bar.set_message(format!("{n} infeasible, "));
         }
         let mut text =
             serde_json::to_string(&line).map_err(|e| write_err(std::io::Error::other(e)))?;
