@@ -41,6 +41,9 @@ pub enum Command {
     /// Run NMOPSO and the paper's baselines on scenarios over many seeds and
     /// write every front, the comparison tables and convergence pictures.
     Compare(Box<crate::compare::command::CompareArgs>),
+    /// Run a parameter sweep (`sweep SWEEP.json --out results.jsonl`), or
+    /// summarise results (`sweep summarize results*.jsonl --by a,b`).
+    Sweep(Box<crate::sweep::command::SweepArgs>),
 }
 
 #[derive(Debug, Args)]
@@ -197,6 +200,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Export(args) => outputs::export(&args),
         Command::Render(args) => outputs::render(&args),
         Command::Compare(args) => crate::compare::command::run(&args),
+        Command::Sweep(args) => crate::sweep::command::run(&args),
     }
 }
 
@@ -265,9 +269,13 @@ fn plan(args: &PlanArgs) -> Result<()> {
     };
     let mut optimizer = Nmopso::new(eval, &params, args.seed);
     let bar = progress_bar(params.iterations, args.quiet);
-    let run = optim::run(&mut optimizer, params.iterations, |s| {
-        bar.set_position(s.iteration as u64 + 1);
-        bar.set_message(format!("front {}", s.repository_size));
+    // The whole run on a rayon worker: each iteration's parallel swarm step
+    // then starts without a cross-thread handoff (and its two context switches).
+    let run = rayon::scope(|_| {
+        optim::run(&mut optimizer, params.iterations, |s| {
+            bar.set_position(s.iteration as u64 + 1);
+            bar.set_message(format!("front {}", s.repository_size));
+        })
     });
     bar.finish_and_clear();
     let run = run.map_err(|e| match e {

@@ -24,6 +24,7 @@ pub mod pick;
 pub mod problem;
 pub mod render;
 pub mod scenario;
+pub mod sweep;
 pub mod terrain;
 
 pub use error::{Error, Result};
