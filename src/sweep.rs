@@ -17,9 +17,9 @@
 pub mod command;
 pub mod summary;
 
-use crate::cli::nav_encoding;
+use crate::compare::{Algorithm, Budget, run_algorithm};
 use crate::front::{FrontFile, check_writable, write_atomic};
-use crate::optim::{self, Evaluator, Nmopso, RunResult};
+use crate::optim::Evaluator;
 use crate::params::Params;
 use crate::problem::Problem;
 use crate::scenario::{Scenario, Source};
@@ -33,10 +33,6 @@ use std::io::{BufRead, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
-
-/// The algorithms a sweep may name. A new optimiser is one more name here and
-/// one more arm in [`run_algorithm`].
-pub const ALGORITHMS: &[&str] = &["nmopso"];
 
 /// Most runs one sweep may describe.
 pub const MAX_RUNS: u64 = 100_000_000;
@@ -341,12 +337,15 @@ impl Sweep {
             return Err(Error::field(o, "algorithms", "[]", "the list is empty"));
         }
         for (i, a) in algorithms.iter().enumerate() {
-            if !ALGORITHMS.contains(&a.as_str()) {
+            if Algorithm::from_name(a).is_none() {
                 return Err(Error::field(
                     o,
                     format!("algorithms[{i}]"),
                     a,
-                    format!("unknown algorithm; known: {}", ALGORITHMS.join(", ")),
+                    format!(
+                        "unknown algorithm; known: {}",
+                        Algorithm::ALL.map(Algorithm::name).join(", ")
+                    ),
                 ));
             }
         }
@@ -459,28 +458,6 @@ impl std::str::FromStr for Shard {
             return Err(err());
         }
         Ok(Shard { k, n })
-    }
-}
-
-/// Run `algorithm` on one problem.
-pub fn run_algorithm(
-    algorithm: &str,
-    eval: Evaluator,
-    params: &Params,
-    seed: u64,
-) -> Result<RunResult> {
-    match algorithm {
-        "nmopso" => optim::run(
-            &mut Nmopso::new(eval, params, seed),
-            params.iterations,
-            |_| {},
-        ),
-        other => Err(Error::field(
-            "sweep",
-            "algorithm",
-            other,
-            format!("unknown algorithm; known: {}", ALGORITHMS.join(", ")),
-        )),
     }
 }
 
@@ -710,10 +687,12 @@ fn run_one(
     problem: &Problem,
     fronts: Option<&Path>,
 ) -> Result<ResultLine> {
-    let encoding = nav_encoding(problem, &spec.params);
+    let algorithm = Algorithm::from_name(&spec.algorithm)
+        .ok_or_else(|| Error::field("sweep", "algorithm", &spec.algorithm, "unknown algorithm"))?;
+    let encoding = algorithm.encoding(problem, &spec.params);
     let eval = Evaluator {
         problem,
-        encoding: &encoding,
+        encoding: encoding.as_ref(),
     };
     let mut line = ResultLine {
         run_id: spec.run_id.clone(),
@@ -724,7 +703,13 @@ fn run_one(
         error: None,
         metrics: BTreeMap::new(),
     };
-    let run = match run_algorithm(&spec.algorithm, eval, &spec.params, spec.seed) {
+    let run = match run_algorithm(
+        algorithm,
+        eval,
+        &spec.params,
+        spec.seed,
+        Budget::Evaluations,
+    ) {
         Ok(run) => run,
         Err(Error::Infeasible(why)) => {
             line.error = Some(why);
@@ -732,7 +717,7 @@ fn run_one(
         }
         Err(e) => return Err(e),
     };
-    let front = FrontFile::new(problem, &encoding, &spec.params, spec.seed, &run);
+    let front = FrontFile::new(problem, encoding.as_ref(), &spec.params, spec.seed, &run);
     let m = &front.metrics;
     let mut put = |k: &str, v: Value| line.metrics.insert(k.to_string(), v);
     put("front_size", m.size.into());

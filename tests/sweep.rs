@@ -124,6 +124,52 @@ fn sweep_writes_one_line_per_run_with_every_parameter() {
 }
 
 #[test]
+fn a_sweep_runs_the_baselines_with_their_own_encoding() {
+    // NSGA-II searches Cartesian waypoints (no `nav` in its front file),
+    // MOPSO on navigation variables does (n = 10 triples).
+    let dir = tempfile::tempdir().expect("tempdir");
+    let sweep = json!({
+        "scenarios": ["field"],
+        "seeds": "1..2",
+        "algorithms": ["nsga2", "mopso-nav"],
+        "params": { "particles": [10], "iterations": [5] }
+    });
+    write(dir.path(), "s.json", &sweep);
+    ok(&nmopso(
+        dir.path(),
+        &[
+            "sweep",
+            "s.json",
+            "--out",
+            "r.jsonl",
+            "--quiet",
+            "--keep-fronts",
+            "fronts",
+        ],
+    ));
+    let lines = by_id(&dir.path().join("r.jsonl"));
+    assert_eq!(lines.len(), 4);
+    for (id, line) in &lines {
+        let front: Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(format!("fronts/{id}.front.json")))
+                .expect("front kept"),
+        )
+        .expect("front JSON");
+        assert_eq!(front["algorithm"], line["algorithm"]);
+        let nav = front["solutions"]
+            .as_array()
+            .expect("solutions")
+            .iter()
+            .map(|s| s.get("nav").is_some());
+        match line["algorithm"].as_str() {
+            Some("nsga2") => assert!(nav.clone().all(|has| !has)),
+            Some("mopso-nav") => assert!(nav.clone().all(|has| has)),
+            other => panic!("unexpected algorithm {other:?}"),
+        }
+    }
+}
+
+#[test]
 fn union_of_shards_equals_the_unsharded_sweep() {
     let dir = tempfile::tempdir().expect("tempdir");
     write(dir.path(), "s.json", &sweep_json());
@@ -369,8 +415,8 @@ fn bad_sweep_input_names_the_place() {
             vec!["`seeds`", "empty"],
         ),
         (
-            json!({"scenarios": ["field"], "seeds": "1..2", "algorithms": ["nmopso", "nsga2"]}),
-            vec!["algorithms[1]", "nsga2", "known: nmopso"],
+            json!({"scenarios": ["field"], "seeds": "1..2", "algorithms": ["nmopso", "nsga3"]}),
+            vec!["algorithms[1]", "nsga3", "known: nmopso", "nsga2", "ga"],
         ),
         (
             json!({"scenarios": ["nowhere.json"], "seeds": "1..2"}),

@@ -182,6 +182,44 @@ pub fn nmopso_evaluations(params: &Params) -> u64 {
     (n * (1.0 + t_max as f64 + mutations)).round() as u64
 }
 
+impl Algorithm {
+    /// The encoding this algorithm searches on `problem`.
+    pub fn encoding(self, problem: &Problem, params: &Params) -> Box<dyn Encoding> {
+        if self.navigation() {
+            Box::new(nav_encoding(problem, params))
+        } else {
+            Box::new(CartesianEncoding::new(
+                problem.start,
+                problem.goal,
+                problem.nodes,
+                problem.bounds,
+            ))
+        }
+    }
+}
+
+/// One run of `algorithm` on `eval` (whose encoding must be
+/// [`Algorithm::encoding`]'s) with the comparison's rules: each baseline's
+/// parameters derived from the shared `params`, its iterations and evaluation
+/// cap from `budget`. For callers that want the run without `compare`'s files.
+pub fn run_algorithm(
+    algorithm: Algorithm,
+    eval: Evaluator,
+    params: &Params,
+    seed: u64,
+    budget: Budget,
+) -> Result<RunResult> {
+    let settings = Settings::new(params);
+    let plan = settings.plan(algorithm, params, budget);
+    let mut opt = settings.build(algorithm, eval, params, seed);
+    optim::run_with(
+        opt.as_mut(),
+        plan.iterations,
+        plan.max_evaluations,
+        |_, _| {},
+    )
+}
+
 /// What one algorithm runs for under a budget.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Plan {
@@ -468,16 +506,8 @@ impl Comparison<'_> {
     pub fn run_one(&self, scenario: usize, algorithm: Algorithm, seed: u64) -> Result<Outcome> {
         let problem = &self.problems[scenario];
         let settings = Settings::new(&self.params);
-        let nav;
-        let cartesian;
-        let encoding: &dyn Encoding = if algorithm.navigation() {
-            nav = nav_encoding(problem, &self.params);
-            &nav
-        } else {
-            cartesian =
-                CartesianEncoding::new(problem.start, problem.goal, problem.nodes, problem.bounds);
-            &cartesian
-        };
+        let encoding = algorithm.encoding(problem, &self.params);
+        let encoding = encoding.as_ref();
         let eval = Evaluator { problem, encoding };
         let plan = settings.plan(algorithm, &self.params, self.budget);
         let mut opt = settings.build(algorithm, eval, &self.params, seed);
