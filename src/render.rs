@@ -618,16 +618,14 @@ pub fn svg(figure: Figure, s: &Scene, path: &Path) -> Result<String> {
     Ok(out)
 }
 
-/// Write every figure of `s` into `dir` as `<scenario>-<figure>.png` (and
-/// `.svg` with `svg`); returns the files written. Every target is checked
-/// before anything is drawn.
+/// Write every figure of `s` into `dir` (created if missing) as
+/// `<scenario>-<figure>.png` (and `.svg` with `svg`); returns the files
+/// written. Every target is checked before anything is drawn.
 pub fn render_all(s: &Scene, dir: &Path, with_svg: bool) -> Result<Vec<PathBuf>> {
-    if !dir.is_dir() {
-        return Err(Error::Write {
-            path: dir.to_path_buf(),
-            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such directory"),
-        });
-    }
+    std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+        path: dir.to_path_buf(),
+        source,
+    })?;
     let exts: &[&str] = if with_svg { &["png", "svg"] } else { &["png"] };
     let mut targets = Vec::new();
     for f in Figure::ALL {

@@ -894,8 +894,9 @@ fn bad_input_gives_one_line_exit_2_and_no_file() {
         &["cannot write"],
     );
     bad(
-        &run(dir, &["render", "f.json", "--out-dir", "no/such/dir"]),
-        &["no/such/dir", "no such directory"],
+        // A directory cannot be made under a regular file.
+        &run(dir, &["render", "f.json", "--out-dir", "f.json/pics"]),
+        &["f.json/pics", "cannot write"],
     );
     bad(
         &run(dir, &["render", "noterrain.json"]),
