@@ -9,12 +9,12 @@
 //! Each phase's candidates are drawn from the colony as it was at the start
 //! of the phase and evaluated together, in parallel.
 
+use super::baseline::best_path_accessors;
 use super::baseline::{
     Best, SHARED_STREAM, evaluate_all, initial_population, random_position, weighted_sum,
 };
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
-use crate::pareto::Member;
 use crate::problem::Objectives;
 use rand::Rng;
 use serde::Serialize;
@@ -177,17 +177,7 @@ impl Optimizer for Abc<'_> {
         }
     }
 
-    fn archive(&self) -> &[Member] {
-        self.best.archive()
-    }
-
-    fn occupied_cells(&self) -> usize {
-        self.best.archive().len()
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    best_path_accessors!();
 }
 
 #[cfg(test)]

@@ -67,6 +67,42 @@ pub fn initial_population(
 /// The weighted sum F = F1 + F2 + F3 + F4 (all weights 1, paper eq. (F));
 /// infinite when any objective is.
 #[inline]
+/// Where position `i`'s F beats its personal best, take it: `best_x[i]` and
+/// `best_f[i]` follow `x[i]` and `cost[i]`.
+pub fn update_personal_bests(
+    best_x: &mut [Vec<f64>],
+    best_f: &mut [f64],
+    x: &[Vec<f64>],
+    cost: &[Objectives],
+) {
+    for (i, c) in cost.iter().enumerate() {
+        let f = weighted_sum(c);
+        if f < best_f[i] {
+            best_f[i] = f;
+            best_x[i].clone_from(&x[i]);
+        }
+    }
+}
+
+/// The `Optimizer` accessors of a single-objective baseline whose archive is
+/// its best path (`self.best: Best`) and whose call count is `self.evaluations`.
+macro_rules! best_path_accessors {
+    () => {
+        fn archive(&self) -> &[crate::pareto::Member] {
+            self.best.archive()
+        }
+
+        fn occupied_cells(&self) -> usize {
+            self.best.archive().len()
+        }
+
+        fn evaluations(&self) -> u64 {
+            self.evaluations
+        }
+    };
+}
+pub(crate) use best_path_accessors;
+
 pub fn weighted_sum(f: &Objectives) -> f64 {
     if feasible(f) {
         f.iter().sum()

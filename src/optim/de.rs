@@ -5,10 +5,10 @@
 //! target when its F is no worse. The best is tracked apart and only ever
 //! holds a feasible path.
 
+use super::baseline::best_path_accessors;
 use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, weighted_sum};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
-use crate::pareto::Member;
 use rand::Rng;
 use serde::Serialize;
 
@@ -146,17 +146,7 @@ impl Optimizer for De<'_> {
         }
     }
 
-    fn archive(&self) -> &[Member] {
-        self.best.archive()
-    }
-
-    fn occupied_cells(&self) -> usize {
-        self.best.archive().len()
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    best_path_accessors!();
 }
 
 #[cfg(test)]

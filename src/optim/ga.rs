@@ -5,12 +5,12 @@
 //! (standard deviation a fraction of its range, clamped), generational
 //! replacement with the best of the previous generation kept (elitism).
 
+use super::baseline::best_path_accessors;
 use super::baseline::{
     Best, SHARED_STREAM, evaluate_all, initial_population, tournament, weighted_sum,
 };
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
-use crate::pareto::Member;
 use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::Serialize;
@@ -148,17 +148,7 @@ impl Optimizer for Ga<'_> {
         self.f = f;
     }
 
-    fn archive(&self) -> &[Member] {
-        self.best.archive()
-    }
-
-    fn occupied_cells(&self) -> usize {
-        self.best.archive().len()
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    best_path_accessors!();
 }
 
 #[cfg(test)]

@@ -6,9 +6,9 @@
 //! over the run; positions are clamped into the bounds.
 
 use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, weighted_sum};
+use super::baseline::{best_path_accessors, update_personal_bests};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
-use crate::pareto::Member;
 use rand::Rng;
 use serde::Serialize;
 
@@ -136,27 +136,11 @@ impl Optimizer for Qpso<'_> {
         }
         let cost = evaluate_all(&self.eval, &self.x);
         self.evaluations += cost.len() as u64;
-        for (i, c) in cost.iter().enumerate() {
-            let f = weighted_sum(c);
-            if f < self.best_f[i] {
-                self.best_f[i] = f;
-                self.best_x[i].clone_from(&self.x[i]);
-            }
-        }
+        update_personal_bests(&mut self.best_x, &mut self.best_f, &self.x, &cost);
         self.best.offer_all(&self.x, &cost);
     }
 
-    fn archive(&self) -> &[Member] {
-        self.best.archive()
-    }
-
-    fn occupied_cells(&self) -> usize {
-        self.best.archive().len()
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    best_path_accessors!();
 }
 
 #[cfg(test)]

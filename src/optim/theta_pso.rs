@@ -6,13 +6,13 @@
 //! by the PSO rule with PSO's settings; bests and the front are kept as the
 //! mapped positions.
 
+use super::baseline::best_path_accessors;
 use super::baseline::{
     Best, SHARED_STREAM, evaluate_all, initial_population, mirrored_move, weighted_sum,
 };
 use super::pso::{PsoParams, velocity};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
-use crate::pareto::Member;
 use std::f64::consts::FRAC_PI_2;
 
 /// theta-PSO uses PSO's settings, the velocity limit as a fraction of the
@@ -143,17 +143,7 @@ impl Optimizer for ThetaPso<'_> {
         self.w *= self.params.w_damp;
     }
 
-    fn archive(&self) -> &[Member] {
-        self.best.archive()
-    }
-
-    fn occupied_cells(&self) -> usize {
-        self.best.archive().len()
-    }
-
-    fn evaluations(&self) -> u64 {
-        self.evaluations
-    }
+    best_path_accessors!();
 }
 
 #[cfg(test)]
