@@ -99,8 +99,8 @@ fn low_christmas_3(check: TerrainCheck) -> Problem {
     scenario.name = format!("christmas-3-low-{check:?}").to_lowercase();
     scenario.altitude.min = 30.0;
     scenario.altitude.max = 120.0;
-    scenario.start[2] = 60.0;
-    scenario.goal[2] = 60.0;
+    scenario.start = scenario.start.with_agl(60.0);
+    scenario.goal = scenario.goal.with_agl(60.0);
     scenario.terrain_check = check;
     let source = Source {
         scenario,

@@ -54,7 +54,7 @@ struct Level {
 
 /// The `[min, max]` of the 2 x 2 blocks of a `c`-column grid of ranges,
 /// row-major (a last odd row or column makes blocks of one or two).
-fn merge(cells: &[[f32; 2]], c: usize) -> Vec<[f32; 2]> {
+pub(crate) fn merge(cells: &[[f32; 2]], c: usize) -> Vec<[f32; 2]> {
     let nc = c.div_ceil(2);
     let join = |p: [f32; 2], q: [f32; 2]| {
         [

@@ -116,6 +116,13 @@ fn terrain_entity(front: &FrontFile, problem: &Problem, f: &SceneFrame) -> Value
                 dem.rows().div_ceil(step).max(2),
             )
         }
+        Terrain::Raster(r) => {
+            let step = r.columns().max(r.rows()).div_ceil(MESH_SIDE).max(1);
+            (
+                r.columns().div_ceil(step).max(2),
+                r.rows().div_ceil(step).max(2),
+            )
+        }
         Terrain::Flat(_) => (2, 2),
     };
     let (lo, hi) = height_range(&problem.terrain);

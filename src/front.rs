@@ -98,6 +98,11 @@ pub struct ProblemRecord {
     /// How the frame sits on the Earth; absent when it is not georeferenced.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub georef: Option<Georef>,
+    /// The frame's projection as a PROJ string (the DEM's CRS for `grid`
+    /// and `map`, the local transverse Mercator for `local` and `geo`),
+    /// written with `georef`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame_definition: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -245,6 +250,7 @@ impl FrontFile {
                 threats: problem.threats.clone(),
                 terrain: Some(terrain_spec(problem)),
                 georef: None,
+                frame_definition: None,
             },
             evaluations: run.evaluations,
             elapsed_seconds: run.elapsed_seconds,
@@ -272,6 +278,7 @@ fn terrain_spec(problem: &Problem) -> TerrainSpec {
             length: problem.bounds.y[1] - problem.bounds.y[0],
         },
         Terrain::Dem(dem) => TerrainSpec::Dem(dem.name().to_string()),
+        Terrain::Raster(r) => TerrainSpec::Dem(r.name().to_string()),
     }
 }
 

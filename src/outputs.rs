@@ -4,7 +4,9 @@
 
 use crate::foxglove;
 use crate::front::{FrontFile, write_atomic};
-use crate::problem::{Problem, Terrain};
+use crate::frames::{self, Rect};
+use crate::geo::Georef;
+use crate::problem::{Frame, Problem, Terrain};
 use crate::run::IterationStatus;
 use crate::scenario::TerrainSpec;
 use crate::terrain;
@@ -67,7 +69,45 @@ pub fn front_terrain(front: &FrontFile, path: &Path, data_dir: Option<&Path>) ->
                     p
                 }
             });
-            let dem = terrain::locate(name, data_dir, dir)?.read()?;
+            let source = terrain::locate(name, data_dir, dir)?;
+            let origin = path.display().to_string();
+            let [x, y] = front.problem.map;
+            let area = Rect { x, y };
+            let ground = match (front.problem.frame, front.problem.georef) {
+                (Frame::Grid | Frame::Local, _) => None,
+                (Frame::Map, _) => Some(frames::map_ground(&source, name, Some(area), &origin)?),
+                (Frame::Geo, Some(Georef::Geo { origin: centre, spacing })) => Some(
+                    frames::geo_ground(&source, name, centre, Some(area), Some(spacing), &origin)?,
+                ),
+                (Frame::Geo, _) => {
+                    return Err(Error::field(
+                        origin,
+                        "problem.georef",
+                        "(not a geo frame's)",
+                        "a `geo` front records its frame's origin and spacing; plan it again",
+                    ));
+                }
+            };
+            if let Some(ground) = ground {
+                let got = ground.area();
+                let off = (0..2)
+                    .map(|k| (got.x[k] - x[k]).abs().max((got.y[k] - y[k]).abs()))
+                    .fold(0.0, f64::max);
+                if off > 1e-6 * (1.0 + x[1].abs().max(y[1].abs())) {
+                    return Err(Error::field(
+                        origin,
+                        "problem.map",
+                        format!("{:?}", front.problem.map),
+                        format!(
+                            "the DEM found ({}) gives the planning area {}, not the front's",
+                            source.path().display(),
+                            got.describe()
+                        ),
+                    ));
+                }
+                return Ok(Terrain::Raster(ground.raster));
+            }
+            let dem = source.read()?;
             let [[_, x1], [_, y1]] = front.problem.map;
             if (dem.columns() as f64, dem.rows() as f64) != (x1, y1) {
                 return Err(Error::field(

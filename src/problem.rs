@@ -6,6 +6,7 @@
 
 use crate::clearance::{GroundStep, SegmentClearance};
 use crate::path::{Bounds, Point, segment_limits};
+use crate::raster::Raster;
 use crate::terrain::Dem;
 
 /// The four objective values, all minimised; `inf` marks an infeasible path.
@@ -19,6 +20,20 @@ pub enum Frame {
     Grid,
     /// Metres east / north of a geographic origin over flat ground.
     Local,
+    /// Easting / northing, metres, in the DEM's projected CRS.
+    Map,
+    /// Latitude / longitude in the scenario; planned in metres east / north
+    /// of the mission's centre (a local transverse Mercator), into which the
+    /// DEM is resampled at load.
+    Geo,
+}
+
+impl Frame {
+    /// Whether the frame's lengths are metres and its angles physical
+    /// (every frame but `grid`, whose horizontal unit is the DEM's pixel).
+    pub fn is_metric(self) -> bool {
+        self != Frame::Grid
+    }
 }
 
 /// Where a path is held to the altitude band (SPEC section 1, "Terrain
@@ -56,7 +71,10 @@ const NEAR_EDGE: f64 = 0.05;
 #[derive(Debug, Clone)]
 pub enum Terrain {
     Flat(f64),
+    /// A DEM in the `grid` frame: nearest-cell ground.
     Dem(Dem),
+    /// The ground of the `map` and `geo` frames: bilinear between samples.
+    Raster(Raster),
 }
 
 impl Terrain {
@@ -66,6 +84,7 @@ impl Terrain {
         match self {
             Terrain::Flat(h) => *h,
             Terrain::Dem(dem) => dem.height_at(x, y),
+            Terrain::Raster(r) => r.height_at(x, y),
         }
     }
 
@@ -74,12 +93,14 @@ impl Terrain {
     /// `h_min` and `h_max` above the ground. Every frame's check goes
     /// through here. Flat ground: the height above ground is linear too, so
     /// the endpoints decide. A `grid` DEM: every cell the segment crosses,
-    /// exactly ([`Dem::segment_in_band`]).
+    /// exactly ([`Dem::segment_in_band`]). A raster (`map`, `geo`): bilinear
+    /// ground sampled at most half a spacing apart ([`Raster::segment_in_band`]).
     #[inline]
     pub fn segment_in_band(&self, a: [f64; 3], b: [f64; 3], h_min: f64, h_max: f64) -> bool {
         match self {
             Terrain::Flat(h) => a[2].min(b[2]) >= h + h_min && a[2].max(b[2]) <= h + h_max,
             Terrain::Dem(dem) => dem.segment_in_band(a, b, h_min, h_max),
+            Terrain::Raster(r) => r.segment_in_band(a, b, h_min, h_max),
         }
     }
 
@@ -94,11 +115,12 @@ impl Terrain {
                 c
             }
             Terrain::Dem(dem) => dem.segment_clearance(a, b),
+            Terrain::Raster(r) => r.segment_clearance(a, b),
         }
     }
 
     /// The ground under the segment `a`-`b` as steps ordered along it: one
-    /// per DEM cell crossed, one for flat ground.
+    /// per DEM cell crossed or raster sample, one for flat ground.
     pub fn ground_under(&self, a: [f64; 3], b: [f64; 3]) -> Vec<GroundStep> {
         match self {
             Terrain::Flat(h) => vec![GroundStep {
@@ -107,6 +129,7 @@ impl Terrain {
                 ground: *h,
             }],
             Terrain::Dem(dem) => dem.cells_under(a, b),
+            Terrain::Raster(r) => r.ground_under(a, b),
         }
     }
 
@@ -213,6 +236,9 @@ pub struct Problem {
     pub r_max: f64,
     /// Where the altitude band is checked.
     pub terrain_check: TerrainCheck,
+    /// How a `map` or `geo` frame sits on the Earth (the other frames' come
+    /// from their DEM or origin, [`crate::geo::Georef::of`]).
+    pub georef: Option<crate::geo::Georef>,
 }
 
 /// Buffers reused across evaluations so the hot path never allocates.
@@ -265,7 +291,14 @@ impl Problem {
             r_min,
             r_max,
             terrain_check: TerrainCheck::default(),
+            georef: None,
         }
+    }
+
+    /// The same problem placed on the Earth by `georef`.
+    pub fn with_georef(mut self, georef: crate::geo::Georef) -> Self {
+        self.georef = Some(georef);
+        self
     }
 
     /// The same problem with the altitude band checked as `check` says.
@@ -294,6 +327,12 @@ impl Problem {
             }
             Terrain::Dem(dem) => {
                 let lift = |p: &Point| [p[0], p[1], p[2] + dem.height_at(p[0], p[1])];
+                abs.push(lift(&self.start));
+                abs.extend(nodes.iter().map(lift));
+                abs.push(lift(&self.goal));
+            }
+            Terrain::Raster(r) => {
+                let lift = |p: &Point| [p[0], p[1], p[2] + r.height_at(p[0], p[1])];
                 abs.push(lift(&self.start));
                 abs.extend(nodes.iter().map(lift));
                 abs.push(lift(&self.goal));

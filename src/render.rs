@@ -66,16 +66,20 @@ pub fn height_range(terrain: &Terrain) -> (f64, f64) {
             let lo = dem.min_height().max(0.0);
             (lo, dem.max_height().max(lo + 1.0))
         }
+        Terrain::Raster(r) => {
+            let lo = r.min_height().max(0.0);
+            (lo, r.max_height().max(lo + 1.0))
+        }
         Terrain::Flat(h) => (*h - 1.0, *h + 1.0),
     }
 }
 
 /// Metres per frame unit along x and y: a DEM's pixel size (`grid`), 1 for
-/// `local`.
+/// the metric frames.
 pub fn frame_scale(terrain: &Terrain) -> [f64; 2] {
     match terrain {
         Terrain::Dem(dem) => dem.pixel_scale(),
-        Terrain::Flat(_) => [1.0, 1.0],
+        Terrain::Raster(_) | Terrain::Flat(_) => [1.0, 1.0],
     }
 }
 
@@ -128,17 +132,20 @@ fn circle(s: &Scene, cx: f64, cy: f64, r: f64) -> Vec<(f64, f64)> {
 /// Shaded colour of the terrain at frame `(x, y)`: the height ramp lit from
 /// the north-west; sea (height 0 on a DEM) is blue.
 fn shaded(s: &Scene, x: f64, y: f64, lo: f64, hi: f64) -> RGBColor {
-    let Terrain::Dem(dem) = s.terrain else {
-        return rgb(terrain_rgb(FLAT_SHADE), 1.0);
+    // The step between neighbouring samples in frame units, metres per
+    // frame unit, and which way north is along y (grid rows grow southwards).
+    let ([ux, uy], [sx, sy], north) = match s.terrain {
+        Terrain::Dem(dem) => ([1.0, 1.0], dem.pixel_scale(), -1.0),
+        Terrain::Raster(r) => (r.spacing(), [1.0, 1.0], 1.0),
+        Terrain::Flat(_) => return rgb(terrain_rgb(FLAT_SHADE), 1.0),
     };
-    let h = dem.height_at(x, y);
+    let at = |x: f64, y: f64| s.terrain.height_at(x, y);
+    let h = at(x, y);
     if h <= 0.0 {
         return RGBColor(170, 200, 230);
     }
-    let [sx, sy] = dem.pixel_scale();
-    let dzdx = (dem.height_at(x + 1.0, y) - dem.height_at(x - 1.0, y)) / (2.0 * sx);
-    // Row numbers grow southwards: north is y - 1.
-    let dzdn = (dem.height_at(x, y - 1.0) - dem.height_at(x, y + 1.0)) / (2.0 * sy);
+    let dzdx = (at(x + ux, y) - at(x - ux, y)) / (2.0 * ux * sx);
+    let dzdn = (at(x, y + north * uy) - at(x, y - north * uy)) / (2.0 * uy * sy);
     let n = [-dzdx, -dzdn, 1.0];
     let light = [-1.0, 1.0, 1.4];
     let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
@@ -398,7 +405,7 @@ fn draw_colour_bar<DB: DrawingBackend>(
         let b = lo + (hi - lo) * f64::from(k + 1) / f64::from(steps);
         let t = (a - lo) / (hi - lo);
         let c = match s.terrain {
-            Terrain::Dem(_) => terrain_rgb(t),
+            Terrain::Dem(_) | Terrain::Raster(_) => terrain_rgb(t),
             Terrain::Flat(_) => terrain_rgb(FLAT_SHADE),
         };
         Rectangle::new([(0.0, a), (1.0, b)], rgb(c, 1.0).filled())

@@ -4,6 +4,8 @@
 
 use crate::params::MAX_NODES;
 use crate::path::Bounds;
+use crate::frames::{self, Rect};
+use crate::geo::{Geo, Georef};
 use crate::problem::{Frame, Problem, Terrain, TerrainCheck, Threat};
 use crate::terrain;
 use crate::{Error, Result};
@@ -20,19 +22,148 @@ pub struct Scenario {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub origin: Option<Origin>,
     pub terrain: TerrainSpec,
-    /// `[x, y, height above ground]`.
-    pub start: [f64; 3],
-    /// `[x, y, height above ground]`.
-    pub goal: [f64; 3],
+    /// `[x, y, height above ground]`, or `{"lat", "lon", "agl"}` in `geo`.
+    pub start: Position,
+    /// `[x, y, height above ground]`, or `{"lat", "lon", "agl"}` in `geo`.
+    pub goal: Position,
     pub altitude: Altitude,
     pub uav: Uav,
-    pub threats: Vec<Threat>,
+    /// `{"x", "y", "radius"}`, or `{"lat", "lon", "radius"}` in `geo`.
+    pub threats: Vec<ThreatSpec>,
+    /// The planning area of a `map` or `geo` scenario (default: the whole
+    /// DEM).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub area: Option<AreaSpec>,
     /// Interior path nodes, n.
     pub nodes: usize,
     /// Where the altitude band is checked: along the segments (the default)
     /// or at the nodes only (the paper's model).
     #[serde(default, skip_serializing_if = "TerrainCheck::is_default")]
     pub terrain_check: TerrainCheck,
+}
+
+/// A start or goal: `[x, y, agl]` in the frame, or latitude / longitude
+/// (degrees, WGS84) and height above ground in `geo`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Position {
+    Frame([f64; 3]),
+    LatLon(LatLonAgl),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatLonAgl {
+    pub lat: f64,
+    pub lon: f64,
+    pub agl: f64,
+}
+
+/// A threat: a cylinder in the frame, or centred on a latitude / longitude
+/// in `geo`; the radius is in frame units (metres in `map` and `geo`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum ThreatSpec {
+    Frame(Threat),
+    LatLon(LatLonRadius),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatLonRadius {
+    pub lat: f64,
+    pub lon: f64,
+    pub radius: f64,
+}
+
+/// One of two shapes, told apart by whether the JSON value is an array or an
+/// object with key `lat`, so a mistake is reported in the shape meant
+/// (serde's untagged enums say only "did not match any variant").
+fn either<'de, D, A, B, T>(
+    d: D,
+    frame: fn(A) -> T,
+    lat_lon: fn(B) -> T,
+    frame_is_array: bool,
+    shapes: (&str, &str),
+) -> std::result::Result<T, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    A: serde::de::DeserializeOwned,
+    B: serde::de::DeserializeOwned,
+{
+    use serde::de::Error as _;
+    let v = serde_json::Value::deserialize(d)?;
+    let is_lat_lon = v.get("lat").is_some() || v.get("lon").is_some();
+    let is_frame = if frame_is_array { v.is_array() } else { v.is_object() && !is_lat_lon };
+    if is_frame {
+        serde_json::from_value(v)
+            .map(frame)
+            .map_err(|e| D::Error::custom(format!("expected {}: {e}", shapes.0)))
+    } else if is_lat_lon && v.is_object() {
+        serde_json::from_value(v)
+            .map(lat_lon)
+            .map_err(|e| D::Error::custom(format!("expected {}: {e}", shapes.1)))
+    } else {
+        Err(D::Error::custom(format!(
+            "expected {} or {}, found {}",
+            shapes.0,
+            shapes.1,
+            v.to_string().chars().take(80).collect::<String>()
+        )))
+    }
+}
+
+impl<'de> Deserialize<'de> for Position {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        either(
+            d,
+            Position::Frame,
+            Position::LatLon,
+            true,
+            ("[x, y, agl]", "{\"lat\", \"lon\", \"agl\"}"),
+        )
+    }
+}
+
+impl<'de> Deserialize<'de> for ThreatSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        either(
+            d,
+            ThreatSpec::Frame,
+            ThreatSpec::LatLon,
+            false,
+            (
+                "{\"x\", \"y\", \"radius\"}",
+                "{\"lat\", \"lon\", \"radius\"}",
+            ),
+        )
+    }
+}
+
+impl Position {
+    /// The same position at height `agl` above ground.
+    pub fn with_agl(self, agl: f64) -> Position {
+        match self {
+            Position::Frame([x, y, _]) => Position::Frame([x, y, agl]),
+            Position::LatLon(p) => Position::LatLon(LatLonAgl { agl, ..p }),
+        }
+    }
+
+    /// The position as a scenario writes it, for messages.
+    pub fn shown(&self) -> String {
+        match self {
+            Position::Frame([x, y, h]) => format!("[{x}, {y}, {h}]"),
+            Position::LatLon(p) => format!("{{lat {}, lon {}, agl {}}}", p.lat, p.lon, p.agl),
+        }
+    }
+}
+
+/// `"area": {"margin": M}`: the bounding box of start and goal grown by M
+/// metres on every side, clipped to the DEM.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AreaSpec {
+    pub margin: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -104,17 +235,18 @@ pub struct Uav {
 }
 
 /// Names of the built-in scenarios; the first is the default.
-pub const BUILTIN_NAMES: [&str; 5] = [
+pub const BUILTIN_NAMES: [&str; 6] = [
     "field",
     "christmas-1",
     "christmas-2",
     "christmas-3",
     "christmas-4",
+    "christmas-geo",
 ];
 
-fn threats(list: &[(f64, f64, f64)]) -> Vec<Threat> {
+fn threats(list: &[(f64, f64, f64)]) -> Vec<ThreatSpec> {
     list.iter()
-        .map(|&(x, y, radius)| Threat { x, y, radius })
+        .map(|&(x, y, radius)| ThreatSpec::Frame(Threat { x, y, radius }))
         .collect()
 }
 
@@ -130,8 +262,8 @@ fn christmas(
         frame: Frame::Grid,
         origin: None,
         terrain: TerrainSpec::Dem(dem.to_string()),
-        start,
-        goal,
+        start: Position::Frame(start),
+        goal: Position::Frame(goal),
         altitude: Altitude {
             min: 100.0,
             max: 200.0,
@@ -141,10 +273,48 @@ fn christmas(
             danger_distance: 10.0,
         },
         threats: threats(list),
+        area: None,
         nodes: 10,
         // The paper's model, so results compare with the paper's and the
         // authors' code.
         terrain_check: TerrainCheck::Nodes,
+    }
+}
+
+/// `christmas-geo`: christmas-3's mission over the same ground as an
+/// operator would give it: the DEM in EPSG:4326 (`data/ChristmasGeo.tif`,
+/// made with gdalwarp, see `data/README.md`), start, goal and threats in
+/// latitude / longitude, lengths in metres, a drone's 30..120 m band checked
+/// along the segments, and a planning area 300 m around start and goal.
+fn christmas_geo() -> Scenario {
+    let at = |lat: f64, lon: f64, agl: f64| Position::LatLon(LatLonAgl { lat, lon, agl });
+    let threat = |lat: f64, lon: f64, radius: f64| ThreatSpec::LatLon(LatLonRadius { lat, lon, radius });
+    Scenario {
+        name: "christmas-geo".to_string(),
+        frame: Frame::Geo,
+        origin: None,
+        terrain: TerrainSpec::Dem("ChristmasGeo.tif".to_string()),
+        start: at(-10.466086, 105.573821, 60.0),
+        goal: at(-10.499937, 105.608152, 60.0),
+        altitude: Altitude {
+            min: 30.0,
+            max: 120.0,
+        },
+        uav: Uav {
+            size: 5.0,
+            danger_distance: 50.0,
+        },
+        threats: vec![
+            threat(-10.474213, 105.580689, 350.0),
+            threat(-10.475084, 105.598966, 350.0),
+            threat(-10.488663, 105.592139, 350.0),
+            threat(-10.490902, 105.603565, 250.0),
+            threat(-10.486423, 105.580712, 300.0),
+            threat(-10.499963, 105.594445, 300.0),
+        ],
+        area: Some(AreaSpec { margin: 300.0 }),
+        nodes: 10,
+        terrain_check: TerrainCheck::Segments,
     }
 }
 
@@ -165,8 +335,8 @@ pub fn builtin(name: &str) -> Option<Scenario> {
                 width: 100.0,
                 length: 100.0,
             },
-            start: [5.0, 5.0, 10.0],
-            goal: [95.0, 95.0, 10.0],
+            start: Position::Frame([5.0, 5.0, 10.0]),
+            goal: Position::Frame([95.0, 95.0, 10.0]),
             altitude: Altitude {
                 min: 5.0,
                 max: 30.0,
@@ -181,6 +351,7 @@ pub fn builtin(name: &str) -> Option<Scenario> {
                 (36.0, 70.0, 9.0),
                 (76.0, 74.0, 7.0),
             ]),
+            area: None,
             nodes: 10,
             terrain_check: TerrainCheck::Segments,
         },
@@ -243,6 +414,7 @@ pub fn builtin(name: &str) -> Option<Scenario> {
                 (750.0, 550.0, 70.0),
             ],
         ),
+        "christmas-geo" => christmas_geo(),
         _ => return None,
     };
     Some(s)
@@ -305,7 +477,58 @@ impl Source {
     pub fn problem(&self, data_dir: Option<&Path>, nodes: Option<usize>) -> Result<Problem> {
         let s = &self.scenario;
         let o = self.origin.as_str();
-        let (terrain, bounds_xy) = match (&s.frame, &s.terrain) {
+        check_name_and_origin(s, o)?;
+        let placed = self.place(data_dir)?;
+        validate_common(s, o, &placed, nodes)?;
+        let bounds = Bounds {
+            x: placed.area.x,
+            y: placed.area.y,
+            h: [s.altitude.min, s.altitude.max],
+        };
+        let problem = Problem::new(
+            s.name.clone(),
+            s.frame,
+            placed.terrain,
+            placed.threats,
+            placed.start,
+            placed.goal,
+            bounds,
+            nodes.unwrap_or(s.nodes),
+            s.uav.size,
+            s.uav.danger_distance,
+        )
+        .with_terrain_check(s.terrain_check);
+        Ok(match placed.georef {
+            Some(g) => problem.with_georef(g),
+            None => problem,
+        })
+    }
+
+    /// The scenario's positions in its frame, its terrain and its planning
+    /// area: what the frame and the terrain spec together say.
+    fn place(&self, data_dir: Option<&Path>) -> Result<Placed> {
+        let s = &self.scenario;
+        let o = self.origin.as_str();
+        if s.area.is_some() && !matches!(s.frame, Frame::Map | Frame::Geo) {
+            return Err(Error::field(
+                o,
+                "area",
+                "{..}",
+                "a planning area is for the `map` and `geo` frames",
+            ));
+        }
+        let margin = match s.area {
+            Some(a) if !(a.margin.is_finite() && a.margin >= 0.0) => {
+                return Err(Error::field(
+                    o,
+                    "area.margin",
+                    a.margin,
+                    "must be a finite number of metres >= 0",
+                ));
+            }
+            a => a.map(|a| a.margin),
+        };
+        match (&s.frame, &s.terrain) {
             (
                 Frame::Local,
                 TerrainSpec::Flat {
@@ -323,49 +546,190 @@ impl Source {
                         return Err(Error::field(o, field, v, "must be a finite number > 0"));
                     }
                 }
-                (Terrain::Flat(*height), ([0.0, *width], [0.0, *length]))
+                let area = Rect {
+                    x: [0.0, *width],
+                    y: [0.0, *length],
+                };
+                Placed::in_frame(s, o, Terrain::Flat(*height), area, None)
             }
             (Frame::Grid, TerrainSpec::Dem(name)) => {
                 let dem = terrain::locate(name, data_dir, self.dir.as_deref())?.read()?;
-                let b = ([1.0, dem.columns() as f64], [1.0, dem.rows() as f64]);
-                (Terrain::Dem(dem), b)
+                let area = Rect {
+                    x: [1.0, dem.columns() as f64],
+                    y: [1.0, dem.rows() as f64],
+                };
+                Placed::in_frame(s, o, Terrain::Dem(dem), area, None)
             }
-            (Frame::Local, TerrainSpec::Dem(name)) => {
-                return Err(Error::field(
-                    o,
-                    "terrain.dem",
-                    name,
-                    "frame `local` needs `flat` terrain",
-                ));
+            (Frame::Map, TerrainSpec::Dem(name)) => {
+                let source = terrain::locate(name, data_dir, self.dir.as_deref())?;
+                let [start, goal] = [("start", &s.start), ("goal", &s.goal)]
+                    .map(|(field, p)| frame_position(s, o, field, p));
+                let (start, goal) = (start?, goal?);
+                let want = margin.map(|m| Rect::around(&[[start[0], start[1]], [goal[0], goal[1]]], m));
+                let ground = frames::map_ground(&source, name, want, o)?;
+                let area = ground.area();
+                Placed::in_frame(s, o, Terrain::Raster(ground.raster), area, Some(ground.georef))
             }
-            (Frame::Grid, TerrainSpec::Flat { .. }) => {
-                return Err(Error::field(
-                    o,
-                    "terrain.flat",
-                    "{..}",
-                    "frame `grid` needs a `dem` terrain",
-                ));
+            (Frame::Geo, TerrainSpec::Dem(name)) => {
+                let source = terrain::locate(name, data_dir, self.dir.as_deref())?;
+                let [start, goal] = [("start", &s.start), ("goal", &s.goal)]
+                    .map(|(field, p)| lat_lon_position(o, field, p));
+                let (start, goal) = (start?, goal?);
+                let centre = Origin {
+                    lat: 0.5 * (start.lat + goal.lat),
+                    lon: 0.5 * (start.lon + goal.lon),
+                };
+                let to_frame = Geo::new(Georef::Geo {
+                    origin: centre,
+                    spacing: 1.0,
+                })?;
+                let xy = |field: &str, lat: f64, lon: f64| {
+                    to_frame.from_wgs84(lat, lon).map_err(|_| {
+                        Error::field(o, field, format!("(lat {lat}, lon {lon})"), "cannot be put in the local frame")
+                    })
+                };
+                let a = xy("start", start.lat, start.lon)?;
+                let b = xy("goal", goal.lat, goal.lon)?;
+                let mut threats = Vec::with_capacity(s.threats.len());
+                for (i, t) in s.threats.iter().enumerate() {
+                    let field = format!("threats[{i}]");
+                    let ThreatSpec::LatLon(t) = t else {
+                        return Err(Error::field(o, field, "{x, y, ..}", "frame `geo` takes threats as {\"lat\", \"lon\", \"radius\"}"));
+                    };
+                    check_lat_lon(o, &field, t.lat, t.lon)?;
+                    let [x, y] = xy(&field, t.lat, t.lon)?;
+                    threats.push(Threat { x, y, radius: t.radius });
+                }
+                let want = margin.map(|m| Rect::around(&[a, b], m));
+                let ground = frames::geo_ground(&source, name, centre, want, None, o)?;
+                Ok(Placed {
+                    area: ground.area(),
+                    terrain: Terrain::Raster(ground.raster),
+                    start: [a[0], a[1], start.agl],
+                    goal: [b[0], b[1], goal.agl],
+                    threats,
+                    georef: Some(ground.georef),
+                })
             }
-        };
-        validate_common(s, o, bounds_xy, nodes)?;
-        let bounds = Bounds {
-            x: bounds_xy.0,
-            y: bounds_xy.1,
-            h: [s.altitude.min, s.altitude.max],
-        };
-        Ok(Problem::new(
-            s.name.clone(),
-            s.frame,
+            (Frame::Local, TerrainSpec::Dem(name)) => Err(Error::field(
+                o,
+                "terrain.dem",
+                name,
+                "frame `local` needs `flat` terrain",
+            )),
+            (_, TerrainSpec::Flat { .. }) => Err(Error::field(
+                o,
+                "terrain.flat",
+                "{..}",
+                format!("frame `{}` needs a `dem` terrain", frame_name(s.frame)),
+            )),
+        }
+    }
+}
+
+/// The frame's name as scenarios write it.
+fn frame_name(frame: Frame) -> &'static str {
+    match frame {
+        Frame::Grid => "grid",
+        Frame::Local => "local",
+        Frame::Map => "map",
+        Frame::Geo => "geo",
+    }
+}
+
+/// What [`Source::place`] found: positions in the frame, the terrain, the
+/// planning area and, for `map` and `geo`, the georeferencing.
+struct Placed {
+    terrain: Terrain,
+    area: Rect,
+    start: [f64; 3],
+    goal: [f64; 3],
+    threats: Vec<Threat>,
+    georef: Option<Georef>,
+}
+
+impl Placed {
+    /// A frame whose scenario positions are frame coordinates already.
+    fn in_frame(
+        s: &Scenario,
+        o: &str,
+        terrain: Terrain,
+        area: Rect,
+        georef: Option<Georef>,
+    ) -> Result<Placed> {
+        let start = frame_position(s, o, "start", &s.start)?;
+        let goal = frame_position(s, o, "goal", &s.goal)?;
+        let mut threats = Vec::with_capacity(s.threats.len());
+        for (i, t) in s.threats.iter().enumerate() {
+            match t {
+                ThreatSpec::Frame(t) => threats.push(*t),
+                ThreatSpec::LatLon(_) => {
+                    return Err(Error::field(
+                        o,
+                        format!("threats[{i}]"),
+                        "{lat, lon, ..}",
+                        format!(
+                            "frame `{}` takes threats as {{\"x\", \"y\", \"radius\"}}; latitude / longitude is for frame `geo`",
+                            frame_name(s.frame)
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(Placed {
             terrain,
-            s.threats.clone(),
-            s.start,
-            s.goal,
-            bounds,
-            nodes.unwrap_or(s.nodes),
-            s.uav.size,
-            s.uav.danger_distance,
-        )
-        .with_terrain_check(s.terrain_check))
+            area,
+            start,
+            goal,
+            threats,
+            georef,
+        })
+    }
+}
+
+/// A start or goal written as `[x, y, agl]`, as every frame but `geo` takes.
+fn frame_position(s: &Scenario, o: &str, field: &str, p: &Position) -> Result<[f64; 3]> {
+    match p {
+        Position::Frame(p) => Ok(*p),
+        Position::LatLon(_) => Err(Error::field(
+            o,
+            field,
+            p.shown(),
+            format!(
+                "frame `{}` takes [x, y, agl]; latitude / longitude is for frame `geo`",
+                frame_name(s.frame)
+            ),
+        )),
+    }
+}
+
+/// A start or goal written as `{"lat", "lon", "agl"}`, as `geo` takes.
+fn lat_lon_position(o: &str, field: &str, p: &Position) -> Result<LatLonAgl> {
+    match p {
+        Position::LatLon(q) => {
+            check_lat_lon(o, field, q.lat, q.lon)?;
+            Ok(*q)
+        }
+        Position::Frame(_) => Err(Error::field(
+            o,
+            field,
+            p.shown(),
+            "frame `geo` takes {\"lat\", \"lon\", \"agl\"}",
+        )),
+    }
+}
+
+/// A finite latitude in [-90, 90] and longitude in [-180, 180].
+fn check_lat_lon(o: &str, field: &str, lat: f64, lon: f64) -> Result<()> {
+    if lat.is_finite() && lon.is_finite() && (-90.0..=90.0).contains(&lat) && (-180.0..=180.0).contains(&lon) {
+        Ok(())
+    } else {
+        Err(Error::field(
+            o,
+            field,
+            format!("(lat {lat}, lon {lon})"),
+            "needs a latitude in [-90, 90] and a longitude in [-180, 180]",
+        ))
     }
 }
 
@@ -395,22 +759,16 @@ fn check_name(name: &str, o: &str) -> Result<()> {
     Err(Error::field(o, "name", format!("{name:?}"), reason))
 }
 
-fn validate_common(
-    s: &Scenario,
-    o: &str,
-    (bx, by): ([f64; 2], [f64; 2]),
-    nodes: Option<usize>,
-) -> Result<()> {
-    check_name_and_origin(s, o)?;
-    for (i, v) in s.start.iter().enumerate() {
+fn validate_common(s: &Scenario, o: &str, placed: &Placed, nodes: Option<usize>) -> Result<()> {
+    for (i, v) in placed.start.iter().enumerate() {
         check_finite(o, &format!("start[{i}]"), *v)?;
     }
-    for (i, v) in s.goal.iter().enumerate() {
+    for (i, v) in placed.goal.iter().enumerate() {
         check_finite(o, &format!("goal[{i}]"), *v)?;
     }
     check_altitude_band(s, o)?;
     check_uav(s, o)?;
-    check_map_size(s, o, bx, by)?;
+    check_map_size(s, o, placed)?;
     let n = nodes.unwrap_or(s.nodes);
     if !(1..=MAX_NODES).contains(&n) {
         return Err(Error::field(
@@ -420,16 +778,22 @@ fn validate_common(
             format!("must be in 1..={MAX_NODES}"),
         ));
     }
-    let map = MapArea { x: bx, y: by };
-    check_threats(s, o, &map)?;
-    for (field, p) in [("start", s.start), ("goal", s.goal)] {
-        check_endpoint(s, o, &map, field, p)?;
+    let map = MapArea {
+        area: placed.area,
+        metric: matches!(s.frame, Frame::Map | Frame::Geo),
+    };
+    check_threats(s, o, &map, &placed.threats)?;
+    for (field, p, shown) in [
+        ("start", placed.start, &s.start),
+        ("goal", placed.goal, &s.goal),
+    ] {
+        check_endpoint(s, o, &map, &placed.threats, field, p, &shown.shown())?;
     }
-    if s.start[..2] == s.goal[..2] {
+    if placed.start[..2] == placed.goal[..2] {
         return Err(Error::field(
             o,
             "goal",
-            format!("{:?}", s.goal),
+            s.goal.shown(),
             "must differ horizontally from start",
         ));
     }
@@ -506,7 +870,8 @@ fn check_uav(s: &Scenario, o: &str) -> Result<()> {
 
 /// A map with room to fly, and lengths no larger than it: what `plan`
 /// accepts, the front-file reader (and so `render` and `export`) accepts.
-fn check_map_size(s: &Scenario, o: &str, bx: [f64; 2], by: [f64; 2]) -> Result<()> {
+fn check_map_size(s: &Scenario, o: &str, placed: &Placed) -> Result<()> {
+    let Rect { x: bx, y: by } = placed.area;
     let (w, h) = (bx[1] - bx[0], by[1] - by[0]);
     if !(w > 0.0 && h > 0.0) {
         return Err(Error::field(
@@ -521,7 +886,7 @@ fn check_map_size(s: &Scenario, o: &str, bx: [f64; 2], by: [f64; 2]) -> Result<(
         ("uav.size", s.uav.size),
         ("uav.danger_distance", s.uav.danger_distance),
     ];
-    let radii = s
+    let radii = placed
         .threats
         .iter()
         .enumerate()
@@ -550,27 +915,30 @@ fn check_map_size(s: &Scenario, o: &str, bx: [f64; 2], by: [f64; 2]) -> Result<(
 
 /// The map's horizontal bounds, for the checks of what must lie on it.
 struct MapArea {
-    x: [f64; 2],
-    y: [f64; 2],
+    area: Rect,
+    /// A `map` or `geo` planning area (named so in messages), not a map.
+    metric: bool,
 }
 
 impl MapArea {
     fn contains(&self, x: f64, y: f64) -> bool {
-        (self.x[0]..=self.x[1]).contains(&x) && (self.y[0]..=self.y[1]).contains(&y)
+        self.area.contains(x, y)
     }
 
-    /// `[x0, x1] x [y0, y1]`, as error messages name the map.
+    /// `the map [x0, x1] x [y0, y1]`, or `the planning area ...`.
     fn describe(&self) -> String {
-        format!(
-            "[{}, {}] x [{}, {}]",
-            self.x[0], self.x[1], self.y[0], self.y[1]
-        )
+        let Rect { x, y } = self.area;
+        if self.metric {
+            format!("the planning area {}", self.area.describe())
+        } else {
+            format!("the map [{}, {}] x [{}, {}]", x[0], x[1], y[0], y[1])
+        }
     }
 }
 
 /// Every threat finite, with a radius > 0 and its centre on the map.
-fn check_threats(s: &Scenario, o: &str, map: &MapArea) -> Result<()> {
-    for (i, t) in s.threats.iter().enumerate() {
+fn check_threats(s: &Scenario, o: &str, map: &MapArea, threats: &[Threat]) -> Result<()> {
+    for (i, t) in threats.iter().enumerate() {
         check_finite(o, &format!("threats[{i}].x"), t.x)?;
         check_finite(o, &format!("threats[{i}].y"), t.y)?;
         check_finite(o, &format!("threats[{i}].radius"), t.radius)?;
@@ -586,8 +954,11 @@ fn check_threats(s: &Scenario, o: &str, map: &MapArea) -> Result<()> {
             return Err(Error::field(
                 o,
                 format!("threats[{i}]"),
-                format!("({}, {})", t.x, t.y),
-                format!("centre is outside the map {}", map.describe()),
+                match s.threats[i] {
+                    ThreatSpec::LatLon(g) => format!("(lat {}, lon {})", g.lat, g.lon),
+                    ThreatSpec::Frame(_) => format!("({}, {})", t.x, t.y),
+                },
+                format!("centre is outside {}", map.describe()),
             ));
         }
     }
@@ -596,14 +967,21 @@ fn check_threats(s: &Scenario, o: &str, map: &MapArea) -> Result<()> {
 
 /// The start or goal `p` (named `field`): on the map, inside the altitude
 /// band, and outside every threat's collision zone.
-fn check_endpoint(s: &Scenario, o: &str, map: &MapArea, field: &str, p: [f64; 3]) -> Result<()> {
-    let value = format!("[{}, {}, {}]", p[0], p[1], p[2]);
+fn check_endpoint(
+    s: &Scenario,
+    o: &str,
+    map: &MapArea,
+    threats: &[Threat],
+    field: &str,
+    p: [f64; 3],
+    value: &str,
+) -> Result<()> {
     if !map.contains(p[0], p[1]) {
         return Err(Error::field(
             o,
             field,
             value,
-            format!("outside the map {}", map.describe()),
+            format!("outside {}", map.describe()),
         ));
     }
     if !(s.altitude.min..=s.altitude.max).contains(&p[2]) {
@@ -617,7 +995,7 @@ fn check_endpoint(s: &Scenario, o: &str, map: &MapArea, field: &str, p: [f64; 3]
             ),
         ));
     }
-    for (i, t) in s.threats.iter().enumerate() {
+    for (i, t) in threats.iter().enumerate() {
         let d = (p[0] - t.x).hypot(p[1] - t.y);
         if d <= s.uav.size + t.radius {
             return Err(Error::field(

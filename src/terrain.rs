@@ -9,7 +9,7 @@
 //! in: NoData, NaN and every value below 0 (the sea) become 0.0, so the
 //! optimiser never sees a NaN or a -3.4e38 height.
 
-use std::io::Cursor;
+use std::io::{BufReader, Cursor, Read, Seek};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
@@ -351,84 +351,252 @@ impl Raw {
     /// Decode GeoTIFF `bytes`, checking that they hold a georeferenced
     /// single-band raster; `path` is what errors report.
     fn decode(bytes: &[u8], path: &Path) -> Result<Raw> {
-        let fail = |reason: String| Error::Dem {
-            path: path.to_path_buf(),
-            reason,
-        };
-        let mut decoder = Decoder::new(Cursor::new(bytes))
-            // The default 256 MiB cap would reject an 8k x 8k float32 DEM.
-            .map(|d| d.with_limits(decoder_limits()))
-            .map_err(|e| fail(describe(e)))?;
-
-        let (width, height) = decoder.dimensions().map_err(|e| fail(describe(e)))?;
-        let (columns, rows) = (width as usize, height as usize);
-        if columns == 0 || rows == 0 {
-            return Err(fail(format!(
-                "raster is {columns} x {rows}; it has no cells"
-            )));
-        }
+        let (mut decoder, header) = open(Cursor::new(bytes), path)?;
+        let (columns, rows) = (header.columns, header.rows);
         // Checked before decoding: the planner keeps 4 bytes a cell, whatever
         // the file's sample type or compression claims.
-        if columns.saturating_mul(rows) > MAX_CELLS {
-            return Err(fail(format!(
-                "raster is {columns} x {rows} = {} cells, more than the {MAX_CELLS} a DEM may have",
-                columns.saturating_mul(rows)
-            )));
-        }
-        let bands: u64 = decoder
-            .find_tag_unsigned(Tag::SamplesPerPixel)
-            .map_err(|e| fail(describe(e)))?
-            .unwrap_or(1);
-        if bands != 1 {
-            return Err(fail(format!(
-                "has {bands} bands; a DEM must have exactly one"
-            )));
-        }
-        match decoder.colortype().map_err(|e| fail(describe(e)))? {
-            ColorType::Gray(_) => {}
-            other => {
-                return Err(fail(format!(
-                    "colour type {other:?} is not a single band of heights"
-                )));
-            }
-        }
-        // The tiff crate inverts WhiteIsZero samples, which would turn heights
-        // upside down.
-        if decoder
-            .find_tag_unsigned::<u16>(Tag::PhotometricInterpretation)
-            .map_err(|e| fail(describe(e)))?
-            == Some(0)
-        {
-            return Err(fail(
-                "PhotometricInterpretation is WhiteIsZero; a DEM must be BlackIsZero".into(),
-            ));
-        }
-
-        let pixel_scale = read_pixel_scale(&mut decoder).map_err(fail)?;
-        let tiepoint = read_tiepoint(&mut decoder, pixel_scale).map_err(fail)?;
-        let nodata = read_nodata(&mut decoder).map_err(fail)?;
-        // A missing or malformed GeoKeyDirectory only means the CRS is unknown.
-        let keys = decoder
-            .find_tag(Tag::GeoKeyDirectoryTag)
-            .ok()
-            .flatten()
-            .and_then(|v| v.into_u16_vec().ok())
-            .unwrap_or_default();
-        let epsg = epsg_from_geokeys(&keys);
-        let geographic = geokey(&keys, MODEL_TYPE) == Some(MODEL_GEOGRAPHIC);
-
-        let image = decoder.read_image().map_err(|e| fail(describe(e)))?;
+        check_cells(columns, rows, path)?;
+        let image = decoder.read_image().map_err(|e| Error::Dem {
+            path: path.to_path_buf(),
+            reason: describe(e),
+        })?;
         Ok(Raw {
             columns,
             rows,
-            pixel_scale,
-            tiepoint,
-            epsg,
-            geographic,
-            nodata,
+            pixel_scale: header.pixel_scale,
+            tiepoint: header.tiepoint,
+            epsg: header.epsg,
+            geographic: header.geographic,
+            nodata: header.nodata,
             image,
         })
     }
+}
+
+/// An error unless a `columns` x `rows` raster is within [`MAX_CELLS`].
+fn check_cells(columns: usize, rows: usize, path: &Path) -> Result<()> {
+    if columns.saturating_mul(rows) > MAX_CELLS {
+        return Err(Error::Dem {
+            path: path.to_path_buf(),
+            reason: format!(
+                "raster is {columns} x {rows} = {} cells, more than the {MAX_CELLS} a DEM may have",
+                columns.saturating_mul(rows)
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// What a GeoTIFF's tags say, read before any sample is decoded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Header {
+    pub columns: usize,
+    pub rows: usize,
+    /// Cell size (sx, sy), model units.
+    pub pixel_scale: [f64; 2],
+    /// Model coordinates (E0, N0) of the outer corner of the first cell.
+    pub tiepoint: [f64; 2],
+    pub epsg: Option<u32>,
+    /// Whether the CRS is geographic (degrees of latitude and longitude).
+    pub geographic: bool,
+    pub nodata: Option<f64>,
+}
+
+/// A rectangle of raster cells: 0-based first column and row, and its size.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Window {
+    pub col0: usize,
+    pub row0: usize,
+    pub columns: usize,
+    pub rows: usize,
+}
+
+/// Open a GeoTIFF and read its tags, checking that it holds a georeferenced
+/// single-band raster; `path` is what errors report.
+fn open<R: Read + Seek>(reader: R, path: &Path) -> Result<(Decoder<R>, Header)> {
+    let fail = |reason: String| Error::Dem {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let mut decoder = Decoder::new(reader)
+        // The default 256 MiB cap would reject an 8k x 8k float32 DEM.
+        .map(|d| d.with_limits(decoder_limits()))
+        .map_err(|e| fail(describe(e)))?;
+
+    let (width, height) = decoder.dimensions().map_err(|e| fail(describe(e)))?;
+    let (columns, rows) = (width as usize, height as usize);
+    if columns == 0 || rows == 0 {
+        return Err(fail(format!(
+            "raster is {columns} x {rows}; it has no cells"
+        )));
+    }
+    let bands: u64 = decoder
+        .find_tag_unsigned(Tag::SamplesPerPixel)
+        .map_err(|e| fail(describe(e)))?
+        .unwrap_or(1);
+    if bands != 1 {
+        return Err(fail(format!(
+            "has {bands} bands; a DEM must have exactly one"
+        )));
+    }
+    match decoder.colortype().map_err(|e| fail(describe(e)))? {
+        ColorType::Gray(_) => {}
+        other => {
+            return Err(fail(format!(
+                "colour type {other:?} is not a single band of heights"
+            )));
+        }
+    }
+    // The tiff crate inverts WhiteIsZero samples, which would turn heights
+    // upside down.
+    if decoder
+        .find_tag_unsigned::<u16>(Tag::PhotometricInterpretation)
+        .map_err(|e| fail(describe(e)))?
+        == Some(0)
+    {
+        return Err(fail(
+            "PhotometricInterpretation is WhiteIsZero; a DEM must be BlackIsZero".into(),
+        ));
+    }
+
+    let pixel_scale = read_pixel_scale(&mut decoder).map_err(fail)?;
+    let tiepoint = read_tiepoint(&mut decoder, pixel_scale).map_err(fail)?;
+    let nodata = read_nodata(&mut decoder).map_err(fail)?;
+    // A missing or malformed GeoKeyDirectory only means the CRS is unknown.
+    let keys = decoder
+        .find_tag(Tag::GeoKeyDirectoryTag)
+        .ok()
+        .flatten()
+        .and_then(|v| v.into_u16_vec().ok())
+        .unwrap_or_default();
+    let header = Header {
+        columns,
+        rows,
+        pixel_scale,
+        tiepoint,
+        epsg: epsg_from_geokeys(&keys),
+        geographic: geokey(&keys, MODEL_TYPE) == Some(MODEL_GEOGRAPHIC),
+        nodata,
+    };
+    Ok((decoder, header))
+}
+
+/// The cells of `window` (inside the raster) as a [`Dem`] of its own,
+/// decoding only the strips or tiles that meet it: a window of a large tiled
+/// DEM costs memory for the window and one chunk, not for the raster.
+fn read_window<R: Read + Seek>(
+    reader: R,
+    path: &Path,
+    name: String,
+    window: Window,
+) -> Result<Dem> {
+    let fail = |reason: String| Error::Dem {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let (mut decoder, header) = open(reader, path)?;
+    let Window {
+        col0,
+        row0,
+        columns,
+        rows,
+    } = window;
+    if columns == 0
+        || rows == 0
+        || col0 + columns > header.columns
+        || row0 + rows > header.rows
+    {
+        return Err(fail(format!(
+            "window of {columns} x {rows} cells at column {col0}, row {row0} is not inside the {} x {} raster",
+            header.columns, header.rows
+        )));
+    }
+    check_cells(columns, rows, path)?;
+    let (cw, ch) = decoder.chunk_dimensions();
+    let (cw, ch) = (cw as usize, ch as usize);
+    if cw == 0 || ch == 0 {
+        return Err(fail("has chunks of zero size".into()));
+    }
+    let across = header.columns.div_ceil(cw);
+    // NaN marks NoData until the window is sanitised as a whole.
+    let mut raw = vec![f64::NAN; columns * rows];
+    for cy in row0 / ch..=(row0 + rows - 1) / ch {
+        for cx in col0 / cw..=(col0 + columns - 1) / cw {
+            let index = u32::try_from(cy * across + cx)
+                .map_err(|_| fail("has too many chunks".into()))?;
+            let chunk = decoder.read_chunk(index).map_err(|e| fail(describe(e)))?;
+            let values = chunk_values(chunk, header.nodata).map_err(fail)?;
+            // The chunk's data width: edge tiles may be decoded padded or not.
+            let (x0, y0) = (cx * cw, cy * ch);
+            let data_w = cw.min(header.columns - x0);
+            let data_h = ch.min(header.rows - y0);
+            let stride = if values.len() >= cw * data_h && values.len() % cw == 0 {
+                cw
+            } else {
+                data_w
+            };
+            if values.len() < stride * data_h {
+                return Err(fail(format!(
+                    "chunk {index} decoded {} samples for {data_w} x {data_h} cells",
+                    values.len()
+                )));
+            }
+            for y in y0.max(row0)..(y0 + data_h).min(row0 + rows) {
+                let from = x0.max(col0);
+                let to = (x0 + data_w).min(col0 + columns);
+                let src = &values[(y - y0) * stride + (from - x0)..(y - y0) * stride + (to - x0)];
+                let start = (y - row0) * columns + (from - col0);
+                raw[start..start + src.len()].copy_from_slice(src);
+            }
+        }
+    }
+    let sanitised = sanitise(raw.iter().map(|&v| (v, v.is_nan())));
+    let [sx, sy] = header.pixel_scale;
+    let [e0, n0] = header.tiepoint;
+    Ok(Dem {
+        columns,
+        rows,
+        heights: sanitised.heights,
+        pixel_scale: header.pixel_scale,
+        tiepoint: [e0 + col0 as f64 * sx, n0 - row0 as f64 * sy],
+        epsg: header.epsg,
+        geographic: header.geographic,
+        nodata: header.nodata,
+        nodata_cells: sanitised.nodata_cells,
+        min_height: sanitised.min_height,
+        max_height: sanitised.max_height,
+        path: path.to_path_buf(),
+        name,
+        pyramid: Arc::default(),
+    })
+}
+
+/// The samples of a decoded chunk as f64, NoData (compared in the sample's
+/// own type, as [`sanitise_image`] does) as NaN.
+fn chunk_values(image: DecodingResult, nodata: Option<f64>) -> Result<Vec<f64>, String> {
+    fn via_f64(samples: impl Iterator<Item = f64>, nodata: Option<f64>) -> Vec<f64> {
+        samples
+            .map(|s| if Some(s) == nodata { f64::NAN } else { s })
+            .collect()
+    }
+    Ok(match image {
+        DecodingResult::F32(v) => {
+            let nd = nodata.map(|n| n as f32);
+            v.into_iter()
+                .map(|s| if Some(s) == nd { f64::NAN } else { f64::from(s) })
+                .collect()
+        }
+        DecodingResult::F64(v) => via_f64(v.into_iter(), nodata),
+        DecodingResult::I16(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U16(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I8(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U8(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I32(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U32(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
+        DecodingResult::U64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
+        DecodingResult::F16(_) => return Err("16-bit float samples are not supported".into()),
+    })
 }
 
 /// The whole of file `path`. Reading it all first separates "cannot read"
@@ -436,6 +604,14 @@ impl Raw {
 /// the decoder can only mean the bytes ran out.
 fn read_file(path: &Path) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Open file `path` for reading.
+fn open_file(path: &Path) -> Result<std::fs::File> {
+    std::fs::File::open(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
     })
@@ -509,7 +685,7 @@ fn shorten(mut text: String) -> String {
     text
 }
 
-fn read_pixel_scale(decoder: &mut Decoder<Cursor<&[u8]>>) -> Result<[f64; 2], String> {
+fn read_pixel_scale<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<[f64; 2], String> {
     let values = read_f64_tag(
         decoder,
         Tag::ModelPixelScaleTag,
@@ -525,8 +701,8 @@ fn read_pixel_scale(decoder: &mut Decoder<Cursor<&[u8]>>) -> Result<[f64; 2], St
     }
 }
 
-fn read_tiepoint(
-    decoder: &mut Decoder<Cursor<&[u8]>>,
+fn read_tiepoint<R: Read + Seek>(
+    decoder: &mut Decoder<R>,
     [sx, sy]: [f64; 2],
 ) -> Result<[f64; 2], String> {
     let values = read_f64_tag(decoder, Tag::ModelTiepointTag, "ModelTiepointTag (33922)")?;
@@ -550,8 +726,8 @@ fn read_tiepoint(
     }
 }
 
-fn read_f64_tag(
-    decoder: &mut Decoder<Cursor<&[u8]>>,
+fn read_f64_tag<R: Read + Seek>(
+    decoder: &mut Decoder<R>,
     tag: Tag,
     name: &str,
 ) -> Result<Vec<f64>, String> {
@@ -565,7 +741,7 @@ fn read_f64_tag(
 }
 
 /// GDAL writes NoData as ASCII text, e.g. "-3.40282299999999995e+38".
-fn read_nodata(decoder: &mut Decoder<Cursor<&[u8]>>) -> Result<Option<f64>, String> {
+fn read_nodata<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<Option<f64>, String> {
     let text = match decoder.find_tag(Tag::GdalNodata) {
         Ok(Some(value)) => value
             .into_string()
@@ -684,12 +860,17 @@ pub const DATA_DIR_ENV: &str = "NMOPSO_DATA_DIR";
 /// File names of the DEMs built into the binary: the crate's `data/` (see
 /// `data/README.md` for their provenance and licence), which the built-in
 /// scenarios `christmas-1` .. `christmas-4` plan over.
-pub const BUILT_IN_DEMS: [&str; 2] = ["ChrismasTerrain.tif", "ChrismasTerrain2.tif"];
+pub const BUILT_IN_DEMS: [&str; 3] = [
+    "ChrismasTerrain.tif",
+    "ChrismasTerrain2.tif",
+    "ChristmasGeo.tif",
+];
 
 /// The bytes of each of [`BUILT_IN_DEMS`], in the same order.
-const BUILT_IN_BYTES: [&[u8]; 2] = [
+const BUILT_IN_BYTES: [&[u8]; 3] = [
     include_bytes!("../data/ChrismasTerrain.tif"),
     include_bytes!("../data/ChrismasTerrain2.tif"),
+    include_bytes!("../data/ChristmasGeo.tif"),
 ];
 
 /// The GeoTIFF bytes of the DEM built into the binary under file name `name`.
@@ -728,6 +909,38 @@ impl DemSource {
             DemSource::BuiltIn(name) => {
                 Dem::decode(self.built_in_bytes(name)?, self.path(), (*name).to_string())
             }
+        }
+    }
+
+    /// The DEM's tags (size, georeferencing, CRS, NoData), without decoding
+    /// its samples.
+    pub fn header(&self) -> Result<Header> {
+        let path = self.path();
+        match self {
+            DemSource::File(p) => open(BufReader::new(open_file(p)?), &path).map(|(_, h)| h),
+            DemSource::BuiltIn(name) => {
+                open(Cursor::new(self.built_in_bytes(name)?), &path).map(|(_, h)| h)
+            }
+        }
+    }
+
+    /// The cells of `window` as a DEM of their own (its tiepoint moved to
+    /// the window's corner), decoding only the strips or tiles that meet it.
+    pub fn read_window(&self, window: Window) -> Result<Dem> {
+        let path = self.path();
+        match self {
+            DemSource::File(p) => read_window(
+                BufReader::new(open_file(p)?),
+                &path,
+                file_name(p),
+                window,
+            ),
+            DemSource::BuiltIn(name) => read_window(
+                Cursor::new(self.built_in_bytes(name)?),
+                &path,
+                (*name).to_string(),
+                window,
+            ),
         }
     }
 

@@ -1209,7 +1209,7 @@ fn plan_replaces_an_existing_output_file() {
 }
 
 #[test]
-fn scenarios_lists_the_five_builtins() {
+fn scenarios_lists_the_six_builtins() {
     let sb = Sandbox::new();
     let out = sb.run(["scenarios"]);
     let stdout = text(&out.stdout);
@@ -1225,7 +1225,8 @@ fn scenarios_lists_the_five_builtins() {
             "christmas-1",
             "christmas-2",
             "christmas-3",
-            "christmas-4"
+            "christmas-4",
+            "christmas-geo"
         ],
         "{stdout}"
     );

@@ -45,6 +45,18 @@ const DEMS: [Shipped; 2] = [
     },
 ];
 
+/// `ChristmasGeo.tif`, `ChrismasTerrain2.tif` warped to EPSG:4326 with
+/// GDAL (the command is in `data/README.md`); its checksums and size are
+/// GDAL's (python3-gdal, numpy), not this crate's.
+const GEO: Shipped = Shipped {
+    name: "ChristmasGeo.tif",
+    samples_sha256: "d7abcb53ef49b3dabee802b4290b598f0701ba864a5229fef2a41ddeca2fd00f",
+    file_sha256: "aaa8a97d8bd04766fcd90f940184c3ead6af5c21c57442fd4963bb1b02cbbfad",
+    columns: 930,
+    rows: 998,
+    tiepoint: [105.571_555_375_510_84, -10.463_773_698_530_048],
+};
+
 /// The originals' `GDAL_NODATA` tag text, which the shipped copies keep.
 const GDAL_NODATA_TEXT: &str = "-3.40282299999999995e+38";
 
@@ -71,7 +83,7 @@ fn sha256_hex_matches_a_known_digest() {
 
 #[test]
 fn shipped_files_decode_to_the_originals_samples() {
-    for dem in DEMS {
+    for dem in DEMS.into_iter().chain([GEO]) {
         let name = dem.name;
         let source = DemSource::File(data_dir().join(name));
         let samples = source.raw_sample_bytes().unwrap_or_else(|e| panic!("{e}"));
@@ -90,8 +102,9 @@ fn shipped_files_decode_to_the_originals_samples() {
 
 #[test]
 fn built_in_copies_are_the_shipped_files() {
-    assert_eq!(BUILT_IN_DEMS, DEMS.map(|d| d.name));
-    for dem in DEMS {
+    assert_eq!(BUILT_IN_DEMS[..2], DEMS.map(|d| d.name));
+    assert_eq!(BUILT_IN_DEMS[2], GEO.name);
+    for dem in DEMS.into_iter().chain([GEO]) {
         let name = dem.name;
         let bytes = built_in_dem(name).expect("built in");
         assert_eq!(sha256_hex(bytes), dem.file_sha256, "{name}: built-in bytes");
@@ -143,6 +156,23 @@ fn shipped_files_keep_the_georeferencing() {
 }
 
 #[test]
+fn the_geographic_copy_keeps_gdals_georeferencing() {
+    for source in [
+        DemSource::File(data_dir().join(GEO.name)),
+        DemSource::BuiltIn(GEO.name),
+    ] {
+        let dem = source.read().unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!((dem.columns(), dem.rows()), (GEO.columns, GEO.rows));
+        assert_eq!(dem.tiepoint(), GEO.tiepoint);
+        assert_eq!(dem.pixel_scale(), [4.543679561146669e-05; 2]);
+        assert_eq!(dem.epsg(), Some(4326));
+        assert!(dem.geographic());
+        // GDAL's count of NoData cells (the sea and the warp's corners).
+        assert_eq!(dem.nodata_cells(), 56_692);
+    }
+}
+
+#[test]
 fn built_in_dems_report_a_built_in_path() {
     let dem = DemSource::BuiltIn("ChrismasTerrain2.tif").read().unwrap();
     assert_eq!(dem.path(), Path::new("built-in:ChrismasTerrain2.tif"));
@@ -153,7 +183,7 @@ fn built_in_dems_report_a_built_in_path() {
 #[test]
 fn readme_records_the_checksums_tested_here() {
     let readme = std::fs::read_to_string(data_dir().join("README.md")).expect("data/README.md");
-    for dem in DEMS {
+    for dem in DEMS.into_iter().chain([GEO]) {
         for sha in [dem.samples_sha256, dem.file_sha256] {
             let line = format!("{sha}  {} ", dem.name);
             assert!(readme.contains(&line), "data/README.md lacks `{line}`");

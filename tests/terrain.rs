@@ -628,7 +628,7 @@ fn locate_failure_lists_every_directory_and_the_built_in_copies() {
     assert!(
         message.ends_with(
             "./data/no-such-dem-anywhere.tif, \
-             built into the binary: ChrismasTerrain.tif, ChrismasTerrain2.tif"
+             built into the binary: ChrismasTerrain.tif, ChrismasTerrain2.tif, ChristmasGeo.tif"
         ),
         "{message}"
     );

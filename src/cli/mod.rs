@@ -14,7 +14,7 @@ use crate::metrics::FrontMetrics;
 use crate::optim::{Algorithm, Evaluator, run_algorithm};
 use crate::outputs::{self as out, Format};
 use crate::params::Params;
-use crate::problem::Terrain;
+use crate::problem::{Frame, Terrain};
 use crate::run::{Budget, Progress};
 use crate::scenario::{BUILTIN_NAMES, Source, builtin};
 use crate::{Error, Result};
@@ -249,15 +249,35 @@ fn scenarios() -> Result<()> {
                 ""
             };
             crate::say!(
-                "{name:<12} {:<6} {terrain:<26} {} threats, start {:?} goal {:?}{default}",
+                "{name:<12} {:<6} {terrain:<26} {} threats, start {} goal {}{default}",
                 format!("{:?}", s.frame).to_lowercase(),
                 s.threats.len(),
-                s.start,
-                s.goal
+                s.start.shown(),
+                s.goal.shown()
             );
         }
     }
     Ok(())
+}
+
+/// What the problem's frame is, for `validate`.
+fn frame_description(problem: &crate::problem::Problem) -> String {
+    use crate::geo::Georef;
+    match (problem.frame, problem.georef) {
+        (Frame::Grid, _) => "grid (1-based raster column / row; lengths in pixels)".into(),
+        (Frame::Local, _) => "local (metres east / north of the origin over flat ground)".into(),
+        (Frame::Map, Some(Georef::Map { epsg })) => format!(
+            "map (easting / northing in metres, EPSG:{epsg} {})",
+            crate::geo::crs_name(epsg).unwrap_or_default()
+        ),
+        (Frame::Geo, Some(Georef::Geo { origin, .. })) => format!(
+            "geo (planned in metres east / north of lat {}, lon {}: {})",
+            origin.lat,
+            origin.lon,
+            crate::geo::tmerc(origin)
+        ),
+        (frame, _) => format!("{frame:?}").to_lowercase(),
+    }
 }
 
 fn validate(args: &ValidateArgs) -> Result<()> {
@@ -265,7 +285,42 @@ fn validate(args: &ValidateArgs) -> Result<()> {
     let problem = source.problem(args.data_dir.as_deref(), None)?;
     let b = problem.bounds;
     crate::say!("scenario {} ({}): valid", problem.name, source.origin);
+    crate::say!("frame: {}", frame_description(&problem));
     match &problem.terrain {
+        Terrain::Raster(r) => {
+            if let crate::scenario::TerrainSpec::Dem(name) = &source.scenario.terrain {
+                let dem = crate::terrain::locate(name, args.data_dir.as_deref(), source.dir.as_deref())?;
+                let h = dem.header()?;
+                let crs = h.epsg.map_or("unknown".to_string(), |e| {
+                    format!(
+                        "EPSG:{e} ({})",
+                        crate::geo::crs_name(e).unwrap_or_else(|| "name unknown".into())
+                    )
+                });
+                crate::say!(
+                    "terrain: {}, {} x {} cells, CRS {crs}",
+                    dem.path().display(),
+                    h.columns,
+                    h.rows
+                );
+            }
+            let [dx, dy] = r.spacing();
+            crate::say!(
+                "  pixel {dx:.3} x {dy:.3} m{}",
+                if problem.frame == Frame::Geo { " (the DEM resampled into the local frame)" } else { "" }
+            );
+            crate::say!(
+                "  planning area x [{:.2}, {:.2}], y [{:.2}, {:.2}] m: {:.0} x {:.0} m, {} x {} samples",
+                b.x[0], b.x[1], b.y[0], b.y[1],
+                b.x[1] - b.x[0], b.y[1] - b.y[0],
+                r.columns(), r.rows()
+            );
+            crate::say!(
+                "  ground {:.1} .. {:.1} m in the area (NoData and heights below 0 read as 0)",
+                r.min_height(),
+                r.max_height()
+            );
+        }
         Terrain::Flat(h) => crate::say!(
             "terrain: flat at {h} m, map {} x {} m",
             b.x[1] - b.x[0],

@@ -1,0 +1,352 @@
+//! The metric frames' ground: the planning area of a `map` or `geo`
+//! scenario and the [`Raster`] of heights over it, read from the DEM once at
+//! load (only the strips or tiles the area needs).
+//!
+//! - `map`: the frame is the DEM's projected CRS (easting, northing in
+//!   metres), the samples are the DEM's cell centres inside the area.
+//! - `geo`: the frame is a transverse Mercator centred on the mission
+//!   ([`crate::geo::tmerc`]); the DEM, in any CRS `proj4rs` knows (EPSG:4326
+//!   included), is resampled bilinearly onto a square grid in that frame,
+//!   as fine as the DEM's own cells near the centre.
+//!
+//! Both are rebuilt from what a front file records (the DEM's name, the
+//! frame, the area's bounds and, for `geo`, the origin and spacing) by the
+//! same functions, so `render` and `export` see the ground `plan` saw.
+
+use crate::geo::{self, Georef};
+use crate::raster::Raster;
+use crate::scenario::Origin;
+use crate::terrain::{DemSource, Header, MAX_CELLS, Window};
+use crate::{Error, Result};
+use proj4rs::Proj;
+
+/// A horizontal rectangle of the frame, `[x_min, x_max] x [y_min, y_max]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rect {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+}
+
+impl Rect {
+    /// The bounding box of `points` grown by `margin` on every side.
+    pub fn around(points: &[[f64; 2]], margin: f64) -> Rect {
+        let fold = |k: usize, f: fn(f64, f64) -> f64, init: f64| {
+            points.iter().map(|p| p[k]).fold(init, f)
+        };
+        Rect {
+            x: [
+                fold(0, f64::min, f64::INFINITY) - margin,
+                fold(0, f64::max, f64::NEG_INFINITY) + margin,
+            ],
+            y: [
+                fold(1, f64::min, f64::INFINITY) - margin,
+                fold(1, f64::max, f64::NEG_INFINITY) + margin,
+            ],
+        }
+    }
+
+    /// The part of `self` inside `other` (possibly empty: max < min).
+    pub fn clip(self, other: Rect) -> Rect {
+        Rect {
+            x: [self.x[0].max(other.x[0]), self.x[1].min(other.x[1])],
+            y: [self.y[0].max(other.y[0]), self.y[1].min(other.y[1])],
+        }
+    }
+
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        (self.x[0]..=self.x[1]).contains(&x) && (self.y[0]..=self.y[1]).contains(&y)
+    }
+
+    /// `[x0, x1] x [y0, y1]`, as messages name an area (to the centimetre).
+    pub fn describe(&self) -> String {
+        format!(
+            "[{:.2}, {:.2}] x [{:.2}, {:.2}]",
+            self.x[0], self.x[1], self.y[0], self.y[1]
+        )
+    }
+}
+
+/// The ground of a metric frame and how the frame sits on the Earth.
+#[derive(Debug, Clone)]
+pub struct Ground {
+    pub raster: Raster,
+    pub georef: Georef,
+}
+
+impl Ground {
+    /// The planning area: the rectangle the samples cover.
+    pub fn area(&self) -> Rect {
+        let (x, y) = self.raster.extent();
+        Rect { x, y }
+    }
+}
+
+/// An [`Error::Field`] about the DEM named `name` in `origin`'s `terrain.dem`.
+fn dem_error(origin: &str, name: &str, reason: impl Into<String>) -> Error {
+    Error::field(origin, "terrain.dem", name, reason.into())
+}
+
+/// The DEM's projection, for a frame that needs one: errors for a DEM
+/// without a CRS, or one `proj4rs` does not know.
+fn dem_proj(header: &Header, frame: &str, origin: &str, name: &str) -> Result<(u32, Proj)> {
+    let epsg = header.epsg.ok_or_else(|| {
+        dem_error(
+            origin,
+            name,
+            format!("names no CRS (no EPSG code in its GeoKeys); frame `{frame}` needs one"),
+        )
+    })?;
+    let proj = geo::epsg_proj(epsg)
+        .map_err(|_| dem_error(origin, name, format!("its CRS EPSG:{epsg} is not one this build knows")))?;
+    Ok((epsg, proj))
+}
+
+/// Model coordinates of the centre of cell `(i, j)` (0-based) of `header`.
+fn cell_centre(h: &Header, i: f64, j: f64) -> [f64; 2] {
+    let [sx, sy] = h.pixel_scale;
+    let [e0, n0] = h.tiepoint;
+    [e0 + (i + 0.5) * sx, n0 - (j + 0.5) * sy]
+}
+
+/// The `map` frame's ground: the DEM's cells whose centres lie in `want`
+/// (bounds in the DEM's CRS; `None`: the whole DEM).
+///
+/// Errors: a DEM without a CRS, in a geographic CRS or one not in metres;
+/// an area holding fewer than 2 x 2 cell centres.
+pub fn map_ground(source: &DemSource, name: &str, want: Option<Rect>, origin: &str) -> Result<Ground> {
+    let header = source.header()?;
+    let (epsg, proj) = dem_proj(&header, "map", origin, name)?;
+    if header.geographic || proj.is_latlong() {
+        return Err(dem_error(
+            origin,
+            name,
+            format!("is in a geographic CRS (EPSG:{epsg}, degrees); frame `map` needs a projected CRS in metres: use frame `geo`"),
+        ));
+    }
+    if proj.to_meter() != 1.0 {
+        return Err(dem_error(
+            origin,
+            name,
+            format!("its CRS EPSG:{epsg} is not in metres (1 unit = {} m); frame `map` needs metres: use frame `geo`", proj.to_meter()),
+        ));
+    }
+    let (w, h) = (header.columns, header.rows);
+    let [sx, sy] = header.pixel_scale;
+    let [e0, n0] = header.tiepoint;
+    let whole = Rect {
+        x: [cell_centre(&header, 0.0, 0.0)[0], cell_centre(&header, (w - 1) as f64, 0.0)[0]],
+        y: [cell_centre(&header, 0.0, (h - 1) as f64)[1], cell_centre(&header, 0.0, 0.0)[1]],
+    };
+    let area = want.map_or(whole, |r| r.clip(whole));
+    // Cell centres inside the area, with a tolerance for the rounding of
+    // bounds that are themselves cell centres (a front file's).
+    const EPS: f64 = 1e-6;
+    let i0 = ((area.x[0] - e0) / sx - 0.5 - EPS).ceil().max(0.0);
+    let i1 = ((area.x[1] - e0) / sx - 0.5 + EPS).floor().min((w - 1) as f64);
+    let j0 = ((n0 - area.y[1]) / sy - 0.5 - EPS).ceil().max(0.0);
+    let j1 = ((n0 - area.y[0]) / sy - 0.5 + EPS).floor().min((h - 1) as f64);
+    if !(i1 > i0 && j1 > j0) {
+        return Err(dem_error(
+            origin,
+            name,
+            format!(
+                "the planning area {} holds fewer than 2 x 2 of its cell centres (the DEM covers {})",
+                area.describe(),
+                whole.describe()
+            ),
+        ));
+    }
+    let window = Window {
+        col0: i0 as usize,
+        row0: j0 as usize,
+        columns: (i1 - i0) as usize + 1,
+        rows: (j1 - j0) as usize + 1,
+    };
+    let dem = source.read_window(window)?;
+    let raster = Raster::new(
+        cell_centre(&header, i0, j0),
+        [sx, sy],
+        window.columns,
+        window.rows,
+        dem.heights().to_vec(),
+    )
+    .map_err(|reason| dem_error(origin, name, reason))?
+    .with_name(name);
+    Ok(Ground {
+        raster,
+        georef: Georef::Map { epsg },
+    })
+}
+
+/// Points along the boundary of the rectangle of cell centres `[i0, i1] x
+/// [j0, j1]` (raster indices), `per_side` a side, corners included.
+fn boundary(i: [f64; 2], j: [f64; 2], per_side: usize) -> Vec<[f64; 2]> {
+    let mut out = Vec::with_capacity(4 * per_side + 4);
+    for k in 0..=per_side {
+        let t = k as f64 / per_side as f64;
+        let (u, v) = (i[0] + t * (i[1] - i[0]), j[0] + t * (j[1] - j[0]));
+        out.extend([[u, j[0]], [u, j[1]], [i[0], v], [i[1], v]]);
+    }
+    out
+}
+
+/// Sides of the DEM footprint sampled when it is put in the local frame.
+const FOOTPRINT_POINTS: usize = 64;
+
+/// The `geo` frame's ground: the DEM resampled onto a square grid in the
+/// transverse Mercator frame centred on `centre`, over `want` (frame
+/// metres; `None`: the largest rectangle inside the DEM's footprint),
+/// clipped to the DEM. `spacing` (metres) is the grid's; `None` takes the
+/// DEM's own cell size at the centre (the shorter side).
+///
+/// Errors: a DEM without a CRS; an area outside the DEM or smaller than
+/// 2 x 2 samples; more than [`MAX_CELLS`] samples.
+pub fn geo_ground(
+    source: &DemSource,
+    name: &str,
+    centre: Origin,
+    want: Option<Rect>,
+    spacing: Option<f64>,
+    origin: &str,
+) -> Result<Ground> {
+    let header = source.header()?;
+    let (_, dem) = dem_proj(&header, "geo", origin, name)?;
+    let tm = geo::proj(&geo::tmerc(centre))?;
+    let fail = |reason: String| dem_error(origin, name, reason);
+    let (w, h) = (header.columns as f64, header.rows as f64);
+    // The footprint of the DEM's cell centres in the local frame, and the
+    // rectangle inside it: west and east sides bound x, south and north y.
+    let to_tm = |i: f64, j: f64| {
+        let [mx, my] = cell_centre(&header, i, j);
+        geo::convert(&dem, &tm, mx, my)
+    };
+    let mut inside = Rect {
+        x: [f64::NEG_INFINITY, f64::INFINITY],
+        y: [f64::NEG_INFINITY, f64::INFINITY],
+    };
+    for k in 0..=FOOTPRINT_POINTS {
+        let t = k as f64 / FOOTPRINT_POINTS as f64;
+        let west = to_tm(0.0, t * (h - 1.0)).map_err(&fail)?;
+        let east = to_tm(w - 1.0, t * (h - 1.0)).map_err(&fail)?;
+        let north = to_tm(t * (w - 1.0), 0.0).map_err(&fail)?;
+        let south = to_tm(t * (w - 1.0), h - 1.0).map_err(&fail)?;
+        inside.x = [inside.x[0].max(west[0]), inside.x[1].min(east[0])];
+        inside.y = [inside.y[0].max(south[1]), inside.y[1].min(north[1])];
+    }
+    let area = want.map_or(inside, |r| r.clip(inside));
+    let spacing = match spacing {
+        Some(s) => s,
+        None => {
+            // The DEM's cell at the centre, measured in the local frame.
+            let c = geo::convert(&tm, &dem, 0.0, 0.0).map_err(&fail)?;
+            let [sx, sy] = header.pixel_scale;
+            let east = geo::convert(&dem, &tm, c[0] + sx, c[1]).map_err(&fail)?;
+            let north = geo::convert(&dem, &tm, c[0], c[1] + sy).map_err(&fail)?;
+            let here = geo::convert(&dem, &tm, c[0], c[1]).map_err(&fail)?;
+            let d = |p: [f64; 2]| (p[0] - here[0]).hypot(p[1] - here[1]);
+            d(east).min(d(north))
+        }
+    };
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(fail(format!("its cells measure {spacing} m in the local frame")));
+    }
+    let count = |len: f64| (len / spacing + 1e-9).floor() + 1.0;
+    let (columns, rows) = (count(area.x[1] - area.x[0]), count(area.y[1] - area.y[0]));
+    if !(columns >= 2.0 && rows >= 2.0) {
+        return Err(fail(format!(
+            "the planning area {} (in the local frame) is smaller than 2 x 2 samples {spacing:.3} m apart inside the DEM (whose footprint holds {})",
+            area.describe(),
+            inside.describe()
+        )));
+    }
+    if columns * rows > MAX_CELLS as f64 {
+        return Err(fail(format!(
+            "the planning area {} needs {columns} x {rows} samples {spacing:.3} m apart, more than the {MAX_CELLS} a ground grid may have; set a smaller `area.margin`",
+            area.describe()
+        )));
+    }
+    let (columns, rows) = (columns as usize, rows as usize);
+    let grid_origin = [area.x[0], area.y[1]];
+    let point = |i: f64, j: f64| [grid_origin[0] + i * spacing, grid_origin[1] - j * spacing];
+
+    // The DEM cells under the grid: its boundary in raster indices, grown by
+    // two cells for the bilinear neighbours and the curvature of the sides.
+    let to_raster = |p: [f64; 2]| -> std::result::Result<[f64; 2], String> {
+        let [mx, my] = geo::convert(&tm, &dem, p[0], p[1])?;
+        let [sx, sy] = header.pixel_scale;
+        let [e0, n0] = header.tiepoint;
+        Ok([(mx - e0) / sx - 0.5, (n0 - my) / sy - 0.5])
+    };
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let last = [(columns - 1) as f64, (rows - 1) as f64];
+    for b in boundary([0.0, last[0]], [0.0, last[1]], FOOTPRINT_POINTS) {
+        let r = to_raster(point(b[0], b[1])).map_err(&fail)?;
+        for k in 0..2 {
+            lo[k] = lo[k].min(r[k]);
+            hi[k] = hi[k].max(r[k]);
+        }
+    }
+    let col0 = (lo[0].floor() - 2.0).max(0.0) as usize;
+    let row0 = (lo[1].floor() - 2.0).max(0.0) as usize;
+    let col1 = ((hi[0].ceil() + 2.0) as usize).min(header.columns - 1);
+    let row1 = ((hi[1].ceil() + 2.0) as usize).min(header.rows - 1);
+    if col1 <= col0 || row1 <= row0 {
+        return Err(fail(format!("the planning area {} is outside the DEM", area.describe())));
+    }
+    let window = Window {
+        col0,
+        row0,
+        columns: col1 - col0 + 1,
+        rows: row1 - row0 + 1,
+    };
+    let cells = source.read_window(window)?;
+    // The window as a raster in raster-index units (x = column, y = minus
+    // the row), whose bilinear lookup does the resampling.
+    let source_grid = Raster::new(
+        [col0 as f64, -(row0 as f64)],
+        [1.0, 1.0],
+        window.columns,
+        window.rows,
+        cells.heights().to_vec(),
+    )
+    .map_err(&fail)?;
+    let mut heights = Vec::with_capacity(columns * rows);
+    for j in 0..rows {
+        for i in 0..columns {
+            let [u, v] = to_raster(point(i as f64, j as f64)).map_err(&fail)?;
+            heights.push(source_grid.height_at(u, -v) as f32);
+        }
+    }
+    let raster = Raster::new(grid_origin, [spacing, spacing], columns, rows, heights)
+        .map_err(&fail)?
+        .with_name(name);
+    Ok(Ground {
+        raster,
+        georef: Georef::Geo {
+            origin: centre,
+            spacing,
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rectangles_grow_and_clip() {
+        let r = Rect::around(&[[10.0, 50.0], [30.0, 20.0]], 5.0);
+        assert_eq!(r, Rect { x: [5.0, 35.0], y: [15.0, 55.0] });
+        let c = r.clip(Rect { x: [0.0, 20.0], y: [30.0, 100.0] });
+        assert_eq!(c, Rect { x: [5.0, 20.0], y: [30.0, 55.0] });
+        assert!(c.contains(5.0, 55.0) && !c.contains(4.9, 40.0));
+    }
+
+    #[test]
+    fn the_boundary_has_its_corners() {
+        let b = boundary([0.0, 4.0], [0.0, 2.0], 2);
+        for corner in [[0.0, 0.0], [4.0, 0.0], [0.0, 2.0], [4.0, 2.0]] {
+            assert!(b.contains(&corner), "{corner:?}");
+        }
+    }
+}

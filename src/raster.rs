@@ -1,0 +1,474 @@
+//! The ground of the metric frames, `map` and `geo`: height samples on a
+//! regular grid in the planning frame (metres), with bilinear interpolation
+//! between them, and the terrain check along a segment.
+//!
+//! Sample (i, j) (0-based column and row, rows running south) is at frame
+//! point `(x0 + i dx, y0 - j dy)`. In `map` the samples are the DEM's cell
+//! centres, in the DEM's projected CRS; in `geo` they are the DEM resampled
+//! once, at load, onto a grid in the local transverse Mercator frame.
+//! Outside the grid the height is that of the nearest edge (lookups clamp),
+//! though paths stay inside the planning area, which the grid covers.
+//!
+//! The check of a segment samples it at most half a spacing apart, both ends
+//! included, and holds each sample's height above the bilinear ground to the
+//! band. Most segments are decided without reading a sample: the bilinear
+//! surface over the span between four samples lies within their minimum and
+//! maximum, so a min/max pyramid over those spans bounds the ground under a
+//! whole run of samples, and the run is passed (or failed) at once when its
+//! altitude clears (or misses) the band over the bound. Those decisions keep
+//! a margin of [`clearance::MARGIN`] so the answer is the one sample by
+//! sample gives.
+
+use crate::clearance::{self, GroundStep, MARGIN, SegmentClearance};
+use std::sync::{Arc, OnceLock};
+
+/// Most samples one segment is checked at: a segment this long is not a
+/// path in a planning area (whose grid has at most [`crate::terrain::MAX_CELLS`]
+/// samples), so the cap only keeps garbage from looping.
+const MAX_SAMPLES: f64 = 1e7;
+
+/// Runs of at most this many samples are checked one by one.
+const LEAF: usize = 8;
+
+/// Heights on a regular metric grid (see the module's documentation).
+///
+/// Invariant: `columns >= 2`, `rows >= 2`, `heights.len() == columns *
+/// rows`, every height finite.
+#[derive(Debug, Clone)]
+pub struct Raster {
+    origin: [f64; 2],
+    spacing: [f64; 2],
+    columns: usize,
+    rows: usize,
+    heights: Vec<f32>,
+    min_height: f64,
+    max_height: f64,
+    /// The DEM file name the samples came from (what front files record).
+    name: String,
+    /// Min/max of the spans between samples, built on first use.
+    spans: Arc<OnceLock<Spans>>,
+}
+
+impl Raster {
+    /// A raster of `columns` x `rows` `heights` (row-major, first row
+    /// northernmost), sample (0, 0) at `origin`, `spacing` apart.
+    ///
+    /// Errors (as a reason): fewer than 2 x 2 samples, a height count that
+    /// does not match, a spacing that is not finite and positive, or a
+    /// height that is not finite.
+    pub fn new(
+        origin: [f64; 2],
+        spacing: [f64; 2],
+        columns: usize,
+        rows: usize,
+        heights: Vec<f32>,
+    ) -> Result<Raster, String> {
+        if columns < 2 || rows < 2 || Some(heights.len()) != columns.checked_mul(rows) {
+            return Err(format!(
+                "a ground grid needs at least 2 x 2 samples (has {columns} x {rows}, {} heights)",
+                heights.len()
+            ));
+        }
+        if !spacing.iter().all(|s| s.is_finite() && *s > 0.0)
+            || !origin.iter().all(|o| o.is_finite())
+        {
+            return Err(format!(
+                "the ground grid's origin {origin:?} and spacing {spacing:?} must be finite, the spacing > 0"
+            ));
+        }
+        let mut min = f64::INFINITY;
+        let mut max = f64::NEG_INFINITY;
+        for &h in &heights {
+            if !h.is_finite() {
+                return Err(format!("the ground grid holds a height of {h}"));
+            }
+            min = min.min(f64::from(h));
+            max = max.max(f64::from(h));
+        }
+        Ok(Raster {
+            origin,
+            spacing,
+            columns,
+            rows,
+            heights,
+            min_height: min,
+            max_height: max,
+            name: String::new(),
+            spans: Arc::default(),
+        })
+    }
+
+    /// The same raster, recorded as coming from DEM file `name`.
+    pub fn with_name(mut self, name: impl Into<String>) -> Raster {
+        self.name = name.into();
+        self
+    }
+
+    /// The DEM file name the samples came from; empty if none.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Frame coordinates of sample (0, 0), the north-west corner sample.
+    pub fn origin(&self) -> [f64; 2] {
+        self.origin
+    }
+
+    /// Distance between neighbouring samples `(dx, dy)`, metres.
+    pub fn spacing(&self) -> [f64; 2] {
+        self.spacing
+    }
+
+    pub fn columns(&self) -> usize {
+        self.columns
+    }
+
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// All heights, row-major, first row northernmost.
+    pub fn heights(&self) -> &[f32] {
+        &self.heights
+    }
+
+    /// The area the samples cover, `([x_min, x_max], [y_min, y_max])`.
+    pub fn extent(&self) -> ([f64; 2], [f64; 2]) {
+        let [x0, y0] = self.origin;
+        let [dx, dy] = self.spacing;
+        (
+            [x0, x0 + (self.columns - 1) as f64 * dx],
+            [y0 - (self.rows - 1) as f64 * dy, y0],
+        )
+    }
+
+    pub fn min_height(&self) -> f64 {
+        self.min_height
+    }
+
+    pub fn max_height(&self) -> f64 {
+        self.max_height
+    }
+
+    /// Lowest and highest sample whose span meets `[x0, x1] x [y0, y1]`:
+    /// bounds of the bilinear ground there.
+    pub fn range_in(&self, x: [f64; 2], y: [f64; 2]) -> (f64, f64) {
+        let (i0, j0) = self.span_of(x[0], y[1]);
+        let (i1, j1) = self.span_of(x[1], y[0]);
+        self.spans().range(i0, i1, j0, j1)
+    }
+
+    /// Fractional sample coordinates of frame point `(x, y)`, clamped into
+    /// the grid (NaN clamps to 0).
+    #[inline(always)]
+    fn grid(&self, x: f64, y: f64) -> (f64, f64) {
+        let u = ((x - self.origin[0]) / self.spacing[0])
+            .max(0.0)
+            .min((self.columns - 1) as f64);
+        let v = ((self.origin[1] - y) / self.spacing[1])
+            .max(0.0)
+            .min((self.rows - 1) as f64);
+        (u, v)
+    }
+
+    /// The span (i, j) holding frame point `(x, y)`: between samples i, i + 1
+    /// and rows j, j + 1.
+    #[inline(always)]
+    fn span_of(&self, x: f64, y: f64) -> (usize, usize) {
+        let (u, v) = self.grid(x, y);
+        (
+            (u as usize).min(self.columns - 2),
+            (v as usize).min(self.rows - 2),
+        )
+    }
+
+    /// The bilinear ground height at frame point `(x, y)`.
+    #[inline]
+    pub fn height_at(&self, x: f64, y: f64) -> f64 {
+        let (u, v) = self.grid(x, y);
+        let i = (u as usize).min(self.columns - 2);
+        let j = (v as usize).min(self.rows - 2);
+        let (fu, fv) = (u - i as f64, v - j as f64);
+        let at = |i: usize, j: usize| {
+            self.heights
+                .get(j * self.columns + i)
+                .map_or(0.0, |&h| f64::from(h))
+        };
+        let north = at(i, j) + fu * (at(i + 1, j) - at(i, j));
+        let south = at(i, j + 1) + fu * (at(i + 1, j + 1) - at(i, j + 1));
+        north + fv * (south - north)
+    }
+
+    fn spans(&self) -> &Spans {
+        self.spans.get_or_init(|| Spans::new(self))
+    }
+
+    /// Number of sample intervals on the segment `a`-`b`: its horizontal
+    /// length over half the smaller spacing, rounded up, at least 1.
+    fn intervals(&self, a: [f64; 3], b: [f64; 3]) -> usize {
+        let step = 0.5 * self.spacing[0].min(self.spacing[1]);
+        let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / step).ceil();
+        if n.is_nan() { 1 } else { n.clamp(1.0, MAX_SAMPLES) as usize }
+    }
+
+    /// Whether every sample of the segment `a`-`b` (`[x, y, z_abs]`,
+    /// altitude linear along it) is between `h_min` and `h_max` above the
+    /// bilinear ground.
+    pub fn segment_in_band(&self, a: [f64; 3], b: [f64; 3], h_min: f64, h_max: f64) -> bool {
+        let run = Run::new(a, b, self.intervals(a, b));
+        self.run_in_band(&run, 0, run.n, h_min, h_max)
+    }
+
+    fn run_in_band(&self, run: &Run, k0: usize, k1: usize, h_min: f64, h_max: f64) -> bool {
+        if k1 - k0 <= LEAF {
+            return (k0..=k1).all(|k| {
+                let [x, y, z] = run.at(k);
+                let agl = z - self.height_at(x, y);
+                agl >= h_min && agl <= h_max
+            });
+        }
+        let (p, q) = (run.at(k0), run.at(k1));
+        let (lo, hi) = self.range_in([p[0].min(q[0]), p[0].max(q[0])], [
+            p[1].min(q[1]),
+            p[1].max(q[1]),
+        ]);
+        let (z_lo, z_hi) = (p[2].min(q[2]), p[2].max(q[2]));
+        if z_lo - hi - MARGIN >= h_min && z_hi - lo + MARGIN <= h_max {
+            return true;
+        }
+        if z_hi - lo + MARGIN < h_min || z_lo - hi - MARGIN > h_max {
+            return false;
+        }
+        let mid = k0 + (k1 - k0) / 2;
+        self.run_in_band(run, k0, mid, h_min, h_max) && self.run_in_band(run, mid, k1, h_min, h_max)
+    }
+
+    /// The lowest and highest height above ground over the samples of the
+    /// segment `a`-`b`, and where they are.
+    pub fn segment_clearance(&self, a: [f64; 3], b: [f64; 3]) -> SegmentClearance {
+        let run = Run::new(a, b, self.intervals(a, b));
+        let mut c = SegmentClearance::default();
+        for k in 0..=run.n {
+            let [x, y, z] = run.at(k);
+            c.add(run.t(k), z - self.height_at(x, y));
+        }
+        c
+    }
+
+    /// The ground under the segment `a`-`b` as one step per sample, ordered
+    /// along it.
+    pub fn ground_under(&self, a: [f64; 3], b: [f64; 3]) -> Vec<GroundStep> {
+        let run = Run::new(a, b, self.intervals(a, b));
+        let half = 0.5 / run.n as f64;
+        (0..=run.n)
+            .map(|k| {
+                let [x, y, _] = run.at(k);
+                let t = run.t(k);
+                GroundStep {
+                    ta: (t - half).max(0.0),
+                    tb: (t + half).min(1.0),
+                    ground: self.height_at(x, y),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The samples of one segment: `n` intervals, `n + 1` points.
+struct Run {
+    a: [f64; 3],
+    d: [f64; 3],
+    b: [f64; 3],
+    n: usize,
+}
+
+impl Run {
+    fn new(a: [f64; 3], b: [f64; 3], n: usize) -> Run {
+        Run {
+            a,
+            d: [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+            b,
+            n,
+        }
+    }
+
+    #[inline(always)]
+    fn t(&self, k: usize) -> f64 {
+        k as f64 / self.n as f64
+    }
+
+    /// Sample k, exact at both ends.
+    #[inline(always)]
+    fn at(&self, k: usize) -> [f64; 3] {
+        if k == self.n {
+            return self.b;
+        }
+        let t = self.t(k);
+        [
+            self.a[0] + t * self.d[0],
+            self.a[1] + t * self.d[1],
+            self.a[2] + t * self.d[2],
+        ]
+    }
+}
+
+/// Min/max of the spans between samples, level 0 one span each, every
+/// further level 2 x 2 blocks of the one below.
+#[derive(Debug, Clone)]
+struct Spans {
+    /// `(columns, ranges)` per level.
+    levels: Vec<(usize, Vec<[f32; 2]>)>,
+}
+
+impl Spans {
+    fn new(r: &Raster) -> Spans {
+        let (c, rows) = (r.columns - 1, r.rows - 1);
+        let h = |i: usize, j: usize| r.heights[j * r.columns + i];
+        let mut base = Vec::with_capacity(c * rows);
+        for j in 0..rows {
+            for i in 0..c {
+                let q = [h(i, j), h(i + 1, j), h(i, j + 1), h(i + 1, j + 1)];
+                let lo = q.iter().copied().fold(f32::INFINITY, f32::min);
+                let hi = q.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                base.push([lo, hi]);
+            }
+        }
+        let mut levels = vec![(c, base)];
+        let (mut lc, mut lr) = (c, rows);
+        while lc > 1 || lr > 1 {
+            let next = clearance::merge(&levels[levels.len() - 1].1, lc);
+            (lc, lr) = (lc.div_ceil(2), lr.div_ceil(2));
+            levels.push((lc, next));
+        }
+        Spans { levels }
+    }
+
+    /// Min and max over spans `i0..=i1` x `j0..=j1`, from the lowest level
+    /// at which they fit in 2 x 2 blocks.
+    fn range(&self, i0: usize, i1: usize, j0: usize, j1: usize) -> (f64, f64) {
+        let mut k = 0;
+        while k + 1 < self.levels.len() && ((i1 >> k) - (i0 >> k) > 1 || (j1 >> k) - (j0 >> k) > 1)
+        {
+            k += 1;
+        }
+        let (columns, ranges) = &self.levels[k];
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for j in (j0 >> k)..=(j1 >> k) {
+            for i in (i0 >> k)..=(i1 >> k) {
+                if let Some(&[a, b]) = ranges.get(j * columns + i) {
+                    lo = lo.min(a);
+                    hi = hi.max(b);
+                }
+            }
+        }
+        (f64::from(lo), f64::from(hi))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3 x 3 grid, 10 m apart, heights 0..8 row by row from the north.
+    fn ramp() -> Raster {
+        Raster::new(
+            [100.0, 200.0],
+            [10.0, 10.0],
+            3,
+            3,
+            (0..9).map(|h| h as f32).collect(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn bilinear_heights_worked_by_hand() {
+        let r = ramp();
+        // Samples themselves.
+        assert_eq!(r.height_at(100.0, 200.0), 0.0);
+        assert_eq!(r.height_at(120.0, 180.0), 8.0);
+        assert_eq!(r.height_at(110.0, 190.0), 4.0);
+        // Half way east between 0 and 1, half way south between rows 0 and 1:
+        // (0 + 1 + 3 + 4) / 4 = 2.
+        assert_eq!(r.height_at(105.0, 195.0), 2.0);
+        // A quarter east of sample (1, 1): 4 + 0.25 = 4.25.
+        assert_eq!(r.height_at(112.5, 190.0), 4.25);
+        // Outside clamps to the edge: far north-west is sample (0, 0).
+        assert_eq!(r.height_at(-1e6, 1e6), 0.0);
+        assert_eq!(r.height_at(f64::NAN, f64::NAN), 0.0);
+        assert_eq!(r.extent(), ([100.0, 120.0], [180.0, 200.0]));
+    }
+
+    #[test]
+    fn a_segment_dipping_between_samples_fails() {
+        // Flat ground at 0 with one 50 m spike at the centre sample of a
+        // 5 x 5 grid 10 m apart; a segment at 40 m across it passes over the
+        // spike's edges but not its top.
+        let mut h = vec![0.0f32; 25];
+        h[12] = 50.0;
+        let r = Raster::new([0.0, 40.0], [10.0, 10.0], 5, 5, h).unwrap();
+        let (a, b) = ([0.0, 20.0, 40.0], [40.0, 20.0, 40.0]);
+        assert!(!r.segment_in_band(a, b, 0.0, 100.0));
+        let c = r.segment_clearance(a, b);
+        assert_eq!(c.min, -10.0);
+        assert_eq!(c.min_t, 0.5);
+        // Parallel, one row north: ground 0 there, clear.
+        assert!(r.segment_in_band([0.0, 30.0, 40.0], [40.0, 30.0, 40.0], 0.0, 100.0));
+        // Half a spacing north of the spike's row, the ground at x = 20 is
+        // 25 m: 40 m up clears it by 15, not by 20.
+        assert!(r.segment_in_band([0.0, 25.0, 40.0], [40.0, 25.0, 40.0], 15.0, 100.0));
+        assert!(!r.segment_in_band([0.0, 25.0, 40.0], [40.0, 25.0, 40.0], 15.5, 100.0));
+    }
+
+    #[test]
+    fn the_pyramid_decides_as_every_sample_does() {
+        // A rough 40 x 30 surface; many random segments, checked by the
+        // pruned walk and by every sample.
+        let (c, r) = (40, 30);
+        let heights: Vec<f32> = (0..c * r)
+            .map(|k| {
+                let (i, j) = ((k % c) as f32, (k / c) as f32);
+                50.0 + 30.0 * (i * 0.7).sin() * (j * 0.4).cos() + ((k * 7919) % 13) as f32
+            })
+            .collect();
+        let raster = Raster::new([0.0, 290.0], [10.0, 10.0], c, r, heights).unwrap();
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut passes, mut fails) = (0, 0);
+        for _ in 0..4000 {
+            let a = [next() * 390.0, next() * 290.0, 60.0 + next() * 100.0];
+            let b = [next() * 390.0, next() * 290.0, 60.0 + next() * 100.0];
+            let (lo, hi) = (next() * 40.0, 60.0 + next() * 80.0);
+            let n = raster.intervals(a, b);
+            let run = Run::new(a, b, n);
+            let every = (0..=n).all(|k| {
+                let [x, y, z] = run.at(k);
+                let agl = z - raster.height_at(x, y);
+                agl >= lo && agl <= hi
+            });
+            assert_eq!(raster.segment_in_band(a, b, lo, hi), every, "{a:?} {b:?} {lo} {hi}");
+            if every { passes += 1 } else { fails += 1 }
+        }
+        assert!(passes > 200 && fails > 200, "{passes} passes, {fails} fails");
+    }
+
+    #[test]
+    fn samples_are_at_most_half_a_spacing_apart() {
+        let r = ramp();
+        // 20 m at 5 m steps: 4 intervals; 21 m: 5.
+        assert_eq!(r.intervals([100.0, 200.0, 0.0], [120.0, 200.0, 0.0]), 4);
+        assert_eq!(r.intervals([100.0, 200.0, 0.0], [121.0, 200.0, 0.0]), 5);
+        assert_eq!(r.intervals([1.0, 1.0, 0.0], [1.0, 1.0, 9.0]), 1);
+    }
+
+    #[test]
+    fn bad_grids_are_refused() {
+        assert!(Raster::new([0.0, 0.0], [1.0, 1.0], 1, 3, vec![0.0; 3]).is_err());
+        assert!(Raster::new([0.0, 0.0], [1.0, 1.0], 2, 2, vec![0.0; 3]).is_err());
+        assert!(Raster::new([0.0, 0.0], [0.0, 1.0], 2, 2, vec![0.0; 4]).is_err());
+        assert!(Raster::new([0.0, 0.0], [1.0, 1.0], 2, 2, vec![0.0, 1.0, f32::NAN, 2.0]).is_err());
+    }
+}
