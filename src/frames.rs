@@ -30,9 +30,8 @@ pub struct Rect {
 impl Rect {
     /// The bounding box of `points` grown by `margin` on every side.
     pub fn around(points: &[[f64; 2]], margin: f64) -> Rect {
-        let fold = |k: usize, f: fn(f64, f64) -> f64, init: f64| {
-            points.iter().map(|p| p[k]).fold(init, f)
-        };
+        let fold =
+            |k: usize, f: fn(f64, f64) -> f64, init: f64| points.iter().map(|p| p[k]).fold(init, f);
         Rect {
             x: [
                 fold(0, f64::min, f64::INFINITY) - margin,
@@ -96,8 +95,13 @@ fn dem_proj(header: &Header, frame: &str, origin: &str, name: &str) -> Result<(u
             format!("names no CRS (no EPSG code in its GeoKeys); frame `{frame}` needs one"),
         )
     })?;
-    let proj = geo::epsg_proj(epsg)
-        .map_err(|_| dem_error(origin, name, format!("its CRS EPSG:{epsg} is not one this build knows")))?;
+    let proj = geo::epsg_proj(epsg).map_err(|_| {
+        dem_error(
+            origin,
+            name,
+            format!("its CRS EPSG:{epsg} is not one this build knows"),
+        )
+    })?;
     Ok((epsg, proj))
 }
 
@@ -113,38 +117,58 @@ fn cell_centre(h: &Header, i: f64, j: f64) -> [f64; 2] {
 ///
 /// Errors: a DEM without a CRS, in a geographic CRS or one not in metres;
 /// an area holding fewer than 2 x 2 cell centres.
-pub fn map_ground(source: &DemSource, name: &str, want: Option<Rect>, origin: &str) -> Result<Ground> {
+pub fn map_ground(
+    source: &DemSource,
+    name: &str,
+    want: Option<Rect>,
+    origin: &str,
+) -> Result<Ground> {
     let header = source.header()?;
     let (epsg, proj) = dem_proj(&header, "map", origin, name)?;
     if header.geographic || proj.is_latlong() {
         return Err(dem_error(
             origin,
             name,
-            format!("is in a geographic CRS (EPSG:{epsg}, degrees); frame `map` needs a projected CRS in metres: use frame `geo`"),
+            format!(
+                "is in a geographic CRS (EPSG:{epsg}, degrees); frame `map` needs a projected CRS in metres: use frame `geo`"
+            ),
         ));
     }
     if proj.to_meter() != 1.0 {
         return Err(dem_error(
             origin,
             name,
-            format!("its CRS EPSG:{epsg} is not in metres (1 unit = {} m); frame `map` needs metres: use frame `geo`", proj.to_meter()),
+            format!(
+                "its CRS EPSG:{epsg} is not in metres (1 unit = {} m); frame `map` needs metres: use frame `geo`",
+                proj.to_meter()
+            ),
         ));
     }
     let (w, h) = (header.columns, header.rows);
     let [sx, sy] = header.pixel_scale;
     let [e0, n0] = header.tiepoint;
     let whole = Rect {
-        x: [cell_centre(&header, 0.0, 0.0)[0], cell_centre(&header, (w - 1) as f64, 0.0)[0]],
-        y: [cell_centre(&header, 0.0, (h - 1) as f64)[1], cell_centre(&header, 0.0, 0.0)[1]],
+        x: [
+            cell_centre(&header, 0.0, 0.0)[0],
+            cell_centre(&header, (w - 1) as f64, 0.0)[0],
+        ],
+        y: [
+            cell_centre(&header, 0.0, (h - 1) as f64)[1],
+            cell_centre(&header, 0.0, 0.0)[1],
+        ],
     };
     let area = want.map_or(whole, |r| r.clip(whole));
     // Cell centres inside the area, with a tolerance for the rounding of
     // bounds that are themselves cell centres (a front file's).
     const EPS: f64 = 1e-6;
     let i0 = ((area.x[0] - e0) / sx - 0.5 - EPS).ceil().max(0.0);
-    let i1 = ((area.x[1] - e0) / sx - 0.5 + EPS).floor().min((w - 1) as f64);
+    let i1 = ((area.x[1] - e0) / sx - 0.5 + EPS)
+        .floor()
+        .min((w - 1) as f64);
     let j0 = ((n0 - area.y[1]) / sy - 0.5 - EPS).ceil().max(0.0);
-    let j1 = ((n0 - area.y[0]) / sy - 0.5 + EPS).floor().min((h - 1) as f64);
+    let j1 = ((n0 - area.y[0]) / sy - 0.5 + EPS)
+        .floor()
+        .min((h - 1) as f64);
     if !(i1 > i0 && j1 > j0) {
         return Err(dem_error(
             origin,
@@ -248,7 +272,9 @@ pub fn geo_ground(
         }
     };
     if !(spacing.is_finite() && spacing > 0.0) {
-        return Err(fail(format!("its cells measure {spacing} m in the local frame")));
+        return Err(fail(format!(
+            "its cells measure {spacing} m in the local frame"
+        )));
     }
     let count = |len: f64| (len / spacing + 1e-9).floor() + 1.0;
     let (columns, rows) = (count(area.x[1] - area.x[0]), count(area.y[1] - area.y[0]));
@@ -291,7 +317,10 @@ pub fn geo_ground(
     let col1 = ((hi[0].ceil() + 2.0) as usize).min(header.columns - 1);
     let row1 = ((hi[1].ceil() + 2.0) as usize).min(header.rows - 1);
     if col1 <= col0 || row1 <= row0 {
-        return Err(fail(format!("the planning area {} is outside the DEM", area.describe())));
+        return Err(fail(format!(
+            "the planning area {} is outside the DEM",
+            area.describe()
+        )));
     }
     let window = Window {
         col0,
@@ -336,9 +365,24 @@ mod tests {
     #[test]
     fn rectangles_grow_and_clip() {
         let r = Rect::around(&[[10.0, 50.0], [30.0, 20.0]], 5.0);
-        assert_eq!(r, Rect { x: [5.0, 35.0], y: [15.0, 55.0] });
-        let c = r.clip(Rect { x: [0.0, 20.0], y: [30.0, 100.0] });
-        assert_eq!(c, Rect { x: [5.0, 20.0], y: [30.0, 55.0] });
+        assert_eq!(
+            r,
+            Rect {
+                x: [5.0, 35.0],
+                y: [15.0, 55.0]
+            }
+        );
+        let c = r.clip(Rect {
+            x: [0.0, 20.0],
+            y: [30.0, 100.0],
+        });
+        assert_eq!(
+            c,
+            Rect {
+                x: [5.0, 20.0],
+                y: [30.0, 55.0]
+            }
+        );
         assert!(c.contains(5.0, 55.0) && !c.contains(4.9, 40.0));
     }
 

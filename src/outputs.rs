@@ -3,8 +3,8 @@
 //! MCAP writer.
 
 use crate::foxglove;
-use crate::front::{FrontFile, write_atomic};
 use crate::frames::{self, Rect};
+use crate::front::{FrontFile, write_atomic};
 use crate::geo::Georef;
 use crate::problem::{Frame, Problem, Terrain};
 use crate::run::IterationStatus;
@@ -76,9 +76,20 @@ pub fn front_terrain(front: &FrontFile, path: &Path, data_dir: Option<&Path>) ->
             let ground = match (front.problem.frame, front.problem.georef) {
                 (Frame::Grid | Frame::Local, _) => None,
                 (Frame::Map, _) => Some(frames::map_ground(&source, name, Some(area), &origin)?),
-                (Frame::Geo, Some(Georef::Geo { origin: centre, spacing })) => Some(
-                    frames::geo_ground(&source, name, centre, Some(area), Some(spacing), &origin)?,
-                ),
+                (
+                    Frame::Geo,
+                    Some(Georef::Geo {
+                        origin: centre,
+                        spacing,
+                    }),
+                ) => Some(frames::geo_ground(
+                    &source,
+                    name,
+                    centre,
+                    Some(area),
+                    Some(spacing),
+                    &origin,
+                )?),
                 (Frame::Geo, _) => {
                     return Err(Error::field(
                         origin,

@@ -52,6 +52,9 @@ pub struct NavEncoding {
     bounds: Bounds,
     lower: Vec<f64>,
     upper: Vec<f64>,
+    /// Whether initial positions steer the chain into the middle of the
+    /// altitude band ([`Encoding::arrange`]).
+    steer: bool,
 }
 
 /// Position of the segment length within a navigation triple.
@@ -126,20 +129,37 @@ impl NavEncoding {
             bounds,
             lower,
             upper,
+            steer: false,
         }
+    }
+
+    /// The same encoding, its initial positions steered into the middle half
+    /// of the altitude band: for a problem checked along its segments, where
+    /// a uniform draw of climb angles sends most nodes to the band's edges
+    /// (the cumulative pitch of a chain of 45 degree climbs) and a segment
+    /// between edge nodes leaves the band at the first rise of the ground.
+    /// On christmas-3 with a 30..120 m band, 200,000 uniform paths held no
+    /// feasible one.
+    pub fn steered(mut self) -> Self {
+        self.steer = true;
+        self
     }
 
     /// The paper's chain for `problem`: from its start towards its goal, with
     /// its node count and bounds, turns and climbs limited by `params`.
     pub fn for_problem(problem: &crate::problem::Problem, params: &crate::params::Params) -> Self {
-        NavEncoding::new(
+        let nav = NavEncoding::new(
             problem.start,
             problem.goal,
             problem.nodes,
             problem.bounds,
             params.theta_max,
             params.psi_max,
-        )
+        );
+        match problem.terrain_check {
+            crate::problem::TerrainCheck::Segments => nav.steered(),
+            crate::problem::TerrainCheck::Nodes => nav,
+        }
     }
 }
 
@@ -155,6 +175,46 @@ impl Encoding for NavEncoding {
     }
     fn nodes(&self) -> usize {
         self.lower.len() / 3
+    }
+
+    /// For a steered encoding ([`NavEncoding::steered`]): each uniform climb
+    /// angle, read as a fraction t of its range, becomes the climb that takes
+    /// the chain to height `h_min + (0.25 + 0.5 t) (h_max - h_min)` at the
+    /// node (as near as the climb limit allows), so the initial nodes lie in
+    /// the middle half of the band. Lengths and turns stay as drawn.
+    fn arrange(&self, x: &mut [f64]) {
+        if !self.steer {
+            return;
+        }
+        let [lo, hi] = self.bounds.h;
+        let mut rotation = self.start_rotation;
+        let mut p = self.start;
+        for (k, nav) in x.chunks_exact_mut(3).enumerate() {
+            let (t_lo, t_hi) = (self.lower[3 * k + THETA], self.upper[3 * k + THETA]);
+            let t = if t_hi > t_lo {
+                (nav[THETA] - t_lo) / (t_hi - t_lo)
+            } else {
+                0.5
+            };
+            let target = lo + (0.25 + 0.5 * t) * (hi - lo);
+            let r = nav[R];
+            // The pitch the segment has with no climb of its own, and the
+            // one that reaches the target.
+            let level = product(&rotation, &turn_then_climb(nav[PSI], 0.0));
+            let pitch = level[2][0].clamp(-1.0, 1.0).asin();
+            let wanted = if r > 0.0 {
+                ((target - p[2]) / r).clamp(-1.0, 1.0).asin()
+            } else {
+                pitch
+            };
+            nav[THETA] = (wanted - pitch).clamp(t_lo, t_hi);
+            rotation = product(&rotation, &turn_then_climb(nav[PSI], nav[THETA]));
+            p = [
+                p[0] + rotation[0][0] * r,
+                p[1] + rotation[1][0] * r,
+                p[2] + rotation[2][0] * r,
+            ];
+        }
     }
 
     /// `T_j = T_{j-1} Rz(psi_j) Ry(-theta_j) Tx(r_j)`; node j is the

@@ -208,7 +208,11 @@ impl Raster {
     fn intervals(&self, a: [f64; 3], b: [f64; 3]) -> usize {
         let step = 0.5 * self.spacing[0].min(self.spacing[1]);
         let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / step).ceil();
-        if n.is_nan() { 1 } else { n.clamp(1.0, MAX_SAMPLES) as usize }
+        if n.is_nan() {
+            1
+        } else {
+            n.clamp(1.0, MAX_SAMPLES) as usize
+        }
     }
 
     /// Whether every sample of the segment `a`-`b` (`[x, y, z_abs]`,
@@ -228,10 +232,10 @@ impl Raster {
             });
         }
         let (p, q) = (run.at(k0), run.at(k1));
-        let (lo, hi) = self.range_in([p[0].min(q[0]), p[0].max(q[0])], [
-            p[1].min(q[1]),
-            p[1].max(q[1]),
-        ]);
+        let (lo, hi) = self.range_in(
+            [p[0].min(q[0]), p[0].max(q[0])],
+            [p[1].min(q[1]), p[1].max(q[1])],
+        );
         let (z_lo, z_hi) = (p[2].min(q[2]), p[2].max(q[2]));
         if z_lo - hi - MARGIN >= h_min && z_hi - lo + MARGIN <= h_max {
             return true;
@@ -434,7 +438,9 @@ mod tests {
         let raster = Raster::new([0.0, 290.0], [10.0, 10.0], c, r, heights).unwrap();
         let mut state = 12345u64;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         let (mut passes, mut fails) = (0, 0);
@@ -449,10 +455,17 @@ mod tests {
                 let agl = z - raster.height_at(x, y);
                 agl >= lo && agl <= hi
             });
-            assert_eq!(raster.segment_in_band(a, b, lo, hi), every, "{a:?} {b:?} {lo} {hi}");
+            assert_eq!(
+                raster.segment_in_band(a, b, lo, hi),
+                every,
+                "{a:?} {b:?} {lo} {hi}"
+            );
             if every { passes += 1 } else { fails += 1 }
         }
-        assert!(passes > 200 && fails > 200, "{passes} passes, {fails} fails");
+        assert!(
+            passes > 200 && fails > 200,
+            "{passes} passes, {fails} fails"
+        );
     }
 
     #[test]

@@ -2,10 +2,10 @@
 //! sections 3 and 4), and their validation into a [`Problem`]. Every error
 //! names the file (or built-in), the field and the value at fault.
 
-use crate::params::MAX_NODES;
-use crate::path::Bounds;
 use crate::frames::{self, Rect};
 use crate::geo::{Geo, Georef};
+use crate::params::MAX_NODES;
+use crate::path::Bounds;
 use crate::problem::{Frame, Problem, Terrain, TerrainCheck, Threat};
 use crate::terrain;
 use crate::{Error, Result};
@@ -94,7 +94,11 @@ where
     use serde::de::Error as _;
     let v = serde_json::Value::deserialize(d)?;
     let is_lat_lon = v.get("lat").is_some() || v.get("lon").is_some();
-    let is_frame = if frame_is_array { v.is_array() } else { v.is_object() && !is_lat_lon };
+    let is_frame = if frame_is_array {
+        v.is_array()
+    } else {
+        v.is_object() && !is_lat_lon
+    };
     if is_frame {
         serde_json::from_value(v)
             .map(frame)
@@ -288,7 +292,8 @@ fn christmas(
 /// along the segments, and a planning area 300 m around start and goal.
 fn christmas_geo() -> Scenario {
     let at = |lat: f64, lon: f64, agl: f64| Position::LatLon(LatLonAgl { lat, lon, agl });
-    let threat = |lat: f64, lon: f64, radius: f64| ThreatSpec::LatLon(LatLonRadius { lat, lon, radius });
+    let threat =
+        |lat: f64, lon: f64, radius: f64| ThreatSpec::LatLon(LatLonRadius { lat, lon, radius });
     Scenario {
         name: "christmas-geo".to_string(),
         frame: Frame::Geo,
@@ -565,10 +570,17 @@ impl Source {
                 let [start, goal] = [("start", &s.start), ("goal", &s.goal)]
                     .map(|(field, p)| frame_position(s, o, field, p));
                 let (start, goal) = (start?, goal?);
-                let want = margin.map(|m| Rect::around(&[[start[0], start[1]], [goal[0], goal[1]]], m));
+                let want =
+                    margin.map(|m| Rect::around(&[[start[0], start[1]], [goal[0], goal[1]]], m));
                 let ground = frames::map_ground(&source, name, want, o)?;
                 let area = ground.area();
-                Placed::in_frame(s, o, Terrain::Raster(ground.raster), area, Some(ground.georef))
+                Placed::in_frame(
+                    s,
+                    o,
+                    Terrain::Raster(ground.raster),
+                    area,
+                    Some(ground.georef),
+                )
             }
             (Frame::Geo, TerrainSpec::Dem(name)) => {
                 let source = terrain::locate(name, data_dir, self.dir.as_deref())?;
@@ -585,7 +597,12 @@ impl Source {
                 })?;
                 let xy = |field: &str, lat: f64, lon: f64| {
                     to_frame.from_wgs84(lat, lon).map_err(|_| {
-                        Error::field(o, field, format!("(lat {lat}, lon {lon})"), "cannot be put in the local frame")
+                        Error::field(
+                            o,
+                            field,
+                            format!("(lat {lat}, lon {lon})"),
+                            "cannot be put in the local frame",
+                        )
                     })
                 };
                 let a = xy("start", start.lat, start.lon)?;
@@ -594,11 +611,20 @@ impl Source {
                 for (i, t) in s.threats.iter().enumerate() {
                     let field = format!("threats[{i}]");
                     let ThreatSpec::LatLon(t) = t else {
-                        return Err(Error::field(o, field, "{x, y, ..}", "frame `geo` takes threats as {\"lat\", \"lon\", \"radius\"}"));
+                        return Err(Error::field(
+                            o,
+                            field,
+                            "{x, y, ..}",
+                            "frame `geo` takes threats as {\"lat\", \"lon\", \"radius\"}",
+                        ));
                     };
                     check_lat_lon(o, &field, t.lat, t.lon)?;
                     let [x, y] = xy(&field, t.lat, t.lon)?;
-                    threats.push(Threat { x, y, radius: t.radius });
+                    threats.push(Threat {
+                        x,
+                        y,
+                        radius: t.radius,
+                    });
                 }
                 let want = margin.map(|m| Rect::around(&[a, b], m));
                 let ground = frames::geo_ground(&source, name, centre, want, None, o)?;
@@ -721,7 +747,11 @@ fn lat_lon_position(o: &str, field: &str, p: &Position) -> Result<LatLonAgl> {
 
 /// A finite latitude in [-90, 90] and longitude in [-180, 180].
 fn check_lat_lon(o: &str, field: &str, lat: f64, lon: f64) -> Result<()> {
-    if lat.is_finite() && lon.is_finite() && (-90.0..=90.0).contains(&lat) && (-180.0..=180.0).contains(&lon) {
+    if lat.is_finite()
+        && lon.is_finite()
+        && (-90.0..=90.0).contains(&lat)
+        && (-180.0..=180.0).contains(&lon)
+    {
         Ok(())
     } else {
         Err(Error::field(

@@ -501,11 +501,7 @@ fn read_window<R: Read + Seek>(
         columns,
         rows,
     } = window;
-    if columns == 0
-        || rows == 0
-        || col0 + columns > header.columns
-        || row0 + rows > header.rows
-    {
+    if columns == 0 || rows == 0 || col0 + columns > header.columns || row0 + rows > header.rows {
         return Err(fail(format!(
             "window of {columns} x {rows} cells at column {col0}, row {row0} is not inside the {} x {} raster",
             header.columns, header.rows
@@ -522,8 +518,8 @@ fn read_window<R: Read + Seek>(
     let mut raw = vec![f64::NAN; columns * rows];
     for cy in row0 / ch..=(row0 + rows - 1) / ch {
         for cx in col0 / cw..=(col0 + columns - 1) / cw {
-            let index = u32::try_from(cy * across + cx)
-                .map_err(|_| fail("has too many chunks".into()))?;
+            let index =
+                u32::try_from(cy * across + cx).map_err(|_| fail("has too many chunks".into()))?;
             let chunk = decoder.read_chunk(index).map_err(|e| fail(describe(e)))?;
             let values = chunk_values(chunk, header.nodata).map_err(fail)?;
             // The chunk's data width: edge tiles may be decoded padded or not.
@@ -583,7 +579,13 @@ fn chunk_values(image: DecodingResult, nodata: Option<f64>) -> Result<Vec<f64>, 
         DecodingResult::F32(v) => {
             let nd = nodata.map(|n| n as f32);
             v.into_iter()
-                .map(|s| if Some(s) == nd { f64::NAN } else { f64::from(s) })
+                .map(|s| {
+                    if Some(s) == nd {
+                        f64::NAN
+                    } else {
+                        f64::from(s)
+                    }
+                })
                 .collect()
         }
         DecodingResult::F64(v) => via_f64(v.into_iter(), nodata),
@@ -929,12 +931,9 @@ impl DemSource {
     pub fn read_window(&self, window: Window) -> Result<Dem> {
         let path = self.path();
         match self {
-            DemSource::File(p) => read_window(
-                BufReader::new(open_file(p)?),
-                &path,
-                file_name(p),
-                window,
-            ),
+            DemSource::File(p) => {
+                read_window(BufReader::new(open_file(p)?), &path, file_name(p), window)
+            }
             DemSource::BuiltIn(name) => read_window(
                 Cursor::new(self.built_in_bytes(name)?),
                 &path,

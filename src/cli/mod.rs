@@ -289,7 +289,8 @@ fn validate(args: &ValidateArgs) -> Result<()> {
     match &problem.terrain {
         Terrain::Raster(r) => {
             if let crate::scenario::TerrainSpec::Dem(name) = &source.scenario.terrain {
-                let dem = crate::terrain::locate(name, args.data_dir.as_deref(), source.dir.as_deref())?;
+                let dem =
+                    crate::terrain::locate(name, args.data_dir.as_deref(), source.dir.as_deref())?;
                 let h = dem.header()?;
                 let crs = h.epsg.map_or("unknown".to_string(), |e| {
                     format!(
@@ -307,13 +308,22 @@ fn validate(args: &ValidateArgs) -> Result<()> {
             let [dx, dy] = r.spacing();
             crate::say!(
                 "  pixel {dx:.3} x {dy:.3} m{}",
-                if problem.frame == Frame::Geo { " (the DEM resampled into the local frame)" } else { "" }
+                if problem.frame == Frame::Geo {
+                    " (the DEM resampled into the local frame)"
+                } else {
+                    ""
+                }
             );
             crate::say!(
                 "  planning area x [{:.2}, {:.2}], y [{:.2}, {:.2}] m: {:.0} x {:.0} m, {} x {} samples",
-                b.x[0], b.x[1], b.y[0], b.y[1],
-                b.x[1] - b.x[0], b.y[1] - b.y[0],
-                r.columns(), r.rows()
+                b.x[0],
+                b.x[1],
+                b.y[0],
+                b.y[1],
+                b.x[1] - b.x[0],
+                b.y[1] - b.y[0],
+                r.columns(),
+                r.rows()
             );
             crate::say!(
                 "  ground {:.1} .. {:.1} m in the area (NoData and heights below 0 read as 0)",
