@@ -257,6 +257,7 @@ fn installed_binary_plans_every_built_in_with_no_data_directory() {
         ("christmas-2", "ChrismasTerrain.tif"),
         ("christmas-3", "ChrismasTerrain2.tif"),
         ("christmas-4", "ChrismasTerrain2.tif"),
+        ("christmas-geo", "ChristmasGeo.tif"),
     ] {
         let out = installed.run(&["plan", scenario, "--iterations", "5", "--quiet"]);
         assert_success(&out, scenario);
