@@ -83,6 +83,9 @@ impl Encoding for Recorder<'_> {
     fn nodes(&self) -> usize {
         self.inner.nodes()
     }
+    fn arrange(&self, x: &mut [f64]) {
+        self.inner.arrange(x)
+    }
     fn decode(&self, x: &[f64], out: &mut [[f64; 3]]) {
         self.inner.decode(x, out);
         if let Ok(mut seen) = self.seen.lock() {
@@ -110,16 +113,43 @@ fn low_christmas_3(check: TerrainCheck) -> Problem {
     source.problem(None, None).expect("DEM found")
 }
 
+/// christmas-geo (the `geo` frame, bilinear ground) checked as `check` says.
+fn christmas_geo(check: TerrainCheck) -> Problem {
+    let mut scenario = nmopso::scenario::builtin("christmas-geo").expect("built-in");
+    scenario.terrain_check = check;
+    let source = Source {
+        scenario,
+        origin: "bench".into(),
+        dir: None,
+    };
+    source.problem(None, None).expect("DEM found")
+}
+
+/// The terrain check in both modes on the `grid` frame's nearest-cell
+/// ground and on the `geo` frame's bilinear one.
+fn terrain_check(c: &mut Criterion) {
+    compare_modes(
+        c,
+        "christmas-3-low",
+        &low_christmas_3(TerrainCheck::Segments),
+        &low_christmas_3(TerrainCheck::Nodes),
+    );
+    compare_modes(
+        c,
+        "christmas-geo",
+        &christmas_geo(TerrainCheck::Segments),
+        &christmas_geo(TerrainCheck::Nodes),
+    );
+}
+
 /// Evaluation with the band checked at the nodes and along the segments,
 /// over the same paths: those a whole segments-mode run evaluated (its mix
 /// of feasible and infeasible paths, which is what a plan costs) and the
 /// final front (every segment walked to its end: the worst case).
-fn terrain_check(c: &mut Criterion) {
+fn compare_modes(c: &mut Criterion, name: &str, segments: &Problem, nodes: &Problem) {
     let params = Params::default();
     let mut group = c.benchmark_group("terrain check");
-    let segments = low_christmas_3(TerrainCheck::Segments);
-    let nodes = low_christmas_3(TerrainCheck::Nodes);
-    let encoding = NavEncoding::for_problem(&segments, &params);
+    let encoding = NavEncoding::for_problem(segments, &params);
     // Record every 8th path the run evaluates (a mix of feasible and
     // infeasible ones) and keep its final front.
     let recorder = Recorder {
@@ -127,7 +157,7 @@ fn terrain_check(c: &mut Criterion) {
         seen: Default::default(),
     };
     let eval = Evaluator {
-        problem: &segments,
+        problem: segments,
         encoding: &recorder,
     };
     let mut opt = Nmopso::new(eval, &params, 1);
@@ -153,8 +183,8 @@ fn terrain_check(c: &mut Criterion) {
     group.sample_size(20);
     for (label, set) in [("paths of a run", &run_paths), ("front paths", &front)] {
         group.throughput(Throughput::Elements(set.len() as u64));
-        for (mode, problem) in [("nodes", &nodes), ("segments", &segments)] {
-            group.bench_function(format!("christmas-3-low/{label}/{mode}"), |b| {
+        for (mode, problem) in [("nodes", nodes), ("segments", segments)] {
+            group.bench_function(format!("{name}/{label}/{mode}"), |b| {
                 b.iter(|| {
                     for x in set.iter() {
                         black_box(problem.evaluate(black_box(x), &mut abs));
@@ -167,14 +197,14 @@ fn terrain_check(c: &mut Criterion) {
     let mut group = c.benchmark_group("run");
     group.sample_size(10);
     let pool = pool(1);
-    for (mode, problem) in [("nodes", &nodes), ("segments", &segments)] {
+    for (mode, problem) in [("nodes", nodes), ("segments", segments)] {
         let encoding = NavEncoding::for_problem(problem, &params);
         let eval = Evaluator {
             problem,
             encoding: &encoding,
         };
         group.bench_function(
-            format!("christmas-3-low/paper budget (100 x 500), {mode}, 1 thread"),
+            format!("{name}/paper budget (100 x 500), {mode}, 1 thread"),
             |b| {
                 b.iter(|| {
                     pool.install(|| {

@@ -493,6 +493,18 @@ fn validate_names_the_frame_the_crs_and_the_area() {
     ] {
         assert!(s.contains(needle), "`{needle}` not in:\n{s}");
     }
+    // `geo` over a projected DEM: christmas-geo's mission over the UTM
+    // original, resampled from EPSG:28348 into the same local frame.
+    let mut s: Value =
+        read_json(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/christmas-geo.json"));
+    s["terrain"]["dem"] = json!("ChrismasTerrain2.tif");
+    std::fs::write(dir.path().join("utm.json"), s.to_string()).unwrap();
+    let out = run(dir.path(), &["validate", "utm.json"]);
+    ok(&out, "validate geo over UTM");
+    let s = text(&out.stdout);
+    assert!(s.contains("CRS EPSG:28348 (GDA94 / MGA zone 48)"), "{s}");
+    // The original's 5 m cells measured in the local frame.
+    assert!(s.contains("pixel 5.00"), "{s}");
     std::fs::write(
         dir.path().join("mapped.json"),
         map_scenario(400.0).to_string(),
