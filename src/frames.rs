@@ -217,6 +217,9 @@ fn boundary(i: [f64; 2], j: [f64; 2], per_side: usize) -> Vec<[f64; 2]> {
 /// Sides of the DEM footprint sampled when it is put in the local frame.
 const FOOTPRINT_POINTS: usize = 64;
 
+/// Samples between the exactly projected knots of a `geo` resampling.
+const LATTICE: usize = 16;
+
 /// The `geo` frame's ground: the DEM resampled onto a square grid in the
 /// transverse Mercator frame centred on `centre`, over `want` (frame
 /// metres; `None`: the largest rectangle inside the DEM's footprint),
@@ -339,11 +342,39 @@ pub fn geo_ground(
         cells.heights().to_vec(),
     )
     .map_err(&fail)?;
+    // Where each sample falls in the DEM: projected exactly at every
+    // LATTICE-th sample (and the last) and bilinear in between, which the
+    // smooth projection allows (`lattice_matches_the_projection` bounds the
+    // error) at a small fraction of the cost of projecting each sample.
+    let lattice = |n: usize| -> Vec<usize> {
+        let mut at: Vec<usize> = (0..n).step_by(LATTICE).collect();
+        if at.last() != Some(&(n - 1)) {
+            at.push(n - 1);
+        }
+        at
+    };
+    let (li, lj) = (lattice(columns), lattice(rows));
+    let mut knots = Vec::with_capacity(li.len() * lj.len());
+    for &j in &lj {
+        for &i in &li {
+            knots.push(to_raster(point(i as f64, j as f64)).map_err(&fail)?);
+        }
+    }
     let mut heights = Vec::with_capacity(columns * rows);
     for j in 0..rows {
+        let b = (j / LATTICE).min(lj.len() - 2);
+        let tv = (j - lj[b]) as f64 / (lj[b + 1] - lj[b]) as f64;
         for i in 0..columns {
-            let [u, v] = to_raster(point(i as f64, j as f64)).map_err(&fail)?;
-            heights.push(source_grid.height_at(u, -v) as f32);
+            let a = (i / LATTICE).min(li.len() - 2);
+            let tu = (i - li[a]) as f64 / (li[a + 1] - li[a]) as f64;
+            let k = |a: usize, b: usize| knots[b * li.len() + a];
+            let (p00, p10, p01, p11) = (k(a, b), k(a + 1, b), k(a, b + 1), k(a + 1, b + 1));
+            let uv: [f64; 2] = std::array::from_fn(|c| {
+                let north = p00[c] + tu * (p10[c] - p00[c]);
+                let south = p01[c] + tu * (p11[c] - p01[c]);
+                north + tv * (south - north)
+            });
+            heights.push(source_grid.height_at(uv[0], -uv[1]) as f32);
         }
     }
     let raster = Raster::new(grid_origin, [spacing, spacing], columns, rows, heights)
@@ -384,6 +415,42 @@ mod tests {
             }
         );
         assert!(c.contains(5.0, 55.0) && !c.contains(4.9, 40.0));
+    }
+
+    /// Over 16 samples (80 m at christmas-geo's 5 m) the transverse Mercator
+    /// to latitude / longitude map is affine to far below a cell: the
+    /// bilinear lattice puts every sample within 1e-4 cells (0.5 mm) of the
+    /// exact projection, here checked at every sample of a 2 km square at
+    /// Christmas Island, 10 degrees south (and at 60 degrees north, where
+    /// meridians converge faster).
+    #[test]
+    fn lattice_matches_the_projection() {
+        for (lat, lon) in [(-10.483, 105.591), (60.0, 10.0)] {
+            let tm = geo::proj(&geo::tmerc(Origin { lat, lon })).unwrap();
+            let ll = geo::proj(geo::WGS84).unwrap();
+            let cell = 4.5e-5; // degrees, as ChristmasGeo.tif
+            let at = |i: usize, j: usize| {
+                let p = geo::convert(&tm, &ll, -1000.0 + 5.0 * i as f64, 1000.0 - 5.0 * j as f64).unwrap();
+                [p[0] / cell, p[1] / cell]
+            };
+            let mut worst: f64 = 0.0;
+            for j in 0..=400 {
+                for i in 0..=400 {
+                    let (a, b) = (i / LATTICE * LATTICE, j / LATTICE * LATTICE);
+                    let (a1, b1) = ((a + LATTICE).min(400), (b + LATTICE).min(400));
+                    let tu = if a1 > a { (i - a) as f64 / (a1 - a) as f64 } else { 0.0 };
+                    let tv = if b1 > b { (j - b) as f64 / (b1 - b) as f64 } else { 0.0 };
+                    let (p00, p10, p01, p11) = (at(a, b), at(a1, b), at(a, b1), at(a1, b1));
+                    let exact = at(i, j);
+                    for c in 0..2 {
+                        let north = p00[c] + tu * (p10[c] - p00[c]);
+                        let south = p01[c] + tu * (p11[c] - p01[c]);
+                        worst = worst.max((north + tv * (south - north) - exact[c]).abs());
+                    }
+                }
+            }
+            assert!(worst < 1e-4, "lat {lat}: {worst} cells");
+        }
     }
 
     #[test]

@@ -353,9 +353,6 @@ impl Raw {
     fn decode(bytes: &[u8], path: &Path) -> Result<Raw> {
         let (mut decoder, header) = open(Cursor::new(bytes), path)?;
         let (columns, rows) = (header.columns, header.rows);
-        // Checked before decoding: the planner keeps 4 bytes a cell, whatever
-        // the file's sample type or compression claims.
-        check_cells(columns, rows, path)?;
         let image = decoder.read_image().map_err(|e| Error::Dem {
             path: path.to_path_buf(),
             reason: describe(e),
@@ -430,6 +427,10 @@ fn open<R: Read + Seek>(reader: R, path: &Path) -> Result<(Decoder<R>, Header)> 
             "raster is {columns} x {rows}; it has no cells"
         )));
     }
+    // Checked first, before any other tag or sample is read: the planner
+    // keeps 4 bytes a cell, whatever the file's sample type or compression
+    // claims.
+    check_cells(columns, rows, path)?;
     let bands: u64 = decoder
         .find_tag_unsigned(Tag::SamplesPerPixel)
         .map_err(|e| fail(describe(e)))?
@@ -507,7 +508,6 @@ fn read_window<R: Read + Seek>(
             header.columns, header.rows
         )));
     }
-    check_cells(columns, rows, path)?;
     let (cw, ch) = decoder.chunk_dimensions();
     let (cw, ch) = (cw as usize, ch as usize);
     if cw == 0 || ch == 0 {
