@@ -29,5 +29,6 @@ pub mod scenario;
 pub mod seeds;
 pub mod sweep;
 pub mod terrain;
+pub mod zones;
 
 pub use error::{Error, Result};
