@@ -7,6 +7,7 @@
 use crate::clearance::{GroundStep, SegmentClearance};
 use crate::path::{Bounds, Point, segment_limits};
 use crate::terrain::Dem;
+use crate::zones::{Zone, ZoneSet};
 
 /// The four objective values, all minimised; `inf` marks an infeasible path.
 pub type Objectives = [f64; 4];
@@ -213,6 +214,9 @@ pub struct Problem {
     pub r_max: f64,
     /// Where the altitude band is checked.
     pub terrain_check: TerrainCheck,
+    /// No-fly zones, vertical prisms that count in F2 like the threats
+    /// (empty unless [`Problem::with_zones`] gives some).
+    pub zones: ZoneSet,
 }
 
 /// Buffers reused across evaluations so the hot path never allocates.
@@ -265,7 +269,14 @@ impl Problem {
             r_min,
             r_max,
             terrain_check: TerrainCheck::default(),
+            zones: ZoneSet::default(),
         }
+    }
+
+    /// The same problem with the no-fly `zones` (planning frame) in F2.
+    pub fn with_zones(mut self, zones: Vec<Zone>) -> Self {
+        self.zones = ZoneSet::new(zones);
+        self
     }
 
     /// The same problem with the altitude band checked as `check` says.
@@ -304,7 +315,8 @@ impl Problem {
     /// F1..F4 of the path through the interior `nodes` (`(x, y, h)`).
     ///
     /// The same values, bit for bit, as [`path_length_cost`],
-    /// [`threat_cost`], [`altitude_cost`] and [`smoothness_cost`] one by one
+    /// [`threat_cost`] (or [`threat_and_zone_cost`] when there are zones),
+    /// [`altitude_cost`] and [`smoothness_cost`] one by one
     /// (a test holds them equal), with F1 and F4 sharing one pass over the
     /// segments.
     ///
@@ -318,7 +330,17 @@ impl Problem {
     pub fn evaluate(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) -> Objectives {
         self.absolute_path(nodes, abs);
         let (f1, f4) = length_and_smoothness(abs, self.r_min);
-        let f2 = threat_cost(abs, &self.threats, self.uav_size, self.danger_distance);
+        let f2 = if self.zones.is_empty() {
+            threat_cost(abs, &self.threats, self.uav_size, self.danger_distance)
+        } else {
+            threat_and_zone_cost(
+                abs,
+                &self.threats,
+                &self.zones,
+                self.uav_size,
+                self.danger_distance,
+            )
+        };
         let [h_min, h_max] = self.bounds.h;
         let mut f3 = altitude_cost(nodes.iter().map(|p| p[2]), h_min, h_max);
         if self.terrain_check == TerrainCheck::Segments
@@ -474,31 +496,100 @@ pub fn threat_cost(abs: &[[f64; 3]], threats: &[Threat], size: f64, danger: f64)
     }
     let mut sum = 0.0;
     for t in threats {
-        let collide = size + t.radius;
-        let safe = collide + danger;
-        let reach = safe * (1.0 + 1e-9) + 1e-6;
-        let (x0, x1, y0, y1) = (t.x - reach, t.x + reach, t.y - reach, t.y + reach);
-        for w in abs.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            if (a[0] < x0 && b[0] < x0)
-                || (a[0] > x1 && b[0] > x1)
-                || (a[1] < y0 && b[1] < y0)
-                || (a[1] > y1 && b[1] > y1)
-            {
-                continue;
-            }
-            // Compare squares first: no square root for a pair out of range.
-            let d2 = distance_to_segment_squared(t.x, t.y, a, b);
-            if d2 >= safe * safe {
-                continue;
-            }
-            if d2 <= collide * collide {
-                return f64::INFINITY;
-            }
-            sum += 1.0 - (d2.sqrt() - collide) / danger;
+        if !cylinder_terms(abs, t, size, danger, &mut sum) {
+            return f64::INFINITY;
         }
     }
     sum / (threats.len() * segments) as f64
+}
+
+/// Add the F2 terms of the cylinder `t` with every segment of `abs` to
+/// `sum`, segment by segment; false (and `sum` partial) if a segment enters
+/// its collision zone. The body of [`threat_cost`]'s loop, shared with the
+/// circle zones so a circle zone and the same cylinder as a threat give the
+/// same bits.
+#[inline(always)]
+fn cylinder_terms(abs: &[[f64; 3]], t: &Threat, size: f64, danger: f64, sum: &mut f64) -> bool {
+    let collide = size + t.radius;
+    let safe = collide + danger;
+    let reach = safe * (1.0 + 1e-9) + 1e-6;
+    let (x0, x1, y0, y1) = (t.x - reach, t.x + reach, t.y - reach, t.y + reach);
+    for w in abs.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if (a[0] < x0 && b[0] < x0)
+            || (a[0] > x1 && b[0] > x1)
+            || (a[1] < y0 && b[1] < y0)
+            || (a[1] > y1 && b[1] > y1)
+        {
+            continue;
+        }
+        // Compare squares first: no square root for a pair out of range.
+        let d2 = distance_to_segment_squared(t.x, t.y, a, b);
+        if d2 >= safe * safe {
+            continue;
+        }
+        if d2 <= collide * collide {
+            return false;
+        }
+        *sum += 1.0 - (d2.sqrt() - collide) / danger;
+    }
+    true
+}
+
+/// F2 with no-fly zones (SPEC section 1, "No-fly zones"): the threats' terms
+/// as in [`threat_cost`], then each zone's with every segment, averaged over
+/// `(K + Z) (n + 1)` pairs. A zone's term comes from `g`, the horizontal
+/// gap from the segment to it ([`Zone::gap`]): inf for `g <= D`,
+/// `1 - (g - D) / S` for `D < g < D + S`, 0 beyond. A circle zone's is
+/// computed as a threat's (`g = d - R`), so it equals that threat's to the
+/// bit. A polygon more than `D + S` away by bounding boxes (the same margin
+/// as [`threat_cost`]'s cull) is skipped: its term would be 0. With no
+/// zones this is [`threat_cost`], bit for bit.
+pub fn threat_and_zone_cost(
+    abs: &[[f64; 3]],
+    threats: &[Threat],
+    zones: &ZoneSet,
+    size: f64,
+    danger: f64,
+) -> f64 {
+    let segments = abs.len().saturating_sub(1);
+    if zones.is_empty() || segments == 0 {
+        return threat_cost(abs, threats, size, danger);
+    }
+    let mut sum = 0.0;
+    for t in threats {
+        if !cylinder_terms(abs, t, size, danger, &mut sum) {
+            return f64::INFINITY;
+        }
+    }
+    let safe = size + danger;
+    let reach = safe * (1.0 + 1e-9) + 1e-6;
+    for (zone, bbox) in zones.with_boxes() {
+        match *zone {
+            Zone::Circle { x, y, radius } => {
+                if !cylinder_terms(abs, &Threat { x, y, radius }, size, danger, &mut sum) {
+                    return f64::INFINITY;
+                }
+            }
+            Zone::Polygon { .. } => {
+                for w in abs.windows(2) {
+                    let (a, b) = (w[0], w[1]);
+                    if !bbox.near(a, b, reach) {
+                        continue;
+                    }
+                    let g = zone.gap(a, b);
+                    if g >= safe {
+                        continue;
+                    }
+                    if g <= size {
+                        return f64::INFINITY;
+                    }
+                    sum += 1.0 - (g - size) / danger;
+                }
+            }
+        }
+    }
+    sum / ((threats.len() + zones.len()) * segments) as f64
 }
 
 /// F3, eq. (F3): mean of `2 |h - h_mean| / (h_max - h_min)` over the interior
