@@ -6,7 +6,8 @@
 //!
 //! A mission is a takeoff at the start, one waypoint per path point and the
 //! end item (`--end`: land at the goal, return to launch, or nothing); a
-//! `.plan` also carries a geofence with one exclusion circle per threat.
+//! `.plan` also carries a geofence with one exclusion circle per threat
+//! and one exclusion circle or polygon per no-fly zone.
 //! The items' keys and parameters are those QGroundControl writes for the
 //! plan's vehicle (ArduPilot, multirotor): `SimpleMissionItem::save` and
 //! `_setDefaultsForCommand`, `GeoFenceController::save`,
@@ -16,6 +17,7 @@
 use crate::front::{FrontFile, PointRecord, ProblemRecord, SolutionRecord};
 use crate::geo::{Geo, Georef};
 use crate::problem::{Frame, TerrainCheck};
+use crate::zones::Zone;
 use crate::{Error, Result};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
@@ -165,7 +167,7 @@ pub struct FenceCircle {
 /// The geofence of a mission: areas the vehicle must stay out of.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Fence {
-    /// Exclusion circles, one per threat.
+    /// Exclusion circles, one per threat, then one per circle zone.
     pub circles: Vec<FenceCircle>,
     /// Exclusion polygons, vertices `[lat, lon]` in degrees, clockwise on the
     /// map, not closed (QGroundControl's form).
@@ -198,6 +200,73 @@ impl Fence {
             circles,
             polygons: Vec::new(),
         })
+    }
+
+    /// The fence of `problem`: its threats ([`Fence::of_threats`]), then
+    /// each no-fly zone as it is, a circle zone an exclusion circle of its
+    /// own radius and a polygon zone an exclusion polygon. A zone is an
+    /// area the vehicle's position may not enter, so it is fenced where
+    /// the file puts it; no feasible path comes within the UAV size of it
+    /// (F2 is infinite there), so the fence never cuts the planned path.
+    /// (A threat is an obstacle of radius R, so its fence is `R + D`.)
+    ///
+    /// QGroundControl's fence polygons have no holes, so a polygon zone is
+    /// fenced by its outer ring alone: the conservative fence, which also
+    /// covers the holes. [`Fence::hole_warnings`] says when that matters.
+    pub fn of_problem(problem: &ProblemRecord, geo: &Geo) -> Result<Fence> {
+        let mut fence = Fence::of_threats(problem, geo)?;
+        let mut outer = Vec::new();
+        for zone in &problem.zones {
+            match zone {
+                Zone::Circle { x, y, radius } => {
+                    let [lat, lon] = geo.to_wgs84(*x, *y)?;
+                    fence.circles.push(FenceCircle {
+                        lat,
+                        lon,
+                        radius: radius * geo.metres_per_unit()?,
+                    });
+                }
+                Zone::Polygon { rings } => {
+                    if let Some(ring) = rings.first() {
+                        outer.push(ring.clone());
+                    }
+                }
+            }
+        }
+        fence.exclude_polygons(geo, &outer)?;
+        Ok(fence)
+    }
+
+    /// One warning per polygon zone of `problem` with holes, whose fence
+    /// ([`Fence::of_problem`]) is its outer ring and so also covers the
+    /// holes: a firm one when the path `waypoints` (`[x, y, z]`, frame)
+    /// flies through a hole, so that the vehicle would breach the fence on
+    /// the planned path, a note otherwise.
+    pub fn hole_warnings(problem: &ProblemRecord, waypoints: &[[f64; 3]]) -> Vec<String> {
+        let mut out = Vec::new();
+        for (i, zone) in problem.zones.iter().enumerate() {
+            let Zone::Polygon { rings } = zone else {
+                continue;
+            };
+            let (Some(ring), true) = (rings.first(), rings.len() > 1) else {
+                continue;
+            };
+            let outer = Zone::Polygon {
+                rings: vec![ring.clone()],
+            };
+            let holes = rings.len() - 1;
+            let enters = waypoints.windows(2).any(|w| outer.gap(w[0], w[1]) == 0.0);
+            out.push(if enters {
+                format!(
+                    "problem.zones[{i}] has {holes} hole(s) and the path flies through one; the geofence is the zone's outer ring (QGroundControl's fence polygons have no holes), so the vehicle would breach it on the planned path: disable or edit that fence polygon before flying"
+                )
+            } else {
+                format!(
+                    "problem.zones[{i}] has {holes} hole(s); the geofence is its outer ring (QGroundControl's fence polygons have no holes), which also fences the holes"
+                )
+            });
+        }
+        out
     }
 
     /// Add no-fly polygons, vertices `[x, y]` in frame coordinates, as
@@ -277,6 +346,9 @@ pub struct Mission {
     /// included), then the end item if any.
     pub steps: Vec<Step>,
     pub fence: Fence,
+    /// What the fence could not say as the problem does (zones' holes),
+    /// for the user to read before flying.
+    pub warnings: Vec<String>,
 }
 
 /// The `geo` points of solution `index` (as many as its waypoints, which
@@ -367,12 +439,17 @@ impl Mission {
             End::Rtl => steps.push(Step::ReturnToLaunch),
             End::None => {}
         }
-        let fence = Fence::of_threats(&front.problem, &front_geo(front, origin, "a mission")?)?;
+        let fence = Fence::of_problem(&front.problem, &front_geo(front, origin, "a mission")?)?;
+        let warnings = Fence::hole_warnings(&front.problem, &s.waypoints)
+            .into_iter()
+            .map(|w| format!("{origin}: solutions[{index}]: {w}"))
+            .collect();
         Ok(Mission {
             home,
             frame,
             steps,
             fence,
+            warnings,
         })
     }
 
@@ -574,9 +651,29 @@ fn circle_ring(geo: &Geo, cx: f64, cy: f64, radius: f64) -> Result<Vec<[f64; 2]>
     Ok(ring)
 }
 
+/// The closed frame ring `ring` as a GeoJSON ring `[lon, lat]`, oriented by
+/// RFC 7946's right-hand rule: counter-clockwise for an outer ring,
+/// clockwise for a hole, whatever the frame's handedness.
+fn lon_lat_ring(geo: &Geo, ring: &[[f64; 2]], outer: bool) -> Result<Vec<[f64; 2]>> {
+    let mut out = ring
+        .iter()
+        .map(|p| geo.to_wgs84(p[0], p[1]).map(|[lat, lon]| [lon, lat]))
+        .collect::<Result<Vec<_>>>()?;
+    // Shoelace area in (lon, lat): positive is counter-clockwise.
+    let area: f64 = out
+        .windows(2)
+        .map(|w| w[0][0] * w[1][1] - w[1][0] * w[0][1])
+        .sum();
+    if (area > 0.0) != outer {
+        out.reverse();
+    }
+    Ok(out)
+}
+
 /// The front as an RFC 7946 FeatureCollection: every solution a 3D
 /// LineString `[lon, lat, alt_amsl]` with its objectives, each threat and its
-/// danger zone a circle polygon, start and goal points.
+/// danger zone a circle polygon, each no-fly zone a polygon (a circle zone
+/// as 64 sides), start and goal points.
 pub fn geojson(front: &FrontFile, picked: usize, origin: &str) -> Result<Value> {
     let geo = front_geo(front, origin, "GeoJSON")?;
     let mut features = Vec::new();
@@ -614,6 +711,21 @@ pub fn geojson(front: &FrontFile, picked: usize, origin: &str) -> Result<Value> 
                 "properties": { "kind": kind, "threat": i, "radius": r, "x": t.x, "y": t.y }
             }));
         }
+    }
+    for (i, zone) in p.zones.iter().enumerate() {
+        let rings = match zone {
+            Zone::Circle { x, y, radius } => vec![circle_ring(&geo, *x, *y, *radius)?],
+            Zone::Polygon { rings } => rings
+                .iter()
+                .enumerate()
+                .map(|(r, ring)| lon_lat_ring(&geo, ring, r == 0))
+                .collect::<Result<_>>()?,
+        };
+        features.push(json!({
+            "type": "Feature",
+            "geometry": { "type": "Polygon", "coordinates": rings },
+            "properties": { "kind": "no_fly_zone", "zone": i }
+        }));
     }
     let ends = [("start", p.start), ("goal", p.goal)];
     for (kind, at) in ends {

@@ -10,6 +10,7 @@ use crate::problem::{
 };
 use crate::run::{AlgorithmRun, Budget};
 use crate::scenario::TerrainSpec;
+use crate::zones::{self, Zone};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -91,6 +92,10 @@ pub struct ProblemRecord {
     #[serde(default = "TerrainCheck::legacy")]
     pub terrain_check: TerrainCheck,
     pub threats: Vec<Threat>,
+    /// The no-fly zones in the frame's coordinates; absent when there are
+    /// none (and in files from before zones).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub zones: Vec<Zone>,
     /// The terrain: the DEM's file name (found again through the data
     /// directories) or the flat ground. Absent in files from before it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -243,6 +248,7 @@ impl FrontFile {
                 map: [problem.bounds.x, problem.bounds.y],
                 terrain_check: problem.terrain_check,
                 threats: problem.threats.clone(),
+                zones: problem.zones.to_vec(),
                 terrain: Some(terrain_spec(problem)),
                 georef: None,
             },
@@ -373,6 +379,16 @@ impl FrontFile {
                 );
             }
         }
+        // Zones are not held to the map like threats: a zone file may
+        // describe a whole region, and every zone of it is recorded (and
+        // fenced on export). Finite coordinates, valid rings and the
+        // vertex cap are what keep a tampered file from hanging a reader.
+        zones::check(
+            &front.problem.zones,
+            &origin,
+            "problem.zones",
+            MAX_COORDINATE,
+        )?;
         for (i, s) in front.solutions.iter().enumerate() {
             let n = s.waypoints.len();
             if n < 2 || s.agl.len() != n || s.geo.as_ref().is_some_and(|g| g.len() != n) {

@@ -37,7 +37,9 @@ pub enum Zone {
     /// its first), has at least three distinct vertices and does not cross
     /// itself.
     Polygon { rings: Vec<Vec<[f64; 2]>> },
-    /// A circle of `radius` around `(x, y)`: a cylinder like a threat.
+    /// A circle of `radius` around `(x, y)`: a cylinder like a threat. The
+    /// file's radius is metres, and so is every length of the `map` and
+    /// `geo` frames that zones are for.
     Circle { x: f64, y: f64, radius: f64 },
 }
 

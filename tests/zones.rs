@@ -210,3 +210,246 @@ fn evaluate_counts_a_polygon_zone_over_threats_plus_zones() {
     let f = p.evaluate(&[[15.0, 20.0, 150.0]], &mut abs);
     near(f[1], 0.6 / 4.0);
 }
+
+// ---- The zones in a front file and in the files `export` writes ----
+
+use serde_json::{Value, json};
+use std::path::Path;
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_nmopso");
+
+/// From tests/data/geo_reference.py (pyproj.Geod.fwd from the built-in
+/// `field`'s origin -33.876399, 151.192293): (x east, y north, lat, lon).
+const FIELD_POINTS: [(f64, f64, f64, f64); 4] = [
+    (30.0, 28.0, -33.8761465657, 151.1926172589),
+    (58.0, 42.0, -33.8760203476, 151.1929198997),
+    (36.0, 70.0, -33.8757679148, 151.1926821090),
+    (76.0, 74.0, -33.8757318507, 151.1931144520),
+];
+
+/// 1e-7 degrees is about 1 cm.
+const DEG_TOL: f64 = 1e-7;
+
+fn nmopso(dir: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .env(
+            "NMOPSO_DATA_DIR",
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("data"),
+        )
+        .output()
+        .expect("run nmopso")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("a number: {v}"))
+}
+
+fn lat_lon_near(got: (f64, f64), want: (f64, f64), what: &str) {
+    assert!(
+        (got.0 - want.0).abs() < DEG_TOL && (got.1 - want.1).abs() < DEG_TOL,
+        "{what}: got {got:?}, pyproj {want:?}"
+    );
+}
+
+/// Twice the signed area of a closed `[a, b]` ring: positive is
+/// counter-clockwise with a east and b north.
+fn shoelace(ring: &[Value]) -> f64 {
+    ring.windows(2)
+        .map(|w| num(&w[0][0]) * num(&w[1][1]) - num(&w[1][0]) * num(&w[0][1]))
+        .sum()
+}
+
+/// `field` planned briefly, then given three zones in its front file: a
+/// triangle through three of the pyproj points (counter-clockwise), a circle
+/// of 5 m on the fourth, and a square around the whole map with a hole as
+/// large as the map, so every path flies in the hole.
+fn front_with_zones(dir: &Path) -> Value {
+    let out = nmopso(
+        dir,
+        &[
+            "plan",
+            "field",
+            "--particles",
+            "30",
+            "--iterations",
+            "15",
+            "--quiet",
+            "--out",
+            "f.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let mut front: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("f.json")).unwrap()).unwrap();
+    assert!(
+        front["problem"].get("zones").is_none(),
+        "none written when there are none"
+    );
+    front["problem"]["zones"] = json!([
+        { "kind": "polygon", "rings": [[[30.0, 28.0], [58.0, 42.0], [36.0, 70.0], [30.0, 28.0]]] },
+        { "kind": "circle", "x": 76.0, "y": 74.0, "radius": 5.0 },
+        { "kind": "polygon", "rings": [
+            [[-50.0, -50.0], [150.0, -50.0], [150.0, 150.0], [-50.0, 150.0], [-50.0, -50.0]],
+            [[-1.0, -1.0], [-1.0, 101.0], [101.0, 101.0], [101.0, -1.0], [-1.0, -1.0]]
+        ] }
+    ]);
+    front
+}
+
+#[test]
+fn export_fences_every_zone_and_warns_that_a_hole_is_fenced() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let front = front_with_zones(dir);
+    std::fs::write(dir.join("z.json"), serde_json::to_vec(&front).unwrap()).unwrap();
+    let out = nmopso(
+        dir,
+        &[
+            "export",
+            "z.json",
+            "--pick",
+            "index:0",
+            "--mission",
+            "m.plan",
+            "--geojson",
+            "m.geojson",
+            "--force",
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains(
+            "z.json: solutions[0]: problem.zones[2] has 1 hole(s) and the path flies through one"
+        ) && err.contains("would breach it"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("problem.zones[0]"),
+        "no holes, no warning: {err}"
+    );
+
+    let plan: Value = serde_json::from_slice(&std::fs::read(dir.join("m.plan")).unwrap()).unwrap();
+    let fence = &plan["geoFence"];
+    assert_eq!(fence["version"], 2);
+    // Four threats, then the circle zone at its own radius, 5 m.
+    let circles = fence["circles"].as_array().unwrap();
+    assert_eq!(circles.len(), 5);
+    let c = &circles[4];
+    assert_eq!(c["inclusion"], false);
+    assert_eq!(c["version"], 1);
+    assert_eq!(num(&c["circle"]["radius"]), 5.0);
+    let (_, _, lat, lon) = FIELD_POINTS[3];
+    lat_lon_near(
+        (
+            num(&c["circle"]["center"][0]),
+            num(&c["circle"]["center"][1]),
+        ),
+        (lat, lon),
+        "circle zone",
+    );
+    // The triangle and the holed square's outer ring, as QGroundControl
+    // stores a polygon: open (no closing repeat), [lat, lon], clockwise.
+    let polygons = fence["polygons"].as_array().unwrap();
+    assert_eq!(polygons.len(), 2);
+    for p in polygons {
+        assert_eq!(p["inclusion"], false);
+        assert_eq!(p["version"], 1);
+    }
+    let triangle = polygons[0]["polygon"].as_array().unwrap();
+    assert_eq!(triangle.len(), 3);
+    // Clockwise from the first vertex: (30, 28), (36, 70), (58, 42).
+    for (k, i) in [0, 2, 1].into_iter().enumerate() {
+        let (_, _, lat, lon) = FIELD_POINTS[i];
+        lat_lon_near(
+            (num(&triangle[k][0]), num(&triangle[k][1])),
+            (lat, lon),
+            &format!("triangle vertex {k}"),
+        );
+    }
+    let square = polygons[1]["polygon"].as_array().unwrap();
+    assert_eq!(square.len(), 4, "the outer ring only, open");
+    // Clockwise on the map with [lat, lon] = (north, east): the shoelace of
+    // (east, north) is negative.
+    let closed: Vec<Value> = square
+        .iter()
+        .chain(square.first())
+        .map(|v| json!([v[1], v[0]]))
+        .collect();
+    assert!(shoelace(&closed) < 0.0);
+
+    // GeoJSON: each zone a polygon feature, rings closed and by the
+    // right-hand rule (outer counter-clockwise, holes clockwise).
+    let geojson: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("m.geojson")).unwrap()).unwrap();
+    let zones: Vec<&Value> = geojson["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["properties"]["kind"] == "no_fly_zone")
+        .collect();
+    assert_eq!(zones.len(), 3);
+    for (i, z) in zones.iter().enumerate() {
+        assert_eq!(z["properties"]["zone"], i);
+        assert_eq!(z["geometry"]["type"], "Polygon");
+    }
+    let tri = zones[0]["geometry"]["coordinates"][0].as_array().unwrap();
+    assert_eq!(tri.len(), 4);
+    assert_eq!(tri[0], tri[3]);
+    assert!(shoelace(tri) > 0.0);
+    let (_, _, lat, lon) = FIELD_POINTS[0];
+    lat_lon_near(
+        (num(&tri[0][1]), num(&tri[0][0])),
+        (lat, lon),
+        "geojson vertex",
+    );
+    assert_eq!(
+        zones[1]["geometry"]["coordinates"][0]
+            .as_array()
+            .unwrap()
+            .len(),
+        65
+    );
+    let holed = zones[2]["geometry"]["coordinates"].as_array().unwrap();
+    assert_eq!(holed.len(), 2);
+    assert!(shoelace(holed[0].as_array().unwrap()) > 0.0);
+    assert!(shoelace(holed[1].as_array().unwrap()) < 0.0);
+}
+
+#[test]
+fn a_tampered_zone_in_a_front_file_is_an_error_naming_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let mut front = front_with_zones(dir);
+    // The triangle's ring no longer closed.
+    front["problem"]["zones"][0]["rings"][0]
+        .as_array_mut()
+        .unwrap()
+        .pop();
+    std::fs::write(dir.join("bad.json"), serde_json::to_vec(&front).unwrap()).unwrap();
+    let out = nmopso(dir, &["export", "bad.json", "--mission", "m.plan"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(
+        err.contains("bad.json: field `problem.zones[0].rings[0]` = 3 vertices")
+            && err.contains("closed"),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    // A self-crossing ring.
+    front["problem"]["zones"][0] = json!({ "kind": "polygon", "rings": [
+        [[0.0, 0.0], [10.0, 10.0], [10.0, 0.0], [0.0, 10.0], [0.0, 0.0]]
+    ] });
+    std::fs::write(dir.join("bad.json"), serde_json::to_vec(&front).unwrap()).unwrap();
+    let out = nmopso(dir, &["export", "bad.json", "--mission", "m.plan"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("crosses itself"), "{}", stderr(&out));
+    assert!(!dir.join("m.plan").exists());
+}

@@ -109,6 +109,9 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     let mut outputs = Vec::new();
     if let (Some(path), Some(kind)) = (&args.mission, kind) {
         let mission = Mission::new(&front, picked, args.alt_frame, args.end, &origin)?;
+        for warning in &mission.warnings {
+            crate::note!("warning: {warning}");
+        }
         let bytes = match kind {
             MissionKind::QgcPlan => to_json(&mission.qgc_plan(), path)?,
             MissionKind::Wpl => mission.wpl().into_bytes(),
