@@ -453,3 +453,95 @@ fn a_tampered_zone_in_a_front_file_is_an_error_naming_it() {
     assert!(stderr(&out).contains("crosses itself"), "{}", stderr(&out));
     assert!(!dir.join("m.plan").exists());
 }
+
+// ---- Planning around zones ----
+
+use nmopso::front::FrontFile;
+use nmopso::optim::{Algorithm, Evaluator, run_algorithm};
+use nmopso::params::Params;
+use nmopso::path::NavEncoding;
+use nmopso::run::Budget;
+use nmopso::scenario::Source;
+
+/// Distance from `p` to the segment `a`-`b`, written here apart from the
+/// planner's own.
+fn point_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 == 0.0 {
+        0.0
+    } else {
+        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
+    };
+    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+}
+
+#[test]
+fn planned_paths_keep_clear_of_every_zone_and_the_front_records_them() {
+    // `field` (100 x 100 m, start (5, 5), goal (95, 95), UAV size 0.5 m)
+    // with a square across the straight line and a circle.
+    let block = square(44.0, 48.0, 52.0, 56.0);
+    let zones = vec![
+        Zone::Polygon {
+            rings: vec![block.clone()],
+        },
+        Zone::Circle {
+            x: 85.0,
+            y: 60.0,
+            radius: 4.0,
+        },
+    ];
+    let problem = Source::load("field")
+        .unwrap()
+        .problem(None, None)
+        .unwrap()
+        .with_zones(zones.clone());
+    let params = Params {
+        particles: 40,
+        iterations: 40,
+        ..Params::default()
+    };
+    let encoding = NavEncoding::for_problem(&problem, &params);
+    let eval = Evaluator {
+        problem: &problem,
+        encoding: &encoding,
+    };
+    let done = run_algorithm(
+        Algorithm::Nmopso,
+        eval,
+        &params,
+        5,
+        Budget::Evaluations,
+        |_, _| {},
+    )
+    .expect("feasible");
+    let front = FrontFile::new(&problem, &encoding, 5, Budget::Evaluations, &done);
+    assert_eq!(front.problem.zones, zones);
+    let d = problem.uav_size;
+    for (i, s) in front.solutions.iter().enumerate() {
+        for w in s.waypoints.windows(2) {
+            for k in 0..=2000 {
+                let t = f64::from(k) / 2000.0;
+                let p = [
+                    w[0][0] + t * (w[1][0] - w[0][0]),
+                    w[0][1] + t * (w[1][1] - w[0][1]),
+                ];
+                let inside = (44.0..=52.0).contains(&p[0]) && (48.0..=56.0).contains(&p[1]);
+                let to_square = block
+                    .windows(2)
+                    .map(|e| point_to_segment(p, e[0], e[1]))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    !inside && to_square > d,
+                    "solution {i} at {p:?}: {to_square}"
+                );
+                let to_circle = (p[0] - 85.0).hypot(p[1] - 60.0) - 4.0;
+                assert!(to_circle > d, "solution {i} at {p:?}: {to_circle}");
+            }
+        }
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("front.json");
+    front.write(&path).unwrap();
+    assert_eq!(FrontFile::read(&path).unwrap().problem.zones, zones);
+}
