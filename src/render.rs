@@ -1,5 +1,6 @@
 //! Pictures of a front, drawn with `plotters`: the top view of the paper's
-//! figures (shaded terrain, threats with their danger zones, every Pareto
+//! figures (shaded terrain, threats and no-fly zones with their danger
+//! zones, every Pareto
 //! path thin and the picked one bold, start and goal, a colour bar), the side
 //! profile of the picked path (its altitude, the ground under it and the
 //! altitude band) and the Pareto front as a scatter matrix of F1..F4.
@@ -11,6 +12,7 @@
 
 use crate::front::{FrontFile, check_writable, write_all_atomic};
 use crate::problem::{Frame, Terrain};
+use crate::zones::Zone;
 use crate::{Error, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -197,6 +199,7 @@ fn top_view<DB: DrawingBackend>(
     let (lo, hi) = height_range(s.terrain);
     draw_terrain_cells(s, &mut chart, cell, (lo, hi))?;
     draw_threats(s, &mut chart)?;
+    draw_zones(s, &mut chart, cell)?;
     draw_paths(s, &mut chart)?;
     draw_start_and_goal(s, &mut chart)?;
     chart
@@ -317,6 +320,95 @@ fn draw_threats<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) -> Draw
     }
     Ok(())
 }
+
+/// Each no-fly zone filled (its holes left open) with its danger band, the
+/// ground where a segment would pay in F2 (gap under `D + S`), and its
+/// rings outlined. The fill is drawn in square cells, each coloured by the
+/// zone's gap at its centre ([`Zone::gap`]), so holes and the band's
+/// rounded corners come out as F2 sees them. Only the cells in the zone's
+/// box grown by the band are looked at; cells are at least 4 pixels (the
+/// terrain's `cell` if larger), coarser for a zone of many vertices so one
+/// zone costs at most [`ZONE_FILL_BUDGET`] vertex visits, and a zone too
+/// large even for 64-pixel cells is outlined only.
+fn draw_zones<DB: DrawingBackend>(
+    s: &Scene,
+    chart: &mut TopChart<DB>,
+    cell: u32,
+) -> DrawResult<DB> {
+    let p = &s.front.problem;
+    let [[x0, x1], _] = p.map;
+    let (ya, yb) = plotted_y_range(s);
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let band = p.uav_size + p.danger_distance;
+    let (purple, danger) = (RGBColor(120, 40, 160), RGBColor(255, 150, 0));
+    for (k, zone) in p.zones.iter().enumerate() {
+        let b = zone.bbox();
+        let (lo_y, hi_y) = (s.vy(b.y[0] - band), s.vy(b.y[1] + band));
+        let (lo_y, hi_y) = (lo_y.min(hi_y), lo_y.max(hi_y));
+        let vertices = zone.vertices() as f64;
+        let mut size = cell.max(4);
+        loop {
+            let (nx, ny) = (pw.div_ceil(size).max(1), ph.div_ceil(size).max(1));
+            let (dx, dy) = ((x1 - x0) / f64::from(nx), (yb - ya) / f64::from(ny));
+            // The cells (i, j) of this grid that the grown box covers.
+            let span = |lo: f64, hi: f64, origin: f64, step: f64, n: u32| {
+                let first = ((lo - origin) / step).floor().clamp(0.0, f64::from(n));
+                let last = ((hi - origin) / step).ceil().clamp(0.0, f64::from(n));
+                (first as u32, last as u32)
+            };
+            let (i0, i1) = span(b.x[0] - band, b.x[1] + band, x0, dx, nx);
+            let (j0, j1) = span(lo_y, hi_y, ya, dy, ny);
+            let count = f64::from(i1 - i0) * f64::from(j1 - j0);
+            if count * vertices > ZONE_FILL_BUDGET {
+                if size >= 64 {
+                    break;
+                }
+                size *= 2;
+                continue;
+            }
+            let mut cells = Vec::new();
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    let (ax, ay) = (x0 + f64::from(i) * dx, ya + f64::from(j) * dy);
+                    let (cx, cy) = (ax + dx / 2.0, s.vy(ay + dy / 2.0));
+                    let g = zone.gap([cx, cy, 0.0], [cx, cy, 0.0]);
+                    let colour = if g == 0.0 {
+                        purple.mix(0.45)
+                    } else if g < band {
+                        danger.mix(0.25)
+                    } else {
+                        continue;
+                    };
+                    cells.push(Rectangle::new(
+                        [(ax, ay), (ax + dx, ay + dy)],
+                        colour.filled(),
+                    ));
+                }
+            }
+            chart.draw_series(cells)?;
+            break;
+        }
+        let rings: Vec<Vec<(f64, f64)>> = match zone {
+            Zone::Circle { x, y, radius } => vec![circle(s, *x, *y, *radius)],
+            Zone::Polygon { rings } => rings
+                .iter()
+                .map(|r| r.iter().map(|v| (v[0], s.vy(v[1]))).collect())
+                .collect(),
+        };
+        for (r, ring) in rings.into_iter().enumerate() {
+            let series = chart.draw_series([PathElement::new(ring, purple.stroke_width(2))])?;
+            if k == 0 && r == 0 {
+                series.label("no-fly zone").legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 16, y + 5)], purple.mix(0.5).filled())
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Most vertex visits one zone's fill in the top view may take.
+const ZONE_FILL_BUDGET: f64 = 2e7;
 
 /// Every Pareto path thin and grey, then the picked one bold with its
 /// waypoints.

@@ -545,3 +545,53 @@ fn planned_paths_keep_clear_of_every_zone_and_the_front_records_them() {
     front.write(&path).unwrap();
     assert_eq!(FrontFile::read(&path).unwrap().problem.zones, zones);
 }
+
+/// The top view's pixels, RGB.
+fn top_pixels(dir: &Path, front: &Value, name: &str) -> Vec<u8> {
+    std::fs::write(dir.join(name), serde_json::to_vec(front).unwrap()).unwrap();
+    let pics = dir.join(format!("{name}.pics"));
+    let out = nmopso(
+        dir,
+        &[
+            "render",
+            name,
+            "--out-dir",
+            pics.to_str().unwrap(),
+            "--pick",
+            "index:0",
+            "--quiet",
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let file = std::fs::File::open(pics.join("field-top.png")).unwrap();
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    buf
+}
+
+#[test]
+fn the_top_view_fills_the_zones() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let mut front = front_with_zones(dir);
+    let zones = front["problem"]["zones"].clone();
+    front["problem"]["zones"] = json!([zones[0]]);
+    let with = top_pixels(dir, &front, "with.json");
+    front["problem"].as_object_mut().unwrap().remove("zones");
+    let without = top_pixels(dir, &front, "without.json");
+    assert_eq!(with.len(), without.len());
+    let changed = with
+        .chunks_exact(3)
+        .zip(without.chunks_exact(3))
+        .filter(|(a, b)| a != b)
+        .count();
+    // The triangle alone is 546 m^2; the map, 100 m across 800 pixels, has
+    // 64 pixels a square metre: at least 34944 pixels, more with its band.
+    assert!(changed >= 34_944, "{changed} pixels changed");
+    // ... and not the whole map (640000 pixels).
+    assert!(changed < 300_000, "{changed} pixels changed");
+}
