@@ -358,7 +358,7 @@ fn draw_zones<DB: DrawingBackend>(
             };
             let (i0, i1) = span(b.x[0] - band, b.x[1] + band, x0, dx, nx);
             let (j0, j1) = span(lo_y, hi_y, ya, dy, ny);
-            let count = f64::from(i1 - i0) * f64::from(j1 - j0);
+            let count = f64::from(i1.saturating_sub(i0)) * f64::from(j1.saturating_sub(j0));
             if count * vertices > ZONE_FILL_BUDGET {
                 if size >= 64 {
                     break;
