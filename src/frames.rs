@@ -430,7 +430,8 @@ mod tests {
             let ll = geo::proj(geo::WGS84).unwrap();
             let cell = 4.5e-5; // degrees, as ChristmasGeo.tif
             let at = |i: usize, j: usize| {
-                let p = geo::convert(&tm, &ll, -1000.0 + 5.0 * i as f64, 1000.0 - 5.0 * j as f64).unwrap();
+                let p = geo::convert(&tm, &ll, -1000.0 + 5.0 * i as f64, 1000.0 - 5.0 * j as f64)
+                    .unwrap();
                 [p[0] / cell, p[1] / cell]
             };
             let mut worst: f64 = 0.0;
@@ -438,8 +439,16 @@ mod tests {
                 for i in 0..=400 {
                     let (a, b) = (i / LATTICE * LATTICE, j / LATTICE * LATTICE);
                     let (a1, b1) = ((a + LATTICE).min(400), (b + LATTICE).min(400));
-                    let tu = if a1 > a { (i - a) as f64 / (a1 - a) as f64 } else { 0.0 };
-                    let tv = if b1 > b { (j - b) as f64 / (b1 - b) as f64 } else { 0.0 };
+                    let tu = if a1 > a {
+                        (i - a) as f64 / (a1 - a) as f64
+                    } else {
+                        0.0
+                    };
+                    let tv = if b1 > b {
+                        (j - b) as f64 / (b1 - b) as f64
+                    } else {
+                        0.0
+                    };
                     let (p00, p10, p01, p11) = (at(a, b), at(a1, b), at(a, b1), at(a1, b1));
                     let exact = at(i, j);
                     for c in 0..2 {

@@ -8,6 +8,7 @@ use crate::params::MAX_NODES;
 use crate::path::Bounds;
 use crate::problem::{Frame, Problem, Terrain, TerrainCheck, Threat};
 use crate::terrain;
+use crate::zones::{self, Zone};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -34,6 +35,10 @@ pub struct Scenario {
     /// DEM).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub area: Option<AreaSpec>,
+    /// No-fly zones of a `map` or `geo` scenario: a GeoJSON FeatureCollection
+    /// in longitude / latitude, the path relative to the scenario file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub no_fly: Option<String>,
     /// Interior path nodes, n.
     pub nodes: usize,
     /// Where the altitude band is checked: along the segments (the default)
@@ -278,6 +283,7 @@ fn christmas(
         },
         threats: threats(list),
         area: None,
+        no_fly: None,
         nodes: 10,
         // The paper's model, so results compare with the paper's and the
         // authors' code.
@@ -289,7 +295,9 @@ fn christmas(
 /// operator would give it: the DEM in EPSG:4326 (`data/ChristmasGeo.tif`,
 /// made with gdalwarp, see `data/README.md`), start, goal and threats in
 /// latitude / longitude, lengths in metres, a drone's 30..120 m band checked
-/// along the segments, and a planning area 300 m around start and goal.
+/// along the segments, a planning area 300 m around start and goal, and two
+/// no-fly zones (`data/christmas-geo-zones.geojson`: a polygon and a
+/// circle).
 fn christmas_geo() -> Scenario {
     let at = |lat: f64, lon: f64, agl: f64| Position::LatLon(LatLonAgl { lat, lon, agl });
     let threat =
@@ -318,10 +326,21 @@ fn christmas_geo() -> Scenario {
             threat(-10.499963, 105.594445, 300.0),
         ],
         area: Some(AreaSpec { margin: 300.0 }),
+        no_fly: Some(CHRISTMAS_GEO_ZONES.to_string()),
         nodes: 10,
         terrain_check: TerrainCheck::Segments,
     }
 }
+
+/// `christmas-geo`'s zone file, as `scenarios/christmas-geo.json` names it.
+const CHRISTMAS_GEO_ZONES: &str = "../data/christmas-geo-zones.geojson";
+
+/// The zone files built into the binary, by the name their built-in
+/// scenario gives: a built-in has no directory to find them in.
+const BUILT_IN_ZONES: [(&str, &str); 1] = [(
+    CHRISTMAS_GEO_ZONES,
+    include_str!("../data/christmas-geo-zones.geojson"),
+)];
 
 /// A built-in scenario by name (SPEC sections 3 and 4).
 pub fn builtin(name: &str) -> Option<Scenario> {
@@ -357,6 +376,7 @@ pub fn builtin(name: &str) -> Option<Scenario> {
                 (76.0, 74.0, 7.0),
             ]),
             area: None,
+            no_fly: None,
             nodes: 10,
             terrain_check: TerrainCheck::Segments,
         },
@@ -483,7 +503,8 @@ impl Source {
         let s = &self.scenario;
         let o = self.origin.as_str();
         check_name_and_origin(s, o)?;
-        let placed = self.place(data_dir)?;
+        let mut placed = self.place(data_dir)?;
+        placed.zones = self.zones(placed.georef)?;
         validate_common(s, o, &placed, nodes)?;
         let bounds = Bounds {
             x: placed.area.x,
@@ -502,11 +523,50 @@ impl Source {
             s.uav.size,
             s.uav.danger_distance,
         )
-        .with_terrain_check(s.terrain_check);
+        .with_terrain_check(s.terrain_check)
+        .with_zones(placed.zones);
         Ok(match placed.georef {
             Some(g) => problem.with_georef(g),
             None => problem,
         })
+    }
+
+    /// The scenario's no-fly zones in its frame, which `georef` places on
+    /// the Earth; none without `no_fly`.
+    fn zones(&self, georef: Option<Georef>) -> Result<Vec<Zone>> {
+        let s = &self.scenario;
+        let o = self.origin.as_str();
+        let Some(name) = &s.no_fly else {
+            return Ok(Vec::new());
+        };
+        let Some(georef) = georef.filter(|_| matches!(s.frame, Frame::Map | Frame::Geo)) else {
+            return Err(Error::field(
+                o,
+                "no_fly",
+                format!("{name:?}"),
+                "no-fly zones are for the `map` and `geo` frames",
+            ));
+        };
+        let geo = Geo::new(georef)?;
+        let to_frame = |lat: f64, lon: f64| geo.from_wgs84(lat, lon);
+        match &self.dir {
+            Some(dir) => zones::load(&dir.join(name), &to_frame),
+            None => {
+                let text = BUILT_IN_ZONES
+                    .iter()
+                    .find(|(n, _)| n == name)
+                    .map(|(_, text)| *text)
+                    .ok_or_else(|| {
+                        Error::field(
+                            o,
+                            "no_fly",
+                            format!("{name:?}"),
+                            "no zone file of that name is built in",
+                        )
+                    })?;
+                zones::parse(text, &format!("built-in:{name}"), &to_frame)
+            }
+        }
     }
 
     /// The scenario's positions in its frame, its terrain and its planning
@@ -635,6 +695,7 @@ impl Source {
                     goal: [b[0], b[1], goal.agl],
                     threats,
                     georef: Some(ground.georef),
+                    zones: Vec::new(),
                 })
             }
             (Frame::Local, TerrainSpec::Dem(name)) => Err(Error::field(
@@ -672,6 +733,8 @@ struct Placed {
     goal: [f64; 3],
     threats: Vec<Threat>,
     georef: Option<Georef>,
+    /// No-fly zones in the frame, filled in after placing.
+    zones: Vec<Zone>,
 }
 
 impl Placed {
@@ -709,6 +772,7 @@ impl Placed {
             goal,
             threats,
             georef,
+            zones: Vec::new(),
         })
     }
 }
@@ -817,7 +881,16 @@ fn validate_common(s: &Scenario, o: &str, placed: &Placed, nodes: Option<usize>)
         ("start", placed.start, &s.start),
         ("goal", placed.goal, &s.goal),
     ] {
-        check_endpoint(s, o, &map, &placed.threats, field, p, &shown.shown())?;
+        check_endpoint(
+            s,
+            o,
+            &map,
+            &placed.threats,
+            &placed.zones,
+            field,
+            p,
+            &shown.shown(),
+        )?;
     }
     if placed.start[..2] == placed.goal[..2] {
         return Err(Error::field(
@@ -1002,6 +1075,7 @@ fn check_endpoint(
     o: &str,
     map: &MapArea,
     threats: &[Threat],
+    zones: &[Zone],
     field: &str,
     p: [f64; 3],
     value: &str,
@@ -1022,6 +1096,17 @@ fn check_endpoint(
             format!(
                 "height {} is outside the altitude band [{}, {}]",
                 p[2], s.altitude.min, s.altitude.max
+            ),
+        ));
+    }
+    if let Some((i, gap)) = zones::first_blocking(zones, p[0], p[1], s.uav.size) {
+        return Err(Error::field(
+            o,
+            field,
+            value,
+            format!(
+                "inside no-fly zone {i} of `no_fly` or within the UAV size ({}) of it (distance {gap:.3})",
+                s.uav.size
             ),
         ));
     }

@@ -460,6 +460,39 @@ fn christmas_geo_plans_a_flyable_front() {
             }
         }
     }
+    // The zones of data/christmas-geo-zones.geojson, which were made from
+    // these frame points with pyproj: every path keeps the UAV size (5 m)
+    // from the quadrilateral and from the 200 m circle at (-350, 200).
+    let quad = [
+        [-350.0, 1050.0],
+        [50.0, 1000.0],
+        [100.0, 1400.0],
+        [-300.0, 1450.0],
+    ];
+    for (i, s) in solutions.iter().enumerate() {
+        let w: Vec<[f64; 3]> = s["waypoints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(point)
+            .collect();
+        for seg in w.windows(2) {
+            let (a, b) = ([seg[0][0], seg[0][1]], [seg[1][0], seg[1][1]]);
+            assert!(
+                point_segment(&[-350.0, 200.0], &a, &b) > 205.0,
+                "solution {i} in the circle zone"
+            );
+            for k in 0..4 {
+                let (p, q) = (quad[k], quad[(k + 1) % 4]);
+                let d = segment_segment(&a, &b, &p, &q);
+                assert!(d > 5.0, "solution {i} within {d} m of the polygon zone");
+            }
+            assert!(
+                !inside_convex(&quad, &a),
+                "solution {i} starts a segment in the polygon zone"
+            );
+        }
+    }
     // The mission: a takeoff, the threats in the fence.
     let out = run(
         dir.path(),
@@ -475,7 +508,50 @@ fn christmas_geo_plans_a_flyable_front() {
         items[0]
     );
     assert_eq!(plan["geoFence"]["version"], 2);
-    assert_eq!(plan["geoFence"]["circles"].as_array().unwrap().len(), 6);
+    // Six threats and the circle zone as circles, the quadrilateral as an
+    // exclusion polygon of four vertices.
+    assert_eq!(plan["geoFence"]["circles"].as_array().unwrap().len(), 7);
+    let polygons = plan["geoFence"]["polygons"].as_array().unwrap();
+    assert_eq!(polygons.len(), 1);
+    assert_eq!(polygons[0]["inclusion"], false);
+    assert_eq!(polygons[0]["polygon"].as_array().unwrap().len(), 4);
+}
+
+/// Horizontal distance from point `c` to the segment `a`-`b`.
+fn point_segment(c: &[f64; 2], a: &[f64; 2], b: &[f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let u = if len2 > 0.0 {
+        (((c[0] - a[0]) * dx + (c[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a[0] + u * dx - c[0]).hypot(a[1] + u * dy - c[1])
+}
+
+/// Distance between two segments: 0 if they cross, else the least of the
+/// four endpoint-to-segment distances.
+fn segment_segment(a: &[f64; 2], b: &[f64; 2], p: &[f64; 2], q: &[f64; 2]) -> f64 {
+    let cross = |o: &[f64; 2], s: &[f64; 2], t: &[f64; 2]| {
+        (s[0] - o[0]) * (t[1] - o[1]) - (s[1] - o[1]) * (t[0] - o[0])
+    };
+    let (d1, d2) = (cross(p, q, a), cross(p, q, b));
+    let (d3, d4) = (cross(a, b, p), cross(a, b, q));
+    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+        return 0.0;
+    }
+    point_segment(a, p, q)
+        .min(point_segment(b, p, q))
+        .min(point_segment(p, a, b))
+        .min(point_segment(q, a, b))
+}
+
+/// Whether `c` is inside the convex polygon `ring` (counter-clockwise).
+fn inside_convex(ring: &[[f64; 2]], c: &[f64; 2]) -> bool {
+    (0..ring.len()).all(|k| {
+        let (p, q) = (ring[k], ring[(k + 1) % ring.len()]);
+        (q[0] - p[0]) * (c[1] - p[1]) - (q[1] - p[1]) * (c[0] - p[0]) > 0.0
+    })
 }
 
 #[test]
@@ -498,6 +574,7 @@ fn validate_names_the_frame_the_crs_and_the_area() {
     let mut s: Value =
         read_json(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/christmas-geo.json"));
     s["terrain"]["dem"] = json!("ChrismasTerrain2.tif");
+    s.as_object_mut().unwrap().remove("no_fly");
     std::fs::write(dir.path().join("utm.json"), s.to_string()).unwrap();
     let out = run(dir.path(), &["validate", "utm.json"]);
     ok(&out, "validate geo over UTM");
@@ -576,6 +653,45 @@ fn bad_frames_and_areas_are_one_line_errors() {
     refused(
         s,
         &["start", "frame `geo` takes {\"lat\", \"lon\", \"agl\"}"],
+    );
+    // Zones: only in map and geo; a start inside one; a bad zone file.
+    let mut s = map_scenario(100.0);
+    s["frame"] = json!("grid");
+    s["area"] = Value::Null;
+    s["no_fly"] = json!("zones.geojson");
+    refused(s, &["no_fly", "for the `map` and `geo` frames"]);
+    let dir = tempfile::tempdir().unwrap();
+    // A 100 m circle at the map scenario's start (EPSG:28348 562797.5,
+    // 8842997.5 is lat -10.4660864, lon 105.5738210 by GDAL's gdaltransform).
+    std::fs::write(
+        dir.path().join("zones.geojson"),
+        r#"{"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"radius": 100},
+            "geometry": {"type": "Point", "coordinates": [105.5738210, -10.4660864]}}]}"#,
+    )
+    .unwrap();
+    let mut s = map_scenario(100.0);
+    s["no_fly"] = json!("zones.geojson");
+    std::fs::write(dir.path().join("s.json"), s.to_string()).unwrap();
+    let out = run(dir.path(), &["validate", "s.json"]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("field `start`") && err.contains("inside no-fly zone 0"),
+        "{err}"
+    );
+    std::fs::write(
+        dir.path().join("zones.geojson"),
+        r#"{"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
+            "geometry": {"type": "Polygon", "coordinates": [[[105.57, -10.47], [105.58, -10.47], [105.58, -10.48]]]}}]}"#,
+    )
+    .unwrap();
+    let out = run(dir.path(), &["validate", "s.json"]);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("zones.geojson") && err.contains("features[0]"),
+        "{err}"
     );
     // A negative margin, and an area in the grid frame.
     refused(map_scenario(-5.0), &["area.margin", "-5"]);
