@@ -360,6 +360,7 @@ impl FrontFile {
                 );
             }
         }
+        crate::params::check_threat_count(front.problem.threats.len(), &origin, "problem.threats")?;
         for (i, t) in front.problem.threats.iter().enumerate() {
             if !(inside([t.x, t.y, 0.0])
                 && sane(t.radius)
@@ -531,40 +532,118 @@ fn write_error(target: &Path, source: std::io::Error) -> Error {
     }
 }
 
-/// Fail now, before any long work, if `target` cannot be written: creates
-/// and removes the temporary that [`write_atomic`] will use.
-pub fn check_writable(target: &Path) -> Result<()> {
-    if target.is_dir() {
-        return Err(write_error(target, std::io::Error::other("is a directory")));
+/// Where a write to `target` lands. A symbolic link is followed to the file
+/// it names (the link stays a link and its file gets the new content, as an
+/// editor does); a target that exists and is not a regular file is refused,
+/// except a character device (`/dev/null`), which is written in place. A
+/// FIFO is refused without being opened, so it never blocks, and nothing is
+/// ever renamed over a device or a FIFO.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Landing {
+    /// A regular file, or nothing yet: written atomically at this path.
+    File(PathBuf),
+    /// A character device: written in place.
+    Device(PathBuf),
+}
+
+fn landing(target: &Path) -> Result<Landing> {
+    let mut path = target.to_path_buf();
+    // Linux's own limit on links followed in one lookup.
+    for _ in 0..40 {
+        let meta = match std::fs::symlink_metadata(&path) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Landing::File(path)),
+            Err(e) => return Err(write_error(target, e)),
+            Ok(meta) => meta,
+        };
+        let kind = meta.file_type();
+        if kind.is_symlink() {
+            let link = std::fs::read_link(&path).map_err(|e| write_error(target, e))?;
+            // A relative link is relative to the link's directory; join keeps
+            // an absolute one as it is.
+            path = path.parent().map_or(link.clone(), |dir| dir.join(&link));
+            continue;
+        }
+        if kind.is_file() {
+            return Ok(Landing::File(path));
+        }
+        use std::os::unix::fs::FileTypeExt as _;
+        if kind.is_char_device() {
+            return Ok(Landing::Device(path));
+        }
+        let what = if kind.is_dir() {
+            "a directory"
+        } else if kind.is_fifo() {
+            "a FIFO"
+        } else if kind.is_socket() {
+            "a socket"
+        } else if kind.is_block_device() {
+            "a block device"
+        } else {
+            "not a regular file"
+        };
+        return Err(write_error(
+            target,
+            std::io::Error::other(format!("is {what}; outputs are regular files")),
+        ));
     }
-    let temp = temporary(target);
-    std::fs::File::create(&temp).map_err(|e| write_error(target, e))?;
-    std::fs::remove_file(&temp).map_err(|e| write_error(target, e))
+    Err(write_error(
+        target,
+        std::io::Error::other("too many levels of symbolic links"),
+    ))
+}
+
+/// Fail now, before any long work, if `target` cannot be written: creates
+/// and removes the temporary that [`write_atomic`] will use (a device is
+/// opened for writing and closed).
+pub fn check_writable(target: &Path) -> Result<()> {
+    match landing(target)? {
+        Landing::Device(path) => std::fs::OpenOptions::new()
+            .write(true)
+            .open(&path)
+            .map(drop)
+            .map_err(|e| write_error(target, e)),
+        Landing::File(path) => {
+            let temp = temporary(&path);
+            std::fs::File::create(&temp).map_err(|e| write_error(target, e))?;
+            std::fs::remove_file(&temp).map_err(|e| write_error(target, e))
+        }
+    }
 }
 
 /// Write `bytes` to a hidden temporary beside `target`, sync it and rename it
 /// over `target`, so a reader sees the old file or the whole new one, never a
-/// part. The temporary is removed if anything fails.
+/// part. The temporary is removed if anything fails. See [`landing`] for
+/// symbolic links, devices and FIFOs.
 pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<()> {
     write_all_atomic(&[(target, bytes)])
 }
 
 /// Write every `(target, bytes)` or none: each goes to its temporary first,
 /// and only when all of them are written and synced are they renamed into
-/// place. A failure removes every temporary, and no target is touched.
+/// place. A failure removes every temporary, and no target is touched. A
+/// symbolic link is written through, a character device in place (after
+/// every file is ready), and anything else that is not a regular file is
+/// refused before anything is written.
 pub fn write_all_atomic(outputs: &[(&Path, &[u8])]) -> Result<()> {
-    let mut temps: Vec<PathBuf> = Vec::with_capacity(outputs.len());
-    let cleanup = |temps: &[PathBuf]| {
-        for t in temps {
+    let landings = outputs
+        .iter()
+        .map(|(target, _)| landing(target))
+        .collect::<Result<Vec<_>>>()?;
+    let mut temps: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(outputs.len());
+    let cleanup = |temps: &[(PathBuf, PathBuf)]| {
+        for (t, _) in temps {
             let _ = std::fs::remove_file(t);
         }
     };
-    for (target, bytes) in outputs {
-        remove_stale_temporaries(target);
-        let temp = temporary(target);
+    for ((target, bytes), landing) in outputs.iter().zip(&landings) {
+        let Landing::File(path) = landing else {
+            continue;
+        };
+        remove_stale_temporaries(path);
+        let temp = temporary(path);
         let written = (|| {
             let mut file = std::fs::File::create(&temp)?;
-            temps.push(temp.clone());
+            temps.push((temp.clone(), path.clone()));
             file.write_all(bytes)?;
             file.sync_all()
         })();
@@ -573,8 +652,28 @@ pub fn write_all_atomic(outputs: &[(&Path, &[u8])]) -> Result<()> {
             return Err(write_error(target, e));
         }
     }
-    for ((target, _), temp) in outputs.iter().zip(&temps) {
-        if let Err(e) = std::fs::rename(temp, target) {
+    for ((target, bytes), landing) in outputs.iter().zip(&landings) {
+        let Landing::Device(path) = landing else {
+            continue;
+        };
+        let written = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|mut device| device.write_all(bytes).and_then(|()| device.flush()));
+        if let Err(e) = written {
+            cleanup(&temps);
+            return Err(write_error(target, e));
+        }
+    }
+    let targets = outputs
+        .iter()
+        .zip(&landings)
+        .filter_map(|((target, _), l)| match l {
+            Landing::File(_) => Some(*target),
+            Landing::Device(_) => None,
+        });
+    for (target, (temp, path)) in targets.zip(&temps) {
+        if let Err(e) = std::fs::rename(temp, path) {
             cleanup(&temps);
             return Err(write_error(target, e));
         }
