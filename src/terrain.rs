@@ -594,7 +594,7 @@ fn sanitise_image(image: DecodingResult, nodata: Option<f64>) -> Result<Sanitise
     fn via_f64(samples: impl ExactSizeIterator<Item = f64>, nodata: Option<f64>) -> Sanitised {
         sanitise(samples.map(|s| (s, Some(s) == nodata)))
     }
-    Ok(match image {
+    let sanitised = match image {
         DecodingResult::F32(v) => {
             let nd = nodata.map(|n| n as f32);
             sanitise(v.into_iter().map(|s| (f64::from(s), Some(s) == nd)))
@@ -609,7 +609,16 @@ fn sanitise_image(image: DecodingResult, nodata: Option<f64>) -> Result<Sanitise
         DecodingResult::I64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
         DecodingResult::U64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
         DecodingResult::F16(_) => return Err("16-bit float samples are not supported".into()),
-    })
+    };
+    // An infinite height is no height: a DEM of +-inf would pass and then
+    // make every path infeasible for a reason nobody could see.
+    if !(sanitised.min_height.is_finite() && sanitised.max_height.is_finite()) {
+        return Err(format!(
+            "heights span {} .. {}: every height must be finite (NaN or the NoData value marks a missing cell)",
+            sanitised.min_height, sanitised.max_height
+        ));
+    }
+    Ok(sanitised)
 }
 
 const MODEL_TYPE: u16 = 1024;
