@@ -8,6 +8,26 @@ use std::f64::consts::FRAC_PI_4;
 /// Most interior nodes a path may have.
 pub const MAX_NODES: usize = 10_000;
 
+/// Most threats a scenario (or a front file's problem) may have. Every
+/// evaluation measures each path segment against each threat, so a run's
+/// time grows with their number: 10,000 threats already make an evaluation
+/// about a thousand times costlier than a scenario's usual handful.
+pub const MAX_THREATS: usize = 10_000;
+
+/// Refuse a list of `count` threats (at `field` of `origin`) longer than
+/// [`MAX_THREATS`].
+pub fn check_threat_count(count: usize, origin: &str, field: &str) -> Result<()> {
+    if count > MAX_THREATS {
+        return Err(Error::field(
+            origin,
+            field,
+            format!("{count} threats"),
+            format!("at most {MAX_THREATS} threats are allowed"),
+        ));
+    }
+    Ok(())
+}
+
 /// Largest swarm, in decision variables, a run may hold: about 1 GB of
 /// positions, velocities and personal bests.
 pub const MAX_SWARM_VARIABLES: usize = 30_000_000;

@@ -570,6 +570,7 @@ impl MapArea {
 
 /// Every threat finite, with a radius > 0 and its centre on the map.
 fn check_threats(s: &Scenario, o: &str, map: &MapArea) -> Result<()> {
+    crate::params::check_threat_count(s.threats.len(), o, "threats")?;
     for (i, t) in s.threats.iter().enumerate() {
         check_finite(o, &format!("threats[{i}].x"), t.x)?;
         check_finite(o, &format!("threats[{i}].y"), t.y)?;
