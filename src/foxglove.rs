@@ -438,7 +438,8 @@ pub fn mcap(
         let t = (s.iteration as u64 + 1) * ITERATION_NS;
         write(&mut w, conv_ch, t, &json_bytes(&convergence(s))?)?;
     }
-    let end = (history.len() as u64 + 1) * ITERATION_NS;
+    // After the last iteration (the history may skip some: see MAX_HISTORY).
+    let end = (history.last().map_or(0, |s| s.iteration as u64 + 1) + 1) * ITERATION_NS;
     write(
         &mut w,
         front_ch,

@@ -8,6 +8,13 @@ use crate::problem::Objectives;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
+/// Most entries a run's [`RunResult::history`] keeps (about 4 MB): past
+/// that, every other one is dropped and from then on only every second (then
+/// fourth, ...) iteration is kept, so the history stays evenly spaced, always
+/// ends at the last iteration, and its memory does not grow with
+/// `iterations`.
+pub const MAX_HISTORY: usize = 65_536;
+
 /// The state of a run after one iteration, for progress and convergence plots.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IterationStatus {

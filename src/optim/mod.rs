@@ -82,7 +82,9 @@ pub fn run_with(
 ) -> Result<RunResult> {
     let clock = Instant::now();
     opt.init()?;
-    let mut history = Vec::with_capacity(iterations.min(1 << 16));
+    let mut history = Vec::with_capacity(iterations.min(crate::run::MAX_HISTORY));
+    // Kept: every `stride`-th iteration, and the last one made.
+    let mut stride = 1;
     for t in 0..iterations {
         if opt.evaluations() >= max_evaluations {
             break;
@@ -90,6 +92,16 @@ pub fn run_with(
         opt.step(t, iterations);
         let s = status(opt, t);
         observe(&s, opt.archive());
+        if history
+            .last()
+            .is_some_and(|l: &IterationStatus| l.iteration % stride != 0)
+        {
+            history.pop();
+        }
+        if history.len() == crate::run::MAX_HISTORY {
+            stride *= 2;
+            history.retain(|l| l.iteration % stride == 0);
+        }
         history.push(s);
     }
     let mut members = opt.archive().to_vec();
