@@ -310,9 +310,29 @@ impl Sweep {
             } else {
                 name.clone()
             };
+            let source = Source::load(&arg)?;
+            // A run's id is made of the scenario's content, not its label: one
+            // scenario under two labels would write each run twice, under two
+            // names, and `summarize` would reject the sweep's own output.
+            // Compared as run_id sees them: as JSON values.
+            let content = serde_json::to_value(&source.scenario).ok();
+            if let Some(first) = scenarios
+                .iter()
+                .find(|s: &&SweepScenario| serde_json::to_value(&s.source.scenario).ok() == content)
+            {
+                return Err(Error::field(
+                    o,
+                    format!("scenarios[{}]", scenarios.len()),
+                    name,
+                    format!(
+                        "the same scenario as {:?}; list each scenario once",
+                        first.label
+                    ),
+                ));
+            }
             scenarios.push(SweepScenario {
                 label: name.clone(),
-                source: Source::load(&arg)?,
+                source,
             });
         }
 
@@ -500,6 +520,9 @@ pub fn read_existing(path: &Path) -> Result<Existing> {
     })
 }
 
+/// How every result line starts (its first field is the run id).
+const LINE_START: &str = "{\"run_id\":\"";
+
 /// Call `f` with the 1-based number and content of every complete line of
 /// results file `path`; returns the byte length of the complete lines and
 /// whether an unterminated (torn) last line follows them.
@@ -522,6 +545,21 @@ pub fn for_each_line(
             return Ok((valid_len, false));
         }
         if line.last() != Some(&b'\n') {
+            // A run cut short leaves the start of a line of ours; anything
+            // else (100 NUL bytes, another file) is not ours to cut.
+            let start = LINE_START.as_bytes();
+            let ours = (line.starts_with(start) || start.starts_with(&line))
+                && !line.iter().any(|&b| b < b' ');
+            if !ours {
+                return Err(Error::Json {
+                    path: path.to_path_buf(),
+                    line: number + 1,
+                    column: 1,
+                    message: format!(
+                        "not a sweep result line: an unterminated last line that does not start with {LINE_START}"
+                    ),
+                });
+            }
             return Ok((valid_len, true));
         }
         number += 1;
@@ -598,13 +636,26 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
         source,
     };
     let total = sweep.len().unwrap_or(0);
+    // Read back and appended to: a regular file (or a link to one). A FIFO
+    // would block the read, and a device holds no results to resume from.
+    if let Ok(meta) = std::fs::metadata(out)
+        && !meta.is_file()
+    {
+        return Err(write_err(std::io::Error::other(
+            "not a regular file; a results file is read back and appended to",
+        )));
+    }
     let existing = read_existing(out)?;
     let shard = options.shard;
     let mine = (shard.k..total).step_by(shard.n as usize);
     let runs = mine.clone().count() as u64;
     let mut todo = Vec::new();
+    // A value listed twice (`"particles": [5, 5]`) makes the same run twice:
+    // run it once.
+    let mut queued = HashSet::new();
     for i in mine {
-        if !existing.run_ids.contains(&sweep.run(i)?.run_id) {
+        let id = sweep.run(i)?.run_id;
+        if !existing.run_ids.contains(&id) && queued.insert(id) {
             todo.push(i);
         }
     }
@@ -776,6 +827,21 @@ mod tests {
             v,
             vec![Value::from(1u64), Value::from(1.5), Value::from(2u64)]
         );
+    }
+
+    #[test]
+    fn result_lines_start_as_the_torn_line_check_expects() {
+        let line = ResultLine {
+            run_id: "0123456789abcdef".into(),
+            algorithm: "nmopso".into(),
+            scenario: "field".into(),
+            params: Params::default(),
+            seed: 1,
+            error: None,
+            metrics: BTreeMap::new(),
+        };
+        let text = serde_json::to_string(&line).unwrap();
+        assert!(text.starts_with(LINE_START), "{text}");
     }
 
     #[test]

@@ -24,6 +24,15 @@ struct Group {
     values: Vec<Vec<f64>>,
 }
 
+/// One distinct run as read: where first, what it must agree on, its group
+/// key and its metrics (none for a failed run).
+struct Run {
+    place: String,
+    print: u64,
+    key: Vec<Value>,
+    values: Option<Vec<f64>>,
+}
+
 /// What [`summarize`] read.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Merged {
@@ -119,71 +128,103 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
             ));
         }
     }
-    let mut seen: HashMap<String, (String, u64)> = HashMap::new();
-    let mut index: HashMap<String, usize> = HashMap::new();
-    let mut groups: Vec<Group> = Vec::new();
+    // Every distinct run first, then the groups in run-id order: the sums
+    // behind the means are then made in one order whatever the order of
+    // the lines and files, and the CSV is the same bytes.
+    let mut runs: HashMap<String, Run> = HashMap::new();
     let mut merged = Merged {
         runs: 0,
         duplicates: 0,
         torn: Vec::new(),
     };
+    let wall = METRICS.iter().position(|m| VOLATILE.contains(m));
     for file in files {
         let (_, torn) = for_each_line(file, |number, line| {
-            let place = format!("{}:{number}", file.display());
             let print = fingerprint(&line);
-            if let Some((first, other)) = seen.get(&line.run_id) {
-                if *other != print {
+            let values = if line.error.is_some() {
+                None
+            } else {
+                let mut values = Vec::with_capacity(METRICS.len());
+                for name in METRICS {
+                    let v = line
+                        .metrics
+                        .get(name)
+                        .and_then(Value::as_f64)
+                        .ok_or_else(|| Error::Json {
+                            path: file.clone(),
+                            line: number,
+                            column: 1,
+                            message: format!(
+                                "not a sweep result line: `{name}` missing or not a number"
+                            ),
+                        })?;
+                    values.push(v);
+                }
+                Some(values)
+            };
+            if let Some(run) = runs.get_mut(&line.run_id) {
+                if run.print != print {
                     return Err(Error::Json {
                         path: file.clone(),
                         line: number,
                         column: 1,
                         message: format!(
-                            "run {} disagrees with the same run at {first}",
-                            line.run_id
+                            "run {} disagrees with the same run at {}",
+                            line.run_id, run.place
                         ),
                     });
+                }
+                // The same run twice differs only in its volatile metrics:
+                // keep the smaller, so the order of the lines does not matter.
+                if let (Some(w), Some(kept), Some(new)) = (wall, &mut run.values, &values) {
+                    kept[w] = kept[w].min(new[w]);
                 }
                 merged.duplicates += 1;
                 return Ok(());
             }
-            seen.insert(line.run_id.clone(), (place, print));
-            merged.runs += 1;
             let params = serde_json::to_value(&line.params).unwrap_or(Value::Null);
             let key: Vec<Value> = by.iter().map(|b| key_value(&line, &params, b)).collect();
-            let id = Value::from(key.clone()).to_string();
-            let g = *index.entry(id).or_insert_with(|| {
-                groups.push(Group {
+            runs.insert(
+                line.run_id.clone(),
+                Run {
+                    place: format!("{}:{number}", file.display()),
+                    print,
                     key,
+                    values,
+                },
+            );
+            merged.runs += 1;
+            Ok(())
+        })?;
+        if torn {
+            merged.torn.push(file.clone());
+        }
+    }
+    let mut ids: Vec<&String> = runs.keys().collect();
+    ids.sort_unstable();
+    let mut index: HashMap<String, usize> = HashMap::new();
+    let mut groups: Vec<Group> = Vec::new();
+    for id in ids {
+        let run = &runs[id];
+        let g = *index
+            .entry(Value::from(run.key.clone()).to_string())
+            .or_insert_with(|| {
+                groups.push(Group {
+                    key: run.key.clone(),
                     values: vec![Vec::new(); METRICS.len()],
                     ..Group::default()
                 });
                 groups.len() - 1
             });
-            let group = &mut groups[g];
-            group.runs += 1;
-            if line.error.is_some() {
-                group.failed += 1;
-                return Ok(());
+        let group = &mut groups[g];
+        group.runs += 1;
+        match &run.values {
+            None => group.failed += 1,
+            Some(values) => {
+                for (column, v) in group.values.iter_mut().zip(values) {
+                    column.push(*v);
+                }
             }
-            for (column, name) in group.values.iter_mut().zip(METRICS) {
-                let v = line
-                    .metrics
-                    .get(name)
-                    .and_then(Value::as_f64)
-                    .ok_or_else(|| Error::Json {
-                        path: file.clone(),
-                        line: number,
-                        column: 1,
-                        message: format!(
-                            "not a sweep result line: `{name}` missing or not a number"
-                        ),
-                    })?;
-                column.push(v);
-            }
-            Ok(())
-        })?;
-        if torn {
-            merged.torn.push(file.clone());
         }
     }
     groups.sort_by(|a, b| {
