@@ -336,3 +336,680 @@ fn a_map_without_width_and_lengths_beyond_the_map_are_refused_at_the_entrance() 
         "no front written"
     );
 }
+
+// ---------------------------------------------------------------------------
+// Helpers for the tests below: a run with a deadline, a small sweep.
+
+/// Run `cmd` to its end, or kill it after `secs` and fail: a hang is a bug.
+fn run_with_deadline(cmd: &mut Command, secs: u64) -> Output {
+    let mut child = cmd
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
+    while child.try_wait().unwrap().is_none() {
+        if std::time::Instant::now() > deadline {
+            child.kill().unwrap();
+            let _ = child.wait();
+            panic!("{cmd:?} still running after {secs} s: a hang");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn nmopso(dir: &Path, args: &[&str]) -> Output {
+    run_with_deadline(Command::new(BIN).current_dir(dir).args(args), 120)
+}
+
+fn ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+const SMALL_SWEEP: &str = r#"{"scenarios": ["field"], "seeds": "1..2",
+    "params": {"particles": [6, 8], "iterations": [3], "repository": [4]}}"#;
+
+/// Result lines without their volatile wall time, sorted.
+fn results_without_time(path: &Path) -> Vec<String> {
+    let mut lines: Vec<String> = std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+            v.as_object_mut().unwrap().remove("wall_seconds");
+            v.to_string()
+        })
+        .collect();
+    lines.sort();
+    lines
+}
+
+// ---------------------------------------------------------------------------
+// Results our own tools must accept, and results files that are not ours.
+
+/// `field` and a file with the same content are one scenario with one run
+/// id per run: listed twice, the sweep would write every run under two
+/// labels and `summarize` would reject the result. The sweep refuses it.
+#[test]
+fn one_scenario_under_two_labels_is_refused_by_the_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/field.json"),
+        dir.path().join("copy.json"),
+    )
+    .unwrap();
+    let sweep = r#"{"scenarios": ["field", "copy.json"], "seeds": "1..2",
+        "params": {"particles": [5], "iterations": [2]}}"#;
+    std::fs::write(dir.path().join("s.json"), sweep).unwrap();
+    let out = nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+    );
+    one_line_error(
+        &out,
+        2,
+        "field `scenarios[1]` = copy.json: the same scenario as \"field\"",
+    );
+    assert!(!dir.path().join("r.jsonl").exists());
+}
+
+/// A value listed twice makes the same runs twice: they run once, and what
+/// the sweep wrote, `summarize` reads.
+#[test]
+fn what_a_sweep_writes_summarize_accepts() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = r#"{"algorithms": ["nmopso", "de"], "scenarios": ["field", "christmas-1"],
+        "seeds": [1, 2], "params": {"particles": [5, 5], "iterations": [2], "nodes": [3]}}"#;
+    std::fs::write(dir.path().join("s.json"), sweep).unwrap();
+    ok(&nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+    ));
+    let lines = results_without_time(&dir.path().join("r.jsonl"));
+    assert_eq!(lines.len(), 2 * 2 * 2, "one line per distinct run");
+    let out = nmopso(
+        dir.path(),
+        &[
+            "sweep",
+            "summarize",
+            "r.jsonl",
+            "--by",
+            "algorithm,scenario",
+            "--quiet",
+        ],
+    );
+    ok(&out);
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 1 + 4);
+}
+
+/// The means are sums made in run-id order: the lines in any order (and a
+/// rerun's duplicate with another wall time) give the same bytes. The f1
+/// means 0.1, 0.2 and 0.3 sum to 0.6000000000000001 one way and 0.6 the
+/// other, so a sum in line order would differ.
+#[test]
+fn summaries_are_the_same_bytes_whatever_the_order_of_the_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.json"), SMALL_SWEEP).unwrap();
+    ok(&nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+    ));
+    let text = std::fs::read_to_string(dir.path().join("r.jsonl")).unwrap();
+    let mut lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 4);
+    lines.sort_by_key(|l| l["run_id"].as_str().unwrap().to_string());
+    for (line, f1) in lines.iter_mut().zip([0.1, 0.2, 0.3, 0.4]) {
+        line["f1_mean"] = f1.into();
+    }
+    let mut again = lines[1].clone();
+    again["wall_seconds"] = 1e6.into();
+    lines.push(again);
+    let write = |name: &str, order: &[usize]| {
+        let text: String = order.iter().map(|&i| format!("{}\n", lines[i])).collect();
+        std::fs::write(dir.path().join(name), text).unwrap();
+    };
+    write("a.jsonl", &[0, 1, 2, 3, 4]);
+    write("b.jsonl", &[4, 3, 2, 1, 0]);
+    write("c.jsonl", &[2, 0, 4, 3, 1]);
+    let summary = |name: &str| {
+        let out = nmopso(
+            dir.path(),
+            &["sweep", "summarize", name, "--by", "iterations", "--quiet"],
+        );
+        ok(&out);
+        out.stdout
+    };
+    let a = summary("a.jsonl");
+    assert_eq!(a, summary("b.jsonl"));
+    assert_eq!(a, summary("c.jsonl"));
+    // Split over two files in either order, too.
+    write("d1.jsonl", &[3, 1]);
+    write("d2.jsonl", &[0, 4, 2]);
+    for files in [["d1.jsonl", "d2.jsonl"], ["d2.jsonl", "d1.jsonl"]] {
+        let out = nmopso(
+            dir.path(),
+            &[
+                "sweep",
+                "summarize",
+                files[0],
+                files[1],
+                "--by",
+                "iterations",
+                "--quiet",
+            ],
+        );
+        ok(&out);
+        assert_eq!(out.stdout, a);
+    }
+}
+
+/// 100 NUL bytes are not a torn line of ours: the sweep refuses the file
+/// and leaves it as it was.
+#[test]
+fn a_results_file_that_is_not_ours_is_an_error_and_left_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.json"), SMALL_SWEEP).unwrap();
+    for junk in [
+        vec![0u8; 100],
+        b"hello".to_vec(),
+        b"{\"run_id\":\"ab\0".to_vec(),
+    ] {
+        std::fs::write(dir.path().join("r.jsonl"), &junk).unwrap();
+        let out = nmopso(
+            dir.path(),
+            &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+        );
+        one_line_error(
+            &out,
+            2,
+            "r.jsonl: line 1, column 1: not a sweep result line",
+        );
+        assert_eq!(std::fs::read(dir.path().join("r.jsonl")).unwrap(), junk);
+    }
+    // The start of a line of ours, cut short, is still dropped and rerun.
+    std::fs::write(dir.path().join("r.jsonl"), b"{\"run_id\":\"0123").unwrap();
+    ok(&nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+    ));
+    assert_eq!(results_without_time(&dir.path().join("r.jsonl")).len(), 4);
+}
+
+// ---------------------------------------------------------------------------
+// Outputs that are not regular files.
+
+fn mkfifo(path: &Path) {
+    let status = Command::new("mkfifo").arg(path).status().unwrap();
+    assert!(status.success());
+}
+
+fn is_fifo(path: &Path) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    std::fs::symlink_metadata(path)
+        .unwrap()
+        .file_type()
+        .is_fifo()
+}
+
+/// A FIFO is refused, never opened (so nothing blocks on a reader) and
+/// never replaced, by every command that writes a file.
+#[test]
+fn a_fifo_as_output_is_refused_without_blocking_or_being_replaced() {
+    let dir = tempfile::tempdir().unwrap();
+    plan_small(dir.path(), "f.json");
+    std::fs::write(dir.path().join("s.json"), SMALL_SWEEP).unwrap();
+    mkfifo(&dir.path().join("p"));
+    mkfifo(&dir.path().join("p.plan"));
+    std::fs::create_dir(dir.path().join("pics")).unwrap();
+    mkfifo(&dir.path().join("pics/field-top.png"));
+    for (args, path) in [
+        (&["plan", "field", "--quiet", "--out", "p"][..], "p"),
+        (
+            &["export", "f.json", "--mission", "p.plan", "--quiet"][..],
+            "p.plan",
+        ),
+        (
+            &[
+                "export",
+                "f.json",
+                "--mission",
+                "m.plan",
+                "--geojson",
+                "p",
+                "--quiet",
+            ][..],
+            "p",
+        ),
+        (
+            &["render", "f.json", "--out-dir", "pics", "--quiet"][..],
+            "pics/field-top.png",
+        ),
+        (&["sweep", "s.json", "--out", "p", "--quiet"][..], "p"),
+        (
+            &["sweep", "summarize", "f.json", "--out", "p", "--quiet"][..],
+            "p",
+        ),
+    ] {
+        let out = run_with_deadline(Command::new(BIN).current_dir(dir.path()).args(args), 60);
+        one_line_error(&out, 1, &format!("{path}: cannot write"));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("is a FIFO"), "{args:?}: {err}");
+        assert!(
+            is_fifo(&dir.path().join(path)),
+            "{args:?} replaced the FIFO"
+        );
+    }
+    let mut left = names(dir.path());
+    left.retain(|n| n.starts_with('.') || n == "m.plan");
+    assert!(left.is_empty(), "nothing else written: {left:?}");
+}
+
+/// A symbolic link is written through: the link stays, its file gets the
+/// output; a sweep appends through it and resumes from it.
+#[test]
+fn a_symlink_as_output_is_written_through_and_stays_a_link() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir(d.join("real")).unwrap();
+    std::fs::write(d.join("real/front.json"), b"old").unwrap();
+    std::os::unix::fs::symlink("real/front.json", d.join("link.json")).unwrap();
+    // A link to a link to a file not there yet.
+    std::os::unix::fs::symlink("real/m.plan", d.join("m1.plan")).unwrap();
+    std::os::unix::fs::symlink("m1.plan", d.join("m2.plan")).unwrap();
+    std::os::unix::fs::symlink("real/r.jsonl", d.join("r.jsonl")).unwrap();
+    plan_small(d, "link.json");
+    ok(&nmopso(
+        d,
+        &["export", "link.json", "--mission", "m2.plan", "--quiet"],
+    ));
+    std::fs::write(d.join("s.json"), SMALL_SWEEP).unwrap();
+    ok(&nmopso(
+        d,
+        &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+    ));
+    ok(&nmopso(
+        d,
+        &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+    ));
+    for link in ["link.json", "m1.plan", "m2.plan", "r.jsonl"] {
+        let meta = std::fs::symlink_metadata(d.join(link)).unwrap();
+        assert!(meta.file_type().is_symlink(), "{link} is still a link");
+    }
+    let front = std::fs::read_to_string(d.join("real/front.json")).unwrap();
+    assert!(
+        front.contains("nmopso-front/1"),
+        "the front went to the link's file"
+    );
+    assert!(
+        std::fs::read_to_string(d.join("real/m.plan"))
+            .unwrap()
+            .contains("mission")
+    );
+    assert_eq!(
+        results_without_time(&d.join("real/r.jsonl")).len(),
+        4,
+        "resumed, not rerun"
+    );
+    assert_eq!(
+        names(&d.join("real")),
+        vec!["front.json", "m.plan", "r.jsonl"]
+    );
+}
+
+/// A character device is written in place: `--out /dev/null` discards the
+/// front and /dev/null stays a device (a rename would replace it).
+#[test]
+fn dev_null_as_output_discards_and_stays_a_device() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    plan_small(dir.path(), "/dev/null");
+    let meta = std::fs::symlink_metadata("/dev/null").unwrap();
+    assert!(meta.file_type().is_char_device());
+    assert!(names(dir.path()).is_empty());
+    // A results file is read back: a device is no place for one.
+    std::fs::write(dir.path().join("s.json"), SMALL_SWEEP).unwrap();
+    let out = nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "/dev/null", "--quiet"],
+    );
+    one_line_error(&out, 1, "not a regular file");
+}
+
+// ---------------------------------------------------------------------------
+// Inputs that passed the entrance and failed later, or took too long.
+
+/// A 2 x 2 float32 GeoTIFF of the given heights, in the grid frame.
+fn tiny_tiff(heights: [f32; 4]) -> Vec<u8> {
+    use tiff::encoder::{TiffEncoder, colortype};
+    use tiff::tags::Tag;
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    {
+        let mut tiff = TiffEncoder::new(&mut bytes).unwrap();
+        let mut image = tiff.new_image::<colortype::Gray32Float>(2, 2).unwrap();
+        let e = image.encoder();
+        e.write_tag(Tag::Unknown(33550), &[1.0f64, 1.0, 0.0][..])
+            .unwrap();
+        e.write_tag(Tag::Unknown(33922), &[0.0f64, 0.0, 0.0, 0.0, 2.0, 0.0][..])
+            .unwrap();
+        image.write_data(&heights).unwrap();
+    }
+    bytes.into_inner()
+}
+
+/// A DEM of +-inf is refused when it is read, by `validate` as by `plan`,
+/// with its span of heights; a finite one of the same shape is not.
+#[test]
+fn a_dem_without_finite_heights_is_refused_at_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = r#"{"name": "i", "frame": "grid", "terrain": {"dem": "inf.tif"},
+        "start": [1, 1, 150], "goal": [2, 2, 150], "altitude": {"min": 100, "max": 200},
+        "uav": {"size": 0.01, "danger_distance": 0.1}, "threats": [], "nodes": 2}"#;
+    std::fs::write(dir.path().join("i.json"), scenario).unwrap();
+    let inf = f32::INFINITY;
+    for heights in [[inf, -inf, inf, -inf], [inf; 4], [1.0, 2.0, inf, 3.0]] {
+        std::fs::write(dir.path().join("inf.tif"), tiny_tiff(heights)).unwrap();
+        for args in [
+            &["validate", "i.json"][..],
+            &["plan", "i.json", "--quiet"][..],
+        ] {
+            let out = nmopso(dir.path(), args);
+            one_line_error(&out, 2, "inf.tif");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(err.contains("every height must be finite"), "{err}");
+        }
+    }
+    std::fs::write(dir.path().join("inf.tif"), tiny_tiff([1.0, 2.0, 3.0, 4.0])).unwrap();
+    ok(&nmopso(dir.path(), &["validate", "i.json"]));
+}
+
+/// More threats than MAX_THREATS (10,000) are refused before any run, in a
+/// scenario and in a front file; a million are refused within seconds.
+#[test]
+fn too_many_threats_are_refused_quickly() {
+    let dir = tempfile::tempdir().unwrap();
+    let field: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/field.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    for n in [10_001usize, 1_000_000] {
+        let mut s = field.clone();
+        s["threats"] = (0..n)
+            .map(|i| serde_json::json!({"x": 20 + i % 60, "y": 90, "radius": 1}))
+            .collect();
+        std::fs::write(dir.path().join("many.json"), s.to_string()).unwrap();
+        let clock = std::time::Instant::now();
+        let out = run_with_deadline(
+            Command::new(BIN)
+                .current_dir(dir.path())
+                .args(["plan", "many.json", "--quiet"]),
+            30,
+        );
+        one_line_error(
+            &out,
+            2,
+            &format!("field `threats` = {n} threats: at most 10000 threats are allowed"),
+        );
+        assert!(
+            clock.elapsed().as_secs() < 20,
+            "{n} threats took {:?}",
+            clock.elapsed()
+        );
+    }
+    plan_small(dir.path(), "f.json");
+    let mut front: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("f.json")).unwrap()).unwrap();
+    front["problem"]["threats"] = (0..10_001)
+        .map(|_| serde_json::json!({"x": 50, "y": 50, "radius": 1}))
+        .collect();
+    std::fs::write(dir.path().join("f.json"), front.to_string()).unwrap();
+    let out = nmopso(dir.path(), &["render", "f.json", "--quiet"]);
+    one_line_error(&out, 2, "field `problem.threats` = 10001 threats");
+}
+
+/// The render hangs of plotters' key-point search: a waypoint at 1e308, a
+/// map of +-1e308. Refused by the reader, at once.
+#[test]
+fn fronts_that_hung_render_are_refused_within_seconds() {
+    let dir = tempfile::tempdir().unwrap();
+    plan_small(dir.path(), "f.json");
+    let front: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("f.json")).unwrap()).unwrap();
+    let mut far = front.clone();
+    far["solutions"][0]["waypoints"][1] = serde_json::json!([1e308, 50, 10]);
+    let mut huge = front.clone();
+    huge["problem"]["map"] = serde_json::json!([[-1e308, 1e308], [-1e308, 1e308]]);
+    for (name, f, needle) in [
+        ("far.json", far, "solutions[0]"),
+        ("huge.json", huge, "problem.map"),
+    ] {
+        std::fs::write(dir.path().join(name), f.to_string()).unwrap();
+        for args in [
+            vec!["render", name, "--quiet"],
+            vec!["export", name, "--geojson", "g.geojson", "--quiet"],
+        ] {
+            let out = run_with_deadline(Command::new(BIN).current_dir(dir.path()).args(&args), 20);
+            one_line_error(&out, 2, needle);
+        }
+    }
+    assert!(
+        !names(dir.path())
+            .iter()
+            .any(|n| n.ends_with(".png") || n.ends_with(".geojson"))
+    );
+}
+
+// ---------------------------------------------------------------------------
+// kill -9 at any moment: whole files or none, nothing visible left behind,
+// and a sweep that resumes to the same results.
+
+/// Spawn `args` in `dir`, SIGKILL it after `after`, reap it; true if it had
+/// already finished.
+fn kill_after(dir: &Path, args: &[&str], after: std::time::Duration) -> bool {
+    let mut child = Command::new(BIN)
+        .current_dir(dir)
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(after);
+    let done = child.try_wait().unwrap().is_some();
+    let _ = child.kill();
+    child.wait().unwrap();
+    done
+}
+
+/// How long `args` takes to run to its end in `dir`.
+fn duration(dir: &Path, args: &[&str]) -> std::time::Duration {
+    let clock = std::time::Instant::now();
+    ok(&nmopso(dir, args));
+    clock.elapsed()
+}
+
+fn visible(dir: &Path) -> Vec<String> {
+    names(dir)
+        .into_iter()
+        .filter(|n| !n.starts_with('.'))
+        .collect()
+}
+
+fn whole_json(path: &Path) {
+    let text = std::fs::read_to_string(path).unwrap();
+    serde_json::from_str::<serde_json::Value>(&text)
+        .unwrap_or_else(|e| panic!("{} is not whole: {e}", path.display()));
+}
+
+/// Kills spread over a run's whole time, the write at its end included:
+/// the front is always the old one or the whole new one, and the hidden
+/// temporaries of the killed writers are gone after the next write.
+#[test]
+fn kill_9_during_plan_leaves_the_old_front_or_the_new_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let args = [
+        "plan",
+        "field",
+        "--particles",
+        "40",
+        "--iterations",
+        "60",
+        "--repository",
+        "200",
+        "--quiet",
+        "--out",
+        "f.json",
+    ];
+    let full = duration(d, &args);
+    for k in 0..=24u32 {
+        kill_after(d, &args, full * k / 20);
+        assert_eq!(visible(d), vec!["f.json"], "after a kill at {k}/20");
+        whole_json(&d.join("f.json"));
+    }
+    ok(&nmopso(d, &args));
+    assert_eq!(names(d), vec!["f.json"], "no temporary left");
+}
+
+/// The same for export's two outputs: each is whole or absent.
+#[test]
+fn kill_9_during_export_leaves_whole_outputs_or_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    plan_small(d, "f.json");
+    let args = [
+        "export",
+        "f.json",
+        "--mission",
+        "m.plan",
+        "--geojson",
+        "g.geojson",
+        "--quiet",
+    ];
+    let full = duration(d, &args);
+    for name in ["m.plan", "g.geojson"] {
+        std::fs::remove_file(d.join(name)).unwrap();
+    }
+    for k in 0..=24u32 {
+        kill_after(d, &args, full * k / 20);
+        for name in visible(d) {
+            assert!(
+                ["f.json", "m.plan", "g.geojson"].contains(&name.as_str()),
+                "{name}"
+            );
+            whole_json(&d.join(name));
+        }
+    }
+    ok(&nmopso(d, &args));
+    assert_eq!(
+        names(d),
+        vec!["f.json", "g.geojson", "m.plan"],
+        "no temporary left"
+    );
+}
+
+/// A sweep killed over and over, resumed each time, ends with the results
+/// of an uninterrupted one (wall times aside), whole fronts, and no visible
+/// temporary.
+#[test]
+fn kill_9_during_sweep_resumes_to_identical_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let sweep = r#"{"scenarios": ["field"], "seeds": "1..6",
+        "params": {"particles": [10, 20], "iterations": [20]}}"#;
+    std::fs::write(d.join("s.json"), sweep).unwrap();
+    let reference = ["sweep", "s.json", "--out", "ref.jsonl", "--quiet"];
+    let full = duration(d, &reference);
+    let args = [
+        "sweep",
+        "s.json",
+        "--out",
+        "r.jsonl",
+        "--keep-fronts",
+        "fronts",
+        "--quiet",
+    ];
+    let mut kills = 0;
+    for k in 1..=60u32 {
+        if kill_after(d, &args, full * (k % 7 + 1) / 8) {
+            break;
+        }
+        kills += 1;
+    }
+    assert!(kills > 0, "the sweep was never interrupted");
+    ok(&nmopso(d, &args));
+    assert_eq!(
+        results_without_time(&d.join("r.jsonl")),
+        results_without_time(&d.join("ref.jsonl"))
+    );
+    let fronts = visible(&d.join("fronts"));
+    assert_eq!(fronts.len(), 12, "{fronts:?}");
+    // Every run a kill cut short ran again and wrote its front again, which
+    // removed the temporary of the killed writer.
+    assert_eq!(names(&d.join("fronts")), fronts, "no temporary left");
+    for f in &fronts {
+        assert!(f.ends_with(".front.json"), "{f}");
+        whole_json(&d.join("fronts").join(f));
+    }
+    assert_eq!(visible(d), vec!["fronts", "r.jsonl", "ref.jsonl", "s.json"]);
+}
+
+// ---------------------------------------------------------------------------
+// Memory that grew with a count.
+
+/// `--iterations 10000000 --particles 1` kept one history entry per
+/// iteration (640 MB, and the MCAP's convergence topic with it). The
+/// history keeps at most MAX_HISTORY entries, evenly spaced, first and last
+/// iteration included.
+#[test]
+fn the_history_of_a_long_run_is_bounded() {
+    use nmopso::optim::{Algorithm, Evaluator, run_algorithm};
+    use nmopso::params::Params;
+    use nmopso::path::NavEncoding;
+    use nmopso::run::{Budget, MAX_HISTORY};
+    let problem = nmopso::scenario::Source::load("field")
+        .unwrap()
+        .problem(None, Some(3))
+        .unwrap();
+    let params = Params {
+        particles: 1,
+        iterations: 300_000,
+        repository: 2,
+        ..Params::default()
+    };
+    let encoding = NavEncoding::for_problem(&problem, &params);
+    let eval = Evaluator {
+        problem: &problem,
+        encoding: &encoding,
+    };
+    let done = run_algorithm(
+        Algorithm::Nmopso,
+        eval,
+        &params,
+        1,
+        Budget::Iterations,
+        |_, _| {},
+    )
+    .unwrap();
+    let history = &done.run.history;
+    assert!(history.len() <= MAX_HISTORY, "{} entries", history.len());
+    assert!(history.len() > MAX_HISTORY / 4, "{} entries", history.len());
+    assert_eq!(history[0].iteration, 0);
+    assert_eq!(history.last().unwrap().iteration, 299_999);
+    let stride = history[1].iteration;
+    assert!(stride.is_power_of_two());
+    for pair in history[..history.len() - 1].windows(2) {
+        assert_eq!(pair[1].iteration - pair[0].iteration, stride);
+    }
+}
