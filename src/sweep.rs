@@ -231,13 +231,25 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
     if values.is_empty() {
         return Err(Error::field(origin, place, v, "the value list is empty"));
     }
+    // Each value as the run sees it: 5 and 5.0 of a float are one value.
+    let mut seen: HashSet<String> = HashSet::with_capacity(values.len());
     for (i, value) in values.iter().enumerate() {
-        params_with(origin, &[(name, value)]).map_err(|e| match e {
+        let params = params_with(origin, &[(name, value)]).map_err(|e| match e {
             Error::Field { reason, .. } => {
                 Error::field(origin, format!("{place}[{i}]"), value, reason)
             }
             e => e,
         })?;
+        let resolved = serde_json::to_string(&params).unwrap_or_default();
+        // Twice the same value would make the same runs twice, with one id.
+        if !seen.insert(resolved) {
+            return Err(Error::field(
+                origin,
+                format!("{place}[{i}]"),
+                value,
+                "the value is given twice",
+            ));
+        }
     }
     Ok(values)
 }
@@ -492,7 +504,8 @@ impl std::str::FromStr for Shard {
 /// What a results file already holds.
 #[derive(Debug, Default)]
 pub struct Existing {
-    pub run_ids: HashSet<String>,
+    /// The run ids, as the numbers their 16 hex digits spell.
+    pub run_ids: HashSet<u64>,
     /// Byte length of the complete lines; anything after is a torn last line.
     pub valid_len: u64,
     /// Whether the file ends in a torn (unterminated) line.
@@ -505,7 +518,10 @@ pub struct Existing {
 pub fn read_existing(path: &Path) -> Result<Existing> {
     let mut run_ids = HashSet::new();
     let (valid_len, torn) = match for_each_line(path, |_, line| {
-        run_ids.insert(line.run_id);
+        // Ours are 16 hex digits; another id matches no run of ours.
+        if let Ok(id) = u64::from_str_radix(&line.run_id, 16) {
+            run_ids.insert(id);
+        }
         Ok(())
     }) {
         Err(Error::Read { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
@@ -609,19 +625,28 @@ pub struct Outcome {
     pub failed: u64,
 }
 
-/// Build the problem of every (scenario, nodes) the shard needs, once each.
-fn problems(
-    sweep: &Sweep,
-    todo: &[u64],
-    data_dir: Option<&Path>,
-) -> Result<HashMap<(usize, usize), Problem>> {
+/// Build the problem of every (scenario, nodes) of the sweep, once each,
+/// from its axes: no pass over the runs, whose number may be large.
+fn problems(sweep: &Sweep, data_dir: Option<&Path>) -> Result<HashMap<(usize, usize), Problem>> {
+    let nodes: Option<Vec<usize>> =
+        sweep
+            .params
+            .iter()
+            .find(|(name, _)| name == "nodes")
+            .map(|(_, values)| {
+                values
+                    .iter()
+                    .filter_map(Value::as_u64)
+                    .map(|n| n as usize)
+                    .collect()
+            });
     let mut map = HashMap::new();
-    for &i in todo {
-        let run = sweep.run(i)?;
-        let nodes = run.params.nodes.unwrap_or(0);
-        if let std::collections::hash_map::Entry::Vacant(e) = map.entry((run.scenario, nodes)) {
-            let source = &sweep.scenarios[run.scenario].source;
-            e.insert(source.problem(data_dir, Some(nodes))?);
+    for (index, sc) in sweep.scenarios.iter().enumerate() {
+        let own = [sc.source.scenario.nodes];
+        for &n in nodes.as_deref().unwrap_or(&own) {
+            if let std::collections::hash_map::Entry::Vacant(e) = map.entry((index, n)) {
+                e.insert(sc.source.problem(data_dir, Some(n))?);
+            }
         }
     }
     Ok(map)
@@ -649,19 +674,21 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
     let shard = options.shard;
     let mine = (shard.k..total).step_by(shard.n as usize);
     let runs = mine.clone().count() as u64;
-    let mut todo = Vec::new();
-    // A value listed twice (`"particles": [5, 5]`) makes the same run twice:
-    // run it once.
-    let mut queued = HashSet::new();
-    for i in mine {
+    // Memory stays flat in the number of runs: they are enumerated, never
+    // listed, and only a resume walks them once to count what is done.
+    let done = |i: u64| -> Result<bool> {
         let id = sweep.run(i)?.run_id;
-        if !existing.run_ids.contains(&id) && queued.insert(id) {
-            todo.push(i);
+        Ok(u64::from_str_radix(&id, 16).is_ok_and(|h| existing.run_ids.contains(&h)))
+    };
+    let mut skipped = 0;
+    if !existing.run_ids.is_empty() {
+        for i in mine.clone() {
+            skipped += u64::from(done(i)?);
         }
     }
-    let skipped = runs - todo.len() as u64;
+    let todo = runs - skipped;
     // Load every DEM and check every output before the first run.
-    let problems = problems(sweep, &todo, options.data_dir.as_deref())?;
+    let problems = problems(sweep, options.data_dir.as_deref())?;
     if let Some(dir) = &options.keep_fronts {
         std::fs::create_dir_all(dir).map_err(|source| Error::Write {
             path: dir.clone(),
@@ -688,9 +715,12 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
     file.seek(std::io::SeekFrom::End(0)).map_err(write_err)?;
     let file = Mutex::new(file);
 
-    progress.start(todo.len() as u64, &format!("{skipped} skipped"));
+    progress.start(todo, &format!("{skipped} skipped"));
     let failed = AtomicU64::new(0);
-    todo.par_iter().try_for_each(|&i| -> Result<()> {
+    mine.par_bridge().try_for_each(|i| -> Result<()> {
+        if !existing.run_ids.is_empty() && done(i)? {
+            return Ok(());
+        }
         let spec = sweep.run(i)?;
         let nodes = spec.params.nodes.unwrap_or(0);
         let problem = &problems[&(spec.scenario, nodes)];
@@ -719,7 +749,7 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
     Ok(Outcome {
         runs,
         skipped,
-        done: todo.len() as u64,
+        done: todo,
         failed: failed.into_inner(),
     })
 }
