@@ -419,20 +419,31 @@ fn one_scenario_under_two_labels_is_refused_by_the_sweep() {
     assert!(!dir.path().join("r.jsonl").exists());
 }
 
-/// A value listed twice makes the same runs twice: they run once, and what
-/// the sweep wrote, `summarize` reads.
+/// A value listed twice would make the same runs twice under one id: it is
+/// refused. What the sweep writes, `summarize` reads.
 #[test]
 fn what_a_sweep_writes_summarize_accepts() {
     let dir = tempfile::tempdir().unwrap();
+    let twice = r#"{"scenarios": ["field"], "seeds": [1], "params": {"kappa": [1, 1.0]}}"#;
+    std::fs::write(dir.path().join("t.json"), twice).unwrap();
+    let out = nmopso(
+        dir.path(),
+        &["sweep", "t.json", "--out", "r.jsonl", "--quiet"],
+    );
+    one_line_error(
+        &out,
+        2,
+        "field `params.kappa[1]` = 1.0: the value is given twice",
+    );
     let sweep = r#"{"algorithms": ["nmopso", "de"], "scenarios": ["field", "christmas-1"],
-        "seeds": [1, 2], "params": {"particles": [5, 5], "iterations": [2], "nodes": [3]}}"#;
+        "seeds": [1, 2], "params": {"particles": [5], "iterations": [2], "nodes": [3]}}"#;
     std::fs::write(dir.path().join("s.json"), sweep).unwrap();
     ok(&nmopso(
         dir.path(),
         &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
     ));
     let lines = results_without_time(&dir.path().join("r.jsonl"));
-    assert_eq!(lines.len(), 2 * 2 * 2, "one line per distinct run");
+    assert_eq!(lines.len(), 2 * 2 * 2, "one line per run");
     let out = nmopso(
         dir.path(),
         &[
@@ -1012,4 +1023,49 @@ fn the_history_of_a_long_run_is_bounded() {
     for pair in history[..history.len() - 1].windows(2) {
         assert_eq!(pair[1].iteration - pair[0].iteration, stride);
     }
+}
+
+/// A sweep of a million seeds starts its first run at once, in little
+/// memory: the runs are enumerated, never listed (a list of their ids took
+/// 70 MB and half a minute before the first run).
+#[test]
+fn a_million_seeds_start_at_once_in_flat_memory() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = r#"{"scenarios": ["field"], "seeds": "0..999999",
+        "params": {"particles": [5], "iterations": [2]}}"#;
+    std::fs::write(dir.path().join("s.json"), sweep).unwrap();
+    let mut child = Command::new(BIN)
+        .current_dir(dir.path())
+        .args(["sweep", "s.json", "--out", "r.jsonl", "--quiet"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let status = format!("/proc/{}/status", child.id());
+    let clock = std::time::Instant::now();
+    let lines = || {
+        std::fs::read_to_string(dir.path().join("r.jsonl"))
+            .map(|t| t.lines().count())
+            .unwrap_or(0)
+    };
+    while lines() < 100 && clock.elapsed().as_secs() < 15 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let peak_kb: u64 = std::fs::read_to_string(&status)
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse().ok())
+        })
+        .unwrap_or(0);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        lines() >= 100,
+        "{} lines after {:?}",
+        lines(),
+        clock.elapsed()
+    );
+    assert!(peak_kb < 100_000, "peak {peak_kb} kB");
 }
