@@ -611,10 +611,12 @@ fn sanitise_image(image: DecodingResult, nodata: Option<f64>) -> Result<Sanitise
         DecodingResult::F16(_) => return Err("16-bit float samples are not supported".into()),
     };
     // An infinite height is no height: a DEM of +-inf would pass and then
-    // make every path infeasible for a reason nobody could see.
-    if !(sanitised.min_height.is_finite() && sanitised.max_height.is_finite()) {
+    // make every path infeasible for a reason nobody could see. Heights are
+    // kept as float32, so a float64 beyond its range is infinite too.
+    let f32_range = |h: f64| h.abs() <= f64::from(f32::MAX);
+    if !(f32_range(sanitised.min_height) && f32_range(sanitised.max_height)) {
         return Err(format!(
-            "heights span {} .. {}: every height must be finite (NaN or the NoData value marks a missing cell)",
+            "heights span {} .. {}: every height must be finite, within float32's range (NaN or the NoData value marks a missing cell)",
             sanitised.min_height, sanitised.max_height
         ));
     }

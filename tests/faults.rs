@@ -1069,3 +1069,31 @@ fn a_million_seeds_start_at_once_in_flat_memory() {
     );
     assert!(peak_kb < 100_000, "peak {peak_kb} kB");
 }
+
+/// A float64 DEM with a height beyond float32's range (found by the geotiff
+/// fuzz target): the heights are kept as float32, where it is infinite.
+#[test]
+fn a_dem_height_beyond_float32_is_refused_at_load() {
+    use tiff::encoder::{TiffEncoder, colortype};
+    use tiff::tags::Tag;
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    {
+        let mut tiff = TiffEncoder::new(&mut bytes).unwrap();
+        let mut image = tiff.new_image::<colortype::Gray64Float>(2, 2).unwrap();
+        let e = image.encoder();
+        e.write_tag(Tag::Unknown(33550), &[1.0f64, 1.0, 0.0][..])
+            .unwrap();
+        e.write_tag(Tag::Unknown(33922), &[0.0f64, 0.0, 0.0, 0.0, 2.0, 0.0][..])
+            .unwrap();
+        image.write_data(&[1.0f64, 2.0, 1e290, 3.0]).unwrap();
+    }
+    std::fs::write(dir.path().join("big.tif"), bytes.into_inner()).unwrap();
+    let scenario = r#"{"name": "b", "frame": "grid", "terrain": {"dem": "big.tif"},
+        "start": [1, 1, 150], "goal": [2, 2, 150], "altitude": {"min": 100, "max": 200},
+        "uav": {"size": 0.01, "danger_distance": 0.1}, "threats": [], "nodes": 2}"#;
+    std::fs::write(dir.path().join("b.json"), scenario).unwrap();
+    let out = nmopso(dir.path(), &["validate", "b.json"]);
+    one_line_error(&out, 2, "big.tif");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("within float32's range"));
+}
