@@ -18,7 +18,10 @@ mod scenario;
 #[path = "../fuzz/fuzz_targets/sweep.rs"]
 mod sweep;
 
-const TARGETS: [(&str, fn(&[u8])); 4] = [
+/// A target's name and its `check`.
+type Target = (&'static str, fn(&[u8]));
+
+const TARGETS: [Target; 4] = [
     ("front", front::check),
     ("geotiff", geotiff::check),
     ("scenario", scenario::check),

@@ -94,13 +94,13 @@ pub fn run_with(
         observe(&s, opt.archive());
         if history
             .last()
-            .is_some_and(|l: &IterationStatus| l.iteration % stride != 0)
+            .is_some_and(|l: &IterationStatus| !l.iteration.is_multiple_of(stride))
         {
             history.pop();
         }
         if history.len() == crate::run::MAX_HISTORY {
             stride *= 2;
-            history.retain(|l| l.iteration % stride == 0);
+            history.retain(|l| l.iteration.is_multiple_of(stride));
         }
         history.push(s);
     }
