@@ -503,6 +503,8 @@ impl Source {
         let s = &self.scenario;
         let o = self.origin.as_str();
         check_name_and_origin(s, o)?;
+        // Before the threats are put in the frame, one by one.
+        crate::params::check_threat_count(s.threats.len(), o, "threats")?;
         let mut placed = self.place(data_dir)?;
         placed.zones = self.zones(placed.georef)?;
         validate_common(s, o, &placed, nodes)?;

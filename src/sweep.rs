@@ -231,13 +231,25 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
     if values.is_empty() {
         return Err(Error::field(origin, place, v, "the value list is empty"));
     }
+    // Each value as the run sees it: 5 and 5.0 of a float are one value.
+    let mut seen: HashSet<String> = HashSet::with_capacity(values.len());
     for (i, value) in values.iter().enumerate() {
-        params_with(origin, &[(name, value)]).map_err(|e| match e {
+        let params = params_with(origin, &[(name, value)]).map_err(|e| match e {
             Error::Field { reason, .. } => {
                 Error::field(origin, format!("{place}[{i}]"), value, reason)
             }
             e => e,
         })?;
+        let resolved = serde_json::to_string(&params).unwrap_or_default();
+        // Twice the same value would make the same runs twice, with one id.
+        if !seen.insert(resolved) {
+            return Err(Error::field(
+                origin,
+                format!("{place}[{i}]"),
+                value,
+                "the value is given twice",
+            ));
+        }
     }
     Ok(values)
 }
@@ -310,9 +322,29 @@ impl Sweep {
             } else {
                 name.clone()
             };
+            let source = Source::load(&arg)?;
+            // A run's id is made of the scenario's content, not its label: one
+            // scenario under two labels would write each run twice, under two
+            // names, and `summarize` would reject the sweep's own output.
+            // Compared as run_id sees them: as JSON values.
+            let content = serde_json::to_value(&source.scenario).ok();
+            if let Some(first) = scenarios
+                .iter()
+                .find(|s: &&SweepScenario| serde_json::to_value(&s.source.scenario).ok() == content)
+            {
+                return Err(Error::field(
+                    o,
+                    format!("scenarios[{}]", scenarios.len()),
+                    name,
+                    format!(
+                        "the same scenario as {:?}; list each scenario once",
+                        first.label
+                    ),
+                ));
+            }
             scenarios.push(SweepScenario {
                 label: name.clone(),
-                source: Source::load(&arg)?,
+                source,
             });
         }
 
@@ -472,7 +504,8 @@ impl std::str::FromStr for Shard {
 /// What a results file already holds.
 #[derive(Debug, Default)]
 pub struct Existing {
-    pub run_ids: HashSet<String>,
+    /// The run ids, as the numbers their 16 hex digits spell.
+    pub run_ids: HashSet<u64>,
     /// Byte length of the complete lines; anything after is a torn last line.
     pub valid_len: u64,
     /// Whether the file ends in a torn (unterminated) line.
@@ -485,7 +518,10 @@ pub struct Existing {
 pub fn read_existing(path: &Path) -> Result<Existing> {
     let mut run_ids = HashSet::new();
     let (valid_len, torn) = match for_each_line(path, |_, line| {
-        run_ids.insert(line.run_id);
+        // Ours are 16 hex digits; another id matches no run of ours.
+        if let Ok(id) = u64::from_str_radix(&line.run_id, 16) {
+            run_ids.insert(id);
+        }
         Ok(())
     }) {
         Err(Error::Read { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
@@ -499,6 +535,9 @@ pub fn read_existing(path: &Path) -> Result<Existing> {
         torn,
     })
 }
+
+/// How every result line starts (its first field is the run id).
+const LINE_START: &str = "{\"run_id\":\"";
 
 /// Call `f` with the 1-based number and content of every complete line of
 /// results file `path`; returns the byte length of the complete lines and
@@ -522,6 +561,21 @@ pub fn for_each_line(
             return Ok((valid_len, false));
         }
         if line.last() != Some(&b'\n') {
+            // A run cut short leaves the start of a line of ours; anything
+            // else (100 NUL bytes, another file) is not ours to cut.
+            let start = LINE_START.as_bytes();
+            let ours = (line.starts_with(start) || start.starts_with(&line))
+                && !line.iter().any(|&b| b < b' ');
+            if !ours {
+                return Err(Error::Json {
+                    path: path.to_path_buf(),
+                    line: number + 1,
+                    column: 1,
+                    message: format!(
+                        "not a sweep result line: an unterminated last line that does not start with {LINE_START}"
+                    ),
+                });
+            }
             return Ok((valid_len, true));
         }
         number += 1;
@@ -571,19 +625,28 @@ pub struct Outcome {
     pub failed: u64,
 }
 
-/// Build the problem of every (scenario, nodes) the shard needs, once each.
-fn problems(
-    sweep: &Sweep,
-    todo: &[u64],
-    data_dir: Option<&Path>,
-) -> Result<HashMap<(usize, usize), Problem>> {
+/// Build the problem of every (scenario, nodes) of the sweep, once each,
+/// from its axes: no pass over the runs, whose number may be large.
+fn problems(sweep: &Sweep, data_dir: Option<&Path>) -> Result<HashMap<(usize, usize), Problem>> {
+    let nodes: Option<Vec<usize>> =
+        sweep
+            .params
+            .iter()
+            .find(|(name, _)| name == "nodes")
+            .map(|(_, values)| {
+                values
+                    .iter()
+                    .filter_map(Value::as_u64)
+                    .map(|n| n as usize)
+                    .collect()
+            });
     let mut map = HashMap::new();
-    for &i in todo {
-        let run = sweep.run(i)?;
-        let nodes = run.params.nodes.unwrap_or(0);
-        if let std::collections::hash_map::Entry::Vacant(e) = map.entry((run.scenario, nodes)) {
-            let source = &sweep.scenarios[run.scenario].source;
-            e.insert(source.problem(data_dir, Some(nodes))?);
+    for (index, sc) in sweep.scenarios.iter().enumerate() {
+        let own = [sc.source.scenario.nodes];
+        for &n in nodes.as_deref().unwrap_or(&own) {
+            if let std::collections::hash_map::Entry::Vacant(e) = map.entry((index, n)) {
+                e.insert(sc.source.problem(data_dir, Some(n))?);
+            }
         }
     }
     Ok(map)
@@ -598,19 +661,34 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
         source,
     };
     let total = sweep.len().unwrap_or(0);
+    // Read back and appended to: a regular file (or a link to one). A FIFO
+    // would block the read, and a device holds no results to resume from.
+    if let Ok(meta) = std::fs::metadata(out)
+        && !meta.is_file()
+    {
+        return Err(write_err(std::io::Error::other(
+            "not a regular file; a results file is read back and appended to",
+        )));
+    }
     let existing = read_existing(out)?;
     let shard = options.shard;
     let mine = (shard.k..total).step_by(shard.n as usize);
     let runs = mine.clone().count() as u64;
-    let mut todo = Vec::new();
-    for i in mine {
-        if !existing.run_ids.contains(&sweep.run(i)?.run_id) {
-            todo.push(i);
+    // Memory stays flat in the number of runs: they are enumerated, never
+    // listed, and only a resume walks them once to count what is done.
+    let done = |i: u64| -> Result<bool> {
+        let id = sweep.run(i)?.run_id;
+        Ok(u64::from_str_radix(&id, 16).is_ok_and(|h| existing.run_ids.contains(&h)))
+    };
+    let mut skipped = 0;
+    if !existing.run_ids.is_empty() {
+        for i in mine.clone() {
+            skipped += u64::from(done(i)?);
         }
     }
-    let skipped = runs - todo.len() as u64;
+    let todo = runs - skipped;
     // Load every DEM and check every output before the first run.
-    let problems = problems(sweep, &todo, options.data_dir.as_deref())?;
+    let problems = problems(sweep, options.data_dir.as_deref())?;
     if let Some(dir) = &options.keep_fronts {
         std::fs::create_dir_all(dir).map_err(|source| Error::Write {
             path: dir.clone(),
@@ -637,9 +715,12 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
     file.seek(std::io::SeekFrom::End(0)).map_err(write_err)?;
     let file = Mutex::new(file);
 
-    progress.start(todo.len() as u64, &format!("{skipped} skipped"));
+    progress.start(todo, &format!("{skipped} skipped"));
     let failed = AtomicU64::new(0);
-    todo.par_iter().try_for_each(|&i| -> Result<()> {
+    mine.par_bridge().try_for_each(|i| -> Result<()> {
+        if !existing.run_ids.is_empty() && done(i)? {
+            return Ok(());
+        }
         let spec = sweep.run(i)?;
         let nodes = spec.params.nodes.unwrap_or(0);
         let problem = &problems[&(spec.scenario, nodes)];
@@ -668,7 +749,7 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
     Ok(Outcome {
         runs,
         skipped,
-        done: todo.len() as u64,
+        done: todo,
         failed: failed.into_inner(),
     })
 }
@@ -776,6 +857,21 @@ mod tests {
             v,
             vec![Value::from(1u64), Value::from(1.5), Value::from(2u64)]
         );
+    }
+
+    #[test]
+    fn result_lines_start_as_the_torn_line_check_expects() {
+        let line = ResultLine {
+            run_id: "0123456789abcdef".into(),
+            algorithm: "nmopso".into(),
+            scenario: "field".into(),
+            params: Params::default(),
+            seed: 1,
+            error: None,
+            metrics: BTreeMap::new(),
+        };
+        let text = serde_json::to_string(&line).unwrap();
+        assert!(text.starts_with(LINE_START), "{text}");
     }
 
     #[test]

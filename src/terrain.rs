@@ -772,7 +772,7 @@ fn sanitise_image(image: DecodingResult, nodata: Option<f64>) -> Result<Sanitise
     fn via_f64(samples: impl ExactSizeIterator<Item = f64>, nodata: Option<f64>) -> Sanitised {
         sanitise(samples.map(|s| (s, Some(s) == nodata)))
     }
-    Ok(match image {
+    let sanitised = match image {
         DecodingResult::F32(v) => {
             let nd = nodata.map(|n| n as f32);
             sanitise(v.into_iter().map(|s| (f64::from(s), Some(s) == nd)))
@@ -787,7 +787,18 @@ fn sanitise_image(image: DecodingResult, nodata: Option<f64>) -> Result<Sanitise
         DecodingResult::I64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
         DecodingResult::U64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
         DecodingResult::F16(_) => return Err("16-bit float samples are not supported".into()),
-    })
+    };
+    // An infinite height is no height: a DEM of +-inf would pass and then
+    // make every path infeasible for a reason nobody could see. Heights are
+    // kept as float32, so a float64 beyond its range is infinite too.
+    let f32_range = |h: f64| h.abs() <= f64::from(f32::MAX);
+    if !(f32_range(sanitised.min_height) && f32_range(sanitised.max_height)) {
+        return Err(format!(
+            "heights span {} .. {}: every height must be finite, within float32's range (NaN or the NoData value marks a missing cell)",
+            sanitised.min_height, sanitised.max_height
+        ));
+    }
+    Ok(sanitised)
 }
 
 const MODEL_TYPE: u16 = 1024;
