@@ -17,15 +17,18 @@ mod geotiff;
 mod scenario;
 #[path = "../fuzz/fuzz_targets/sweep.rs"]
 mod sweep;
+#[path = "../fuzz/fuzz_targets/zones.rs"]
+mod zones;
 
 /// A target's name and its `check`.
 type Target = (&'static str, fn(&[u8]));
 
-const TARGETS: [Target; 4] = [
+const TARGETS: [Target; 5] = [
     ("front", front::check),
     ("geotiff", geotiff::check),
     ("scenario", scenario::check),
     ("sweep", sweep::check),
+    ("zones", zones::check),
 ];
 
 fn fuzz_dir() -> &'static Path {
@@ -94,4 +97,9 @@ fn scenario_corpus() {
 #[test]
 fn sweep_corpus() {
     replay("sweep");
+}
+
+#[test]
+fn zones_corpus() {
+    replay("zones");
 }
