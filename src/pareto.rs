@@ -29,7 +29,11 @@ pub fn dominates(a: &Objectives, b: &Objectives) -> bool {
 pub struct Grid {
     lower: Objectives,
     upper: Objectives,
+    /// The members' minimum and maximum per objective (for the exact form).
+    min: Objectives,
+    max: Objectives,
     divisions: usize,
+    exact: bool,
 }
 
 /// A hypercube of the grid, its per-objective coordinates packed in one key.
@@ -57,8 +61,22 @@ impl Grid {
         Grid {
             lower,
             upper,
+            min,
+            max,
             divisions,
+            exact: false,
         }
+    }
+
+    /// The same grid, its coordinates computed in the exact form of
+    /// [`crate::metrics::grid_cells`]: `c_i = round((M - 1) t + 1/2)` with
+    /// `t = (F_i - min_i) / (max_i - min_i)`. It is the SPEC's formula with
+    /// `eps` substituted, but the minimum lands in cell 1 and the maximum in
+    /// cell `M` always, where the SPEC's form puts both on a `.5` tie that
+    /// rounding noise decides.
+    pub fn exact(mut self, exact: bool) -> Grid {
+        self.exact = exact;
+        self
     }
 
     /// Per-objective coordinates `c_i = round(M (F_i - G_L) / (G_U - G_L))`;
@@ -66,6 +84,17 @@ impl Grid {
     pub fn coordinates(&self, f: &Objectives) -> [u64; 4] {
         let m = self.divisions as f64;
         let mut c = [0u64; 4];
+        if self.exact {
+            let m1 = self.divisions.saturating_sub(1).max(1) as f64;
+            for i in 0..4 {
+                let range = self.max[i] - self.min[i];
+                if range > 0.0 && range.is_finite() {
+                    let t = (f[i] - self.min[i]) / range;
+                    c[i] = (m1 * t + 0.5).round().clamp(0.0, m + 1.0) as u64;
+                }
+            }
+            return c;
+        }
         for i in 0..4 {
             let span = self.upper[i] - self.lower[i];
             if span > 0.0 {
@@ -167,6 +196,7 @@ pub struct Repository {
     /// Cumulative leader weights `exp(-kappa N_m)` over `groups`.
     leader_weights: Vec<f64>,
     kappa: f64,
+    exact_grid: bool,
 }
 
 impl Repository {
@@ -179,7 +209,14 @@ impl Repository {
             groups: Vec::new(),
             leader_weights: Vec::new(),
             kappa,
+            exact_grid: false,
         }
+    }
+
+    /// The same repository, its grid in [`Grid::exact`]'s form.
+    pub fn with_exact_grid(mut self, exact: bool) -> Self {
+        self.exact_grid = exact;
+        self
     }
 
     pub fn members(&self) -> &[Member] {
@@ -226,7 +263,8 @@ impl Repository {
 
     /// Recompute the grid, the occupied cells and the leader weights.
     fn rebuild(&mut self) {
-        self.grid = Grid::new(self.members.iter().map(|m| &m.cost), self.divisions);
+        self.grid =
+            Grid::new(self.members.iter().map(|m| &m.cost), self.divisions).exact(self.exact_grid);
         let cells: Vec<Cell> = self
             .members
             .iter()

@@ -123,6 +123,7 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let names = [
         "nmopso",
+        "nmopso-paper",
         "nmopso-no-mutation",
         "mopso-nav",
         "mopso",
@@ -157,7 +158,8 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
                 assert_eq!(front.algorithm, name);
                 assert_eq!(front.seed, seed);
                 assert_feasible(&front, &p);
-                let nav = ["nmopso", "nmopso-no-mutation", "mopso-nav"].contains(&name);
+                let nav =
+                    ["nmopso", "nmopso-paper", "nmopso-no-mutation", "mopso-nav"].contains(&name);
                 assert_eq!(front.params.encoding, if nav { "nav" } else { "cartesian" });
                 for s in &front.solutions {
                     assert_eq!(s.nav.is_some(), nav);
@@ -169,7 +171,7 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
                 // budget, or at their planned iterations (MOPSO's include an
                 // expected number of mutations).
                 let e = front.evaluations;
-                if name == "nmopso" {
+                if name.starts_with("nmopso") && name != "nmopso-no-mutation" {
                     assert!((12 + 12 * 15..=12 + 2 * 12 * 15).contains(&e), "{name} {e}");
                 } else {
                     assert!((230..=254 + 2 * 12).contains(&e), "{name} {e}");

@@ -51,6 +51,37 @@ fn grid_cells_follow_the_rounding_formula() {
 }
 
 #[test]
+fn the_exact_grid_puts_min_and_max_in_cells_1_and_m_where_the_spec_form_rounds_down() {
+    // F1 over [1/37, 10/37], M = 7. In exact arithmetic both forms give
+    // c = round(6 t + 0.5) with t = (F - min) / (max - min): the minimum
+    // on 0.5 -> 1, the maximum on 6.5 -> 7, the middle (t = 1/2) 3.5 -> 4.
+    // In floating point the SPEC's form (eps = 9/37 / 12, G_L = min - eps,
+    // G_U = max + eps, 7 (F - G_L) / (G_U - G_L)) evaluates to
+    // 0.49999999999999990 and 6.4999999999999990 (computed separately in
+    // IEEE doubles, Python), which round to 0 and 6; the exact form keeps
+    // t = 0 and t = 1 exact.
+    let (min, max) = (1.0 / 37.0, 10.0 / 37.0);
+    let mid = 0.5 * (min + max);
+    let pts: Vec<Objectives> = [min, max, mid]
+        .iter()
+        .map(|&f| [f, 0.2, 0.2, 0.2])
+        .collect();
+    let spec = Grid::new(&pts, 7);
+    assert_eq!(spec.coordinates(&pts[0]), [0, 0, 0, 0]);
+    assert_eq!(spec.coordinates(&pts[1]), [6, 0, 0, 0]);
+    let exact = Grid::new(&pts, 7).exact(true);
+    assert_eq!(exact.coordinates(&pts[0]), [1, 0, 0, 0]);
+    assert_eq!(exact.coordinates(&pts[1]), [7, 0, 0, 0]);
+    assert_eq!(exact.coordinates(&pts[2]), [4, 0, 0, 0]);
+    // The exact form is metrics::grid_cells's, point for point.
+    let cells = nmopso::metrics::grid_cells(&pts, 7);
+    for (p, c) in pts.iter().zip(&cells) {
+        let got = exact.coordinates(p);
+        assert_eq!(got[0] as i64, c[0]);
+    }
+}
+
+#[test]
 fn roulette_draws_in_proportion_to_weights() {
     // Weights 1, 0, 2, 7, 0 (running sums 1, 1, 3, 10, 10): probabilities
     // 0.1, 0, 0.2, 0.7, 0; the zero weights, the last one included, never.
@@ -334,6 +365,10 @@ fn the_initial_population_is_redrawn_until_one_member_is_feasible() {
 }
 
 fn run_field(threads: usize, params: &Params, seed: u64) -> FrontFile {
+    run_field_with(Algorithm::Nmopso, threads, params, seed)
+}
+
+fn run_field_with(algorithm: Algorithm, threads: usize, params: &Params, seed: u64) -> FrontFile {
     let source = Source::load("field").expect("built-in");
     let problem = source.problem(None, None).expect("valid");
     let encoding = NavEncoding::for_problem(&problem, params);
@@ -347,7 +382,7 @@ fn run_field(threads: usize, params: &Params, seed: u64) -> FrontFile {
         .expect("pool");
     pool.install(|| {
         let done = run_algorithm(
-            Algorithm::Nmopso,
+            algorithm,
             eval,
             params,
             seed,
@@ -366,13 +401,17 @@ fn same_seed_same_front_on_one_or_two_threads() {
         iterations: 60,
         ..Params::default()
     };
-    let one = run_field(1, &params, 11);
-    let two = run_field(2, &params, 11);
-    assert!(!one.solutions.is_empty());
-    assert_eq!(one.solutions, two.solutions);
-    assert_eq!(one.evaluations, two.evaluations);
-    // A different seed gives a different front.
-    assert_ne!(run_field(2, &params, 12).solutions, one.solutions);
+    for algorithm in [Algorithm::Nmopso, Algorithm::NmopsoPaper] {
+        let one = run_field_with(algorithm, 1, &params, 11);
+        let two = run_field_with(algorithm, 2, &params, 11);
+        assert_eq!(one.algorithm, algorithm.name());
+        assert!(!one.solutions.is_empty());
+        assert_eq!(one.solutions, two.solutions);
+        assert_eq!(one.evaluations, two.evaluations);
+        // A different seed gives a different front.
+        let other = run_field_with(algorithm, 2, &params, 12);
+        assert_ne!(other.solutions, one.solutions);
+    }
 }
 
 #[test]

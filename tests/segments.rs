@@ -188,7 +188,7 @@ fn paper_front(problem: &Problem, seed: u64) -> FrontFile {
         encoding: &encoding,
     };
     let done = run_algorithm(
-        Algorithm::Nmopso,
+        Algorithm::NmopsoPaper,
         eval,
         &params,
         seed,

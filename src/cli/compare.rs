@@ -21,7 +21,7 @@ pub struct CompareArgs {
     /// Scenario files or built-in names (see `nmopso scenarios`).
     #[arg(required = true)]
     pub scenarios: Vec<String>,
-    /// `all` or a comma-separated list of: nmopso, nmopso-no-mutation,
+    /// `all` or a comma-separated list of: nmopso, nmopso-paper, nmopso-no-mutation,
     /// mopso-nav, mopso, nsga2, pesa2, pso, qpso, theta-pso, abc, de, ga.
     #[arg(long, default_value = "all")]
     pub algorithms: String,

@@ -64,7 +64,8 @@ pub struct PlanArgs {
     /// A scenario file or a built-in name (see `nmopso scenarios`).
     #[arg(default_value = "field")]
     pub scenario: String,
-    /// The algorithm: nmopso (default), nmopso-no-mutation, mopso-nav,
+    /// The algorithm: nmopso (default, the improved NMOPSO), nmopso-paper
+    /// (the paper's, as the SPEC gives it), nmopso-no-mutation, mopso-nav,
     /// mopso, nsga2, pesa2, pso, qpso, theta-pso, abc, de, ga. A baseline
     /// gets as many cost-function calls as NMOPSO makes at these parameters.
     #[arg(long, default_value = "nmopso", value_parser = parse_algorithm)]

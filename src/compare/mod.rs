@@ -5,6 +5,7 @@
 //! them ([`report`], [`plot`]). The algorithms and their equal budgets are
 //! [`crate::optim::algorithm`]'s.
 
+pub mod generate;
 pub mod plot;
 pub mod ranksum;
 pub mod report;

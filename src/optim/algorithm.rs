@@ -7,6 +7,7 @@ use super::abc::{Abc, AbcParams};
 use super::de::{De, DeParams};
 use super::ga::{Ga, GaParams};
 use super::mopso::{self, Mopso, MopsoParams};
+use super::nmopso::Variant;
 use super::nsga2::{Nsga2, Nsga2Params};
 use super::pesa2::{Pesa2, Pesa2Params};
 use super::pso::{Pso, PsoParams};
@@ -26,6 +27,7 @@ use serde_json::{Map, Value};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Algorithm {
     Nmopso,
+    NmopsoPaper,
     NmopsoNoMutation,
     MopsoNav,
     Mopso,
@@ -40,8 +42,9 @@ pub enum Algorithm {
 }
 
 impl Algorithm {
-    pub const ALL: [Algorithm; 12] = [
+    pub const ALL: [Algorithm; 13] = [
         Algorithm::Nmopso,
+        Algorithm::NmopsoPaper,
         Algorithm::NmopsoNoMutation,
         Algorithm::MopsoNav,
         Algorithm::Mopso,
@@ -59,6 +62,7 @@ impl Algorithm {
     pub fn name(self) -> &'static str {
         match self {
             Algorithm::Nmopso => "nmopso",
+            Algorithm::NmopsoPaper => "nmopso-paper",
             Algorithm::NmopsoNoMutation => "nmopso-no-mutation",
             Algorithm::MopsoNav => "mopso-nav",
             Algorithm::Mopso => "mopso",
@@ -77,6 +81,7 @@ impl Algorithm {
     pub fn label(self) -> &'static str {
         match self {
             Algorithm::Nmopso => "NMOPSO",
+            Algorithm::NmopsoPaper => "NMOPSO (paper)",
             Algorithm::NmopsoNoMutation => "NMOPSO w/o mutation",
             Algorithm::MopsoNav => "MOPSO (nav)",
             Algorithm::Mopso => "MOPSO",
@@ -96,6 +101,7 @@ impl Algorithm {
         matches!(
             self,
             Algorithm::Nmopso
+                | Algorithm::NmopsoPaper
                 | Algorithm::NmopsoNoMutation
                 | Algorithm::MopsoNav
                 | Algorithm::Mopso
@@ -108,7 +114,10 @@ impl Algorithm {
     pub fn navigation(self) -> bool {
         matches!(
             self,
-            Algorithm::Nmopso | Algorithm::NmopsoNoMutation | Algorithm::MopsoNav
+            Algorithm::Nmopso
+                | Algorithm::NmopsoPaper
+                | Algorithm::NmopsoNoMutation
+                | Algorithm::MopsoNav
         )
     }
 
@@ -133,7 +142,7 @@ impl Algorithm {
             return true;
         }
         match self {
-            Algorithm::Nmopso | Algorithm::NmopsoNoMutation => true,
+            Algorithm::Nmopso | Algorithm::NmopsoPaper | Algorithm::NmopsoNoMutation => true,
             Algorithm::MopsoNav => ARCHIVE.contains(&name) || CHAIN.contains(&name),
             Algorithm::Mopso | Algorithm::Pesa2 => ARCHIVE.contains(&name),
             Algorithm::Pso | Algorithm::ThetaPso => PSO.contains(&name),
@@ -326,7 +335,7 @@ impl Settings {
     /// and the chain's limits when it searches navigation variables.
     fn record(&self, a: Algorithm, p: &Params) -> Map<String, Value> {
         let value = match a {
-            Algorithm::Nmopso => serde_json::to_value(p),
+            Algorithm::Nmopso | Algorithm::NmopsoPaper => serde_json::to_value(p),
             Algorithm::NmopsoNoMutation => serde_json::to_value(Params {
                 mutation: Mutation::Off,
                 ..p.clone()
@@ -346,6 +355,11 @@ impl Settings {
         };
         // The node count is the problem's; the front file records it once.
         map.remove("nodes");
+        if a == Algorithm::Nmopso {
+            if let Ok(v) = serde_json::to_value(Variant::IMPROVED) {
+                map.insert("variant".into(), v);
+            }
+        }
         if a.navigation() {
             map.insert("theta_max".into(), p.theta_max.into());
             map.insert("psi_max".into(), p.psi_max.into());
@@ -357,7 +371,7 @@ impl Settings {
     fn calls(&self, a: Algorithm, p: &Params) -> (f64, f64) {
         let n = p.particles as f64;
         match a {
-            Algorithm::Nmopso => (n, n),
+            Algorithm::Nmopso | Algorithm::NmopsoPaper => (n, n),
             Algorithm::MopsoNav | Algorithm::Mopso => {
                 (mopso::evaluations_per_iteration(&self.mopso), n)
             }
@@ -371,10 +385,11 @@ impl Settings {
         let (per_iteration, init) = self.calls(a, p);
         let target = nmopso_evaluations(p);
         match (budget, a) {
-            (Budget::Iterations, _) | (Budget::Evaluations, Algorithm::Nmopso) => Plan {
+            (Budget::Iterations, _)
+            | (Budget::Evaluations, Algorithm::Nmopso | Algorithm::NmopsoPaper) => Plan {
                 iterations: p.iterations,
                 max_evaluations: u64::MAX,
-                expected_evaluations: if a == Algorithm::Nmopso {
+                expected_evaluations: if matches!(a, Algorithm::Nmopso | Algorithm::NmopsoPaper) {
                     target
                 } else {
                     (init + per_iteration * p.iterations as f64).round() as u64
@@ -397,7 +412,8 @@ impl Settings {
         seed: u64,
     ) -> Box<dyn Optimizer + 'a> {
         match a {
-            Algorithm::Nmopso => Box::new(Nmopso::new(eval, p, seed)),
+            Algorithm::Nmopso => Box::new(Nmopso::with_variant(eval, p, Variant::IMPROVED, seed)),
+            Algorithm::NmopsoPaper => Box::new(Nmopso::new(eval, p, seed)),
             Algorithm::NmopsoNoMutation => Box::new(Nmopso::new(
                 eval,
                 &Params {
@@ -471,7 +487,7 @@ mod tests {
 
     #[test]
     fn algorithm_lists_parse_and_unknown_names_list_the_valid_ones() {
-        assert_eq!(Algorithm::parse_list("all").unwrap().len(), 12);
+        assert_eq!(Algorithm::parse_list("all").unwrap().len(), 13);
         assert_eq!(
             Algorithm::parse_list("pso,nmopso,pso").unwrap(),
             vec![Algorithm::Nmopso, Algorithm::Pso]

@@ -5,12 +5,13 @@
 //! evaluated in parallel with rayon; each particle draws from its own random
 //! stream.
 
-use super::baseline::{ARCHIVE_STREAM, initial_population};
+use super::baseline::{ARCHIVE_STREAM, evaluate_all, initial_population};
 use super::pso::{mirrored_move, velocity, velocity_limits};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::params::{Mutation, Params};
-use crate::pareto::{Member, Repository, dominates};
+use crate::pareto::{Member, Repository, dominates, feasible};
+use crate::path::THETA;
 use crate::problem::{Objectives, Scratch};
 use rand::Rng;
 use rand_distr::StandardNormal;
@@ -28,15 +29,65 @@ struct Particle {
     scratch: Scratch,
 }
 
+/// What the improved NMOPSO (`nmopso`) changes in the paper's algorithm
+/// (`nmopso-paper`, every field off). Each is measured on its own in
+/// docs/RESULTS.md ("Ablation").
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Variant {
+    /// The hypergrid in its exact form ([`crate::pareto::Grid::exact`]).
+    pub exact_grid: bool,
+    /// Draw the initial climb angles `theta` (and those of restarts) from
+    /// `level` times their range around 0 (1: the paper's uniform draw):
+    /// the chain starts near level, its nodes near the start's height in
+    /// the band, off the band's edges.
+    pub level: f64,
+    /// When a particle is infeasible where it would mutate, it restarts
+    /// instead: a fresh draw of the initial distribution, velocity zero,
+    /// taken whenever it is feasible (else by the usual keep rule). The
+    /// same evaluations as the mutation it replaces.
+    pub restart: bool,
+    /// Centre the first climb angle's draw on minus the start frame's
+    /// pitch (which looks at the goal), so a chain drawn near level holds
+    /// the start's height above ground instead of climbing towards the
+    /// goal's: the last segment climbs instead.
+    pub level_start: bool,
+}
+
+impl Variant {
+    /// The paper's algorithm as the SPEC gives it.
+    pub const PAPER: Variant = Variant {
+        exact_grid: false,
+        level: 1.0,
+        restart: false,
+        level_start: false,
+    };
+    /// The improved default.
+    pub const IMPROVED: Variant = Variant {
+        exact_grid: true,
+        level: 0.0,
+        restart: true,
+        level_start: true,
+    };
+
+    fn is_paper(&self) -> bool {
+        *self == Variant::PAPER
+    }
+}
+
 /// The NMOPSO optimiser over one evaluator.
 #[derive(Clone)]
 pub struct Nmopso<'a> {
     eval: Evaluator<'a>,
     params: Params,
+    variant: Variant,
     seed: u64,
     particles: Vec<Particle>,
     repository: Repository,
     vmax: Vec<f64>,
+    /// Per variable, the fraction of its range the initial draw covers,
+    /// and the centre of that draw.
+    scale: Vec<f64>,
+    centre: Vec<f64>,
     w: f64,
     evaluations: u64,
 }
@@ -53,21 +104,88 @@ struct Shared<'r> {
     mutation: Mutation,
     mutation_rate: f64,
     gain: f64,
+    variant: Variant,
+    /// Per variable, the fraction of its range a restart draws from, and
+    /// the centre of that draw.
+    theta_scale: &'r [f64],
+    centre: &'r [f64],
 }
 
 impl<'a> Nmopso<'a> {
+    /// The paper's NMOPSO (`nmopso-paper`).
     pub fn new(eval: Evaluator<'a>, params: &Params, seed: u64) -> Self {
+        Nmopso::with_variant(eval, params, Variant::PAPER, seed)
+    }
+
+    /// NMOPSO with the changes of `variant`.
+    pub fn with_variant(eval: Evaluator<'a>, params: &Params, variant: Variant, seed: u64) -> Self {
         let vmax = velocity_limits(eval.encoding, params.velocity_limit);
+        let nav = eval.encoding.name() == "nav";
+        let (lower, upper) = (eval.encoding.lower(), eval.encoding.upper());
+        let scale = (0..eval.encoding.dim())
+            .map(|j| {
+                if nav && j % 3 == THETA {
+                    variant.level
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let mut centre: Vec<f64> = lower
+            .iter()
+            .zip(upper)
+            .map(|(a, b)| 0.5 * (a + b))
+            .collect();
+        if nav && variant.level_start && centre.len() > THETA {
+            // The start frame's pitch, as NavEncoding::new computes it.
+            let (s, g) = (eval.problem.start, eval.problem.goal);
+            let pitch = (g[2] - s[2]).atan2((g[0] - s[0]).hypot(g[1] - s[1]));
+            centre[THETA] = (-pitch).clamp(lower[THETA], upper[THETA]);
+        }
         Nmopso {
             eval,
+            scale,
+            centre,
             params: params.clone(),
+            variant,
             seed,
             particles: Vec::new(),
-            repository: Repository::new(params.repository, params.grid_divisions, params.kappa),
+            repository: Repository::new(params.repository, params.grid_divisions, params.kappa)
+                .with_exact_grid(variant.exact_grid),
             vmax,
             w: params.w,
             evaluations: 0,
         }
+    }
+
+    /// [`initial_population`]'s redraw rule (the draw of particle `i` at
+    /// attempt `a` from stream `(seed, 0, a n + i)`) over [`draw`]'s
+    /// distribution.
+    fn level_population(&mut self) -> Result<(Vec<Vec<f64>>, Vec<Objectives>)> {
+        let n = self.params.particles;
+        let attempts = self.params.init_attempts.max(1);
+        let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
+        for attempt in 0..attempts {
+            let xs: Vec<Vec<f64>> = (0..n)
+                .map(|i| {
+                    let mut rng = stream(self.seed, 0, (attempt * n + i) as u64);
+                    let mut x = vec![0.0; lower.len()];
+                    draw(&mut x, (lower, upper), &self.centre, &self.scale, &mut rng);
+                    self.eval.encoding.arrange(&mut x);
+                    x
+                })
+                .collect();
+            let costs = evaluate_all(&self.eval, &xs);
+            self.evaluations += n as u64;
+            if costs.iter().any(feasible) {
+                return Ok((xs, costs));
+            }
+        }
+        // The paper's draw says why nothing was feasible.
+        let mut spent = 0;
+        let result = initial_population(&self.eval, n, 1, self.seed, &mut spent);
+        self.evaluations += spent;
+        result
     }
 
     /// Merge the swarm's current positions into the repository.
@@ -93,6 +211,29 @@ impl Particle {
         let mut evaluations = 1;
 
         if rng.random::<f64>() < shared.mutation_rate {
+            if shared.variant.restart && !feasible(&self.cost) {
+                let bounds = (shared.lower, shared.upper);
+                draw(
+                    &mut self.mutant,
+                    bounds,
+                    shared.centre,
+                    shared.theta_scale,
+                    rng,
+                );
+                eval.encoding.arrange(&mut self.mutant);
+                let cost = eval.cost(&self.mutant, &mut self.scratch);
+                evaluations += 1;
+                if feasible(&cost) || keep_new(&cost, &self.cost, rng) {
+                    std::mem::swap(&mut self.x, &mut self.mutant);
+                    self.v.fill(0.0);
+                    self.cost = cost;
+                }
+                if keep_new(&self.cost, &self.best_cost, rng) {
+                    self.best_x.copy_from_slice(&self.x);
+                    self.best_cost = self.cost;
+                }
+                return evaluations;
+            }
             match shared.mutation {
                 Mutation::Authors => self.mutant.copy_from_slice(shared.lower),
                 _ => {
@@ -137,6 +278,23 @@ fn fly(
     for (((x, v), (&best, &lead)), ((&vmax, &lo), &hi)) in state.zip(targets).zip(bounds) {
         let step = velocity(w, *v, *x, best, lead, c1, c2, vmax, rng);
         *v = mirrored_move(x, step, lo, hi);
+    }
+}
+
+/// A draw of the improved variant's initial distribution into `x`:
+/// variable `j` uniform on `centre[j] +- scale[j] (hi - lo) / 2`, clamped
+/// into `[lo, hi]` (the whole range for scale 1 and the range's middle).
+pub fn draw(
+    x: &mut [f64],
+    (lower, upper): (&[f64], &[f64]),
+    centre: &[f64],
+    scale: &[f64],
+    rng: &mut impl Rng,
+) {
+    let bounds = lower.iter().zip(upper);
+    for ((x, (&lo, &hi)), (&c, &s)) in x.iter_mut().zip(bounds).zip(centre.iter().zip(scale)) {
+        let u: f64 = rng.random();
+        *x = (c + s * (hi - lo) * (u - 0.5)).clamp(lo, hi);
     }
 }
 
@@ -186,21 +344,28 @@ pub(crate) fn keep_new(new: &Objectives, old: &Objectives, rng: &mut impl Rng) -
 
 impl Optimizer for Nmopso<'_> {
     fn name(&self) -> &'static str {
+        if !self.variant.is_paper() {
+            return "nmopso";
+        }
         match self.params.mutation {
-            Mutation::Paper => "nmopso",
+            Mutation::Paper => "nmopso-paper",
             Mutation::Authors => "nmopso-authors-mutation",
             Mutation::Off => "nmopso-no-mutation",
         }
     }
 
     fn init(&mut self) -> Result<()> {
-        let (xs, costs) = initial_population(
-            &self.eval,
-            self.params.particles,
-            self.params.init_attempts,
-            self.seed,
-            &mut self.evaluations,
-        )?;
+        let (xs, costs) = if self.variant.level == 1.0 {
+            initial_population(
+                &self.eval,
+                self.params.particles,
+                self.params.init_attempts,
+                self.seed,
+                &mut self.evaluations,
+            )?
+        } else {
+            self.level_population()?
+        };
         let nodes = self.eval.encoding.nodes();
         self.particles = xs
             .into_iter()
@@ -236,6 +401,9 @@ impl Optimizer for Nmopso<'_> {
             mutation: p.mutation,
             mutation_rate: rate,
             gain: mutation_gain(p.delta, self.repository.occupied_cells()),
+            variant: self.variant,
+            theta_scale: &self.scale,
+            centre: &self.centre,
         };
         let (eval, seed, phase) = (self.eval, self.seed, t as u64 + 1);
         let evaluations: u64 = self
@@ -335,6 +503,9 @@ mod tests {
             mutation: Mutation::Paper,
             mutation_rate: 0.0,
             gain: 0.0,
+            variant: Variant::PAPER,
+            theta_scale: &[1.0; 4],
+            centre: &[0.5, 0.5, 0.0, 0.0],
         };
         let mut x = [0.75, 0.25, -0.75, 0.0];
         let mut v = [0.25, 0.0, -1.0, -4.0];
@@ -345,6 +516,25 @@ mod tests {
         assert_eq!(x, [1.0, 0.4375, -1.0, -1.0]);
         assert_eq!(v, [-0.40625, 0.1875, 0.59375, -1.0]);
         // Two draws per component, no more.
+        assert_eq!(rng.0.len(), 0);
+    }
+
+    #[test]
+    fn draw_is_uniform_on_centre_plus_minus_scale_half_range_clamped() {
+        // Variable 0: [0, 4], centre 1, scale 0.5: 1 + 0.5 * 4 * (u - 1/2),
+        //   u = 3/4 -> 1.5.
+        // Variable 1: [0, 4], centre 1, scale 1: 1 + 4 (u - 1/2), u = 1/8
+        //   -> -0.5, clamped to 0.
+        // Variable 2: [-1, 1], centre 0.25, scale 0: 0.25 whatever u (1/2).
+        // Variable 3: [-1, 1], centre 0, scale 1 (the paper's draw): 2u - 1,
+        //   u = 1/4 -> -0.5.
+        let lower = [0.0, 0.0, -1.0, -1.0];
+        let upper = [4.0, 4.0, 1.0, 1.0];
+        let mut x = [9.0; 4];
+        let mut rng = Script::uniform(&[0.75, 0.125, 0.5, 0.25]);
+        let (centre, scale) = ([1.0, 1.0, 0.25, 0.0], [0.5, 1.0, 0.0, 1.0]);
+        draw(&mut x, (&lower, &upper), &centre, &scale, &mut rng);
+        assert_eq!(x, [1.5, 0.0, 0.25, -0.5]);
         assert_eq!(rng.0.len(), 0);
     }
 

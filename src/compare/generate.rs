@@ -1,0 +1,70 @@
+//! Generated scenarios, so the optimiser is not judged (or tuned) on the
+//! four Christmas Island scenarios alone: seeded random threats on one of
+//! the two Christmas Island DEMs, start and goal far apart. Scenario `k`
+//! is a pure function of `k`.
+
+use crate::optim::stream;
+use crate::problem::{TerrainCheck, Threat};
+use crate::scenario::{Scenario, builtin};
+use rand::Rng;
+
+/// Threat radii are drawn from this range (frame units, DEM cells), the
+/// Christmas scenarios' 40 to 80.
+pub const RADII: [f64; 2] = [40.0, 80.0];
+
+/// The side of the square map both DEMs are read on (the Christmas
+/// scenarios' frame: cells 0..=MAP).
+const MAP: f64 = 900.0;
+
+/// Generated scenario `k`: the DEM of christmas-1 for even `k`, of
+/// christmas-3 for odd; start and goal at 150 m above ground (the middle of
+/// the 100..200 band), each within 120 cells of opposite corners (which pair
+/// of corners is drawn), so at least 0.7 of the diagonal apart; 6 to 9
+/// threats of radius in [`RADII`], whose centres lie in the square's
+/// interior and whose danger zones (`D + R + S`, plus 20 cells) leave start
+/// and goal free. The paper's model: the band is checked at the nodes. All
+/// draws come from the stream `(k, 0, 0)`.
+pub fn generate(k: u64) -> Scenario {
+    let base = if k % 2 == 0 {
+        "christmas-1"
+    } else {
+        "christmas-3"
+    };
+    let mut s = builtin(base).expect("the Christmas scenarios are built in");
+    let mut rng = stream(k, 0, 0);
+    let corner = |rng: &mut rand_chacha::ChaCha8Rng, cx: f64, cy: f64| {
+        let dx: f64 = rng.random_range(20.0..120.0);
+        let dy: f64 = rng.random_range(20.0..120.0);
+        [
+            if cx == 0.0 { dx } else { MAP - dx },
+            if cy == 0.0 { dy } else { MAP - dy },
+        ]
+    };
+    // Main diagonal or anti-diagonal, and which end starts.
+    let (a, b) = if rng.random_bool(0.5) {
+        ((0.0, 0.0), (MAP, MAP))
+    } else {
+        ((0.0, MAP), (MAP, 0.0))
+    };
+    let (a, b) = if rng.random_bool(0.5) { (a, b) } else { (b, a) };
+    let start = corner(&mut rng, a.0, a.1);
+    let goal = corner(&mut rng, b.0, b.1);
+    let count = rng.random_range(6..=9);
+    let reach = s.uav.size + s.uav.danger_distance + 20.0;
+    let mut threats = Vec::with_capacity(count);
+    while threats.len() < count {
+        let radius = rng.random_range(RADII[0]..RADII[1]);
+        let x = rng.random_range(150.0..MAP - 150.0);
+        let y = rng.random_range(150.0..MAP - 150.0);
+        let clear = |p: [f64; 2]| (p[0] - x).hypot(p[1] - y) > radius + reach;
+        if clear(start) && clear(goal) {
+            threats.push(Threat { x, y, radius });
+        }
+    }
+    s.name = format!("generated-{k}");
+    s.start = [start[0], start[1], 150.0];
+    s.goal = [goal[0], goal[1], 150.0];
+    s.threats = threats;
+    s.terrain_check = TerrainCheck::Nodes;
+    s
+}
