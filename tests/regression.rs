@@ -181,3 +181,57 @@ fn christmas_4_matches_the_authors_code() {
     );
     check(Algorithm::Nmopso, "christmas-4", 0.787, Mutation::Paper);
 }
+
+/// Out of sample: on the ten generated scenarios (`compare::generate`,
+/// seeded random threats on both DEMs, start and goal at opposite corners),
+/// seeds 1..5 at the paper budget, `nmopso`'s median hypervolume is above
+/// `nmopso-paper`'s on at least nine. (30 seeds in docs/RESULTS.md.)
+#[test]
+fn nmopso_beats_nmopso_paper_on_nine_of_ten_generated_scenarios() {
+    use nmopso::compare::generate::generate;
+    let params = Params::default();
+    let mut wins = Vec::new();
+    for k in 1..=10 {
+        let source = Source {
+            scenario: generate(k),
+            origin: format!("generated {k}"),
+            dir: None,
+        };
+        let problem = source.problem(None, None).unwrap_or_else(|e| panic!("{e}"));
+        let encoding = NavEncoding::for_problem(&problem, &params);
+        let eval = Evaluator {
+            problem: &problem,
+            encoding: &encoding,
+        };
+        let median_hv = |algorithm: Algorithm| {
+            let hv = (1..=5)
+                .map(|seed| {
+                    let done = run_algorithm(
+                        algorithm,
+                        eval,
+                        &params,
+                        seed,
+                        Budget::Evaluations,
+                        |_, _| {},
+                    )
+                    .expect("runs");
+                    FrontFile::new(&problem, &encoding, seed, Budget::Evaluations, &done)
+                        .metrics
+                        .hypervolume
+                })
+                .collect();
+            median(hv)
+        };
+        let (ours, paper) = (
+            median_hv(Algorithm::Nmopso),
+            median_hv(Algorithm::NmopsoPaper),
+        );
+        eprintln!("generated-{k}: nmopso {ours:.3}, nmopso-paper {paper:.3}");
+        wins.push(ours > paper);
+    }
+    let count = wins.iter().filter(|&&w| w).count();
+    assert!(
+        count >= 9,
+        "nmopso above nmopso-paper on {count} of 10: {wins:?}"
+    );
+}

@@ -4,6 +4,7 @@
 
 pub mod args;
 pub mod compare;
+pub mod evaluate;
 pub mod outputs;
 pub mod progress;
 pub mod sweep;
@@ -57,6 +58,9 @@ pub enum Command {
     /// Run a parameter sweep (`sweep SWEEP.json --out results.jsonl`), or
     /// summarise results (`sweep summarize results*.jsonl --by a,b`).
     Sweep(Box<sweep::SweepArgs>),
+    /// Score paths (waypoints, or decision vectors of either encoding) from
+    /// a JSON list under the scenario's F1..F4 and print them as JSON.
+    Evaluate(evaluate::EvaluateArgs),
 }
 
 #[derive(Debug, Args)]
@@ -119,6 +123,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Render(args) => outputs::render(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Sweep(args) => sweep::run(&args),
+        Command::Evaluate(args) => evaluate::run(&args),
     }
 }
 
