@@ -13,6 +13,7 @@
 //!   = 0.025, and two of those make the one-sided bar 0.05.
 //! - `nmopso` (the improved default) must reach it with no margin, on all
 //!   four scenarios, christmas-2 included.
+//!
 //! The DEMs are found by the usual lookup: `$NMOPSO_DATA_DIR` if set, else
 //! the crate's `data/` (the tests run in the crate root), else the copies
 //! built into the binary.

@@ -4,7 +4,7 @@
 use super::args::{ParamArgs, names};
 use super::progress::Bar;
 use crate::compare::report::{self, Header};
-use crate::compare::{Comparison, Outcome, plot};
+use crate::compare::{Comparison, Outcome, overlay, plot};
 use crate::front::write_atomic;
 use crate::geo;
 use crate::optim::Algorithm;
@@ -88,6 +88,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let names: Vec<String> = problems.iter().map(|p| p.name.clone()).collect();
     for name in &names {
         crate::front::check_writable(&args.out.join(format!("convergence-{name}.svg")))?;
+        crate::front::check_writable(&args.out.join(format!("top-view-{name}.svg")))?;
     }
 
     let bar = Bar::new("runs", args.quiet);
@@ -136,6 +137,14 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         write_atomic(
             &out.join(format!("convergence-{name}.svg")),
             plot::convergence_svg(name, sums).as_bytes(),
+        )?;
+    }
+    for (s, (name, problem)) in names.iter().zip(&problems).enumerate() {
+        let mine: Vec<&Outcome> = outcomes.iter().filter(|o| o.scenario == s).collect();
+        let paths = overlay::chosen_paths(&mine, &comparison.algorithms)?;
+        write_atomic(
+            &out.join(format!("top-view-{name}.svg")),
+            overlay::top_view_svg(problem, &paths).as_bytes(),
         )?;
     }
     if !args.quiet {

@@ -25,7 +25,7 @@ const MAP: f64 = 900.0;
 /// and goal free. The paper's model: the band is checked at the nodes. All
 /// draws come from the stream `(k, 0, 0)`.
 pub fn generate(k: u64) -> Scenario {
-    let base = if k % 2 == 0 {
+    let base = if k.is_multiple_of(2) {
         "christmas-1"
     } else {
         "christmas-3"

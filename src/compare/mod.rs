@@ -6,6 +6,7 @@
 //! [`crate::optim::algorithm`]'s.
 
 pub mod generate;
+pub mod overlay;
 pub mod plot;
 pub mod ranksum;
 pub mod report;

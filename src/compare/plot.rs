@@ -13,10 +13,11 @@ const RIGHT: f64 = 200.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 60.0;
 
-/// One colour per algorithm (Okabe-Ito, then Tableau), in table order.
-const COLOURS: [&str; 12] = [
+/// One colour per algorithm (Okabe-Ito, then Tableau), in table order: as
+/// many as there are algorithms, so no two lines share one.
+pub const COLOURS: [&str; 13] = [
     "#000000", "#E69F00", "#56B4E9", "#009E73", "#F0E442", "#0072B2", "#D55E00", "#CC79A7",
-    "#8c564b", "#7f7f7f", "#bcbd22", "#17becf",
+    "#8c564b", "#7f7f7f", "#bcbd22", "#17becf", "#9467bd",
 ];
 
 /// A round axis step near `span / 5`.

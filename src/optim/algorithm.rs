@@ -355,10 +355,10 @@ impl Settings {
         };
         // The node count is the problem's; the front file records it once.
         map.remove("nodes");
-        if a == Algorithm::Nmopso {
-            if let Ok(v) = serde_json::to_value(Variant::IMPROVED) {
-                map.insert("variant".into(), v);
-            }
+        if a == Algorithm::Nmopso
+            && let Ok(v) = serde_json::to_value(Variant::IMPROVED)
+        {
+            map.insert("variant".into(), v);
         }
         if a.navigation() {
             map.insert("theta_max".into(), p.theta_max.into());
