@@ -4,7 +4,7 @@
 use super::args::{ParamArgs, names};
 use super::progress::Bar;
 use crate::compare::report::{self, Header};
-use crate::compare::{Comparison, Outcome, plot};
+use crate::compare::{Comparison, Outcome, overlay, plot};
 use crate::front::write_atomic;
 use crate::geo;
 use crate::optim::Algorithm;
@@ -21,7 +21,7 @@ pub struct CompareArgs {
     /// Scenario files or built-in names (see `nmopso scenarios`).
     #[arg(required = true)]
     pub scenarios: Vec<String>,
-    /// `all` or a comma-separated list of: nmopso, nmopso-no-mutation,
+    /// `all` or a comma-separated list of: nmopso, nmopso-paper, nmopso-no-mutation,
     /// mopso-nav, mopso, nsga2, pesa2, pso, qpso, theta-pso, abc, de, ga.
     #[arg(long, default_value = "all")]
     pub algorithms: String,
@@ -88,6 +88,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let names: Vec<String> = problems.iter().map(|p| p.name.clone()).collect();
     for name in &names {
         crate::front::check_writable(&args.out.join(format!("convergence-{name}.svg")))?;
+        crate::front::check_writable(&args.out.join(format!("top-view-{name}.svg")))?;
     }
 
     let bar = Bar::new("runs", args.quiet);
@@ -136,6 +137,14 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         write_atomic(
             &out.join(format!("convergence-{name}.svg")),
             plot::convergence_svg(name, sums).as_bytes(),
+        )?;
+    }
+    for (s, (name, problem)) in names.iter().zip(&problems).enumerate() {
+        let mine: Vec<&Outcome> = outcomes.iter().filter(|o| o.scenario == s).collect();
+        let paths = overlay::chosen_paths(&mine, &comparison.algorithms)?;
+        write_atomic(
+            &out.join(format!("top-view-{name}.svg")),
+            overlay::top_view_svg(problem, &paths).as_bytes(),
         )?;
     }
     if !args.quiet {

@@ -4,6 +4,7 @@
 
 pub mod args;
 pub mod compare;
+pub mod evaluate;
 pub mod outputs;
 pub mod progress;
 pub mod sweep;
@@ -57,6 +58,9 @@ pub enum Command {
     /// Run a parameter sweep (`sweep SWEEP.json --out results.jsonl`), or
     /// summarise results (`sweep summarize results*.jsonl --by a,b`).
     Sweep(Box<sweep::SweepArgs>),
+    /// Score paths (waypoints, or decision vectors of either encoding) from
+    /// a JSON list under the scenario's F1..F4 and print them as JSON.
+    Evaluate(evaluate::EvaluateArgs),
 }
 
 #[derive(Debug, Args)]
@@ -64,7 +68,8 @@ pub struct PlanArgs {
     /// A scenario file or a built-in name (see `nmopso scenarios`).
     #[arg(default_value = "field")]
     pub scenario: String,
-    /// The algorithm: nmopso (default), nmopso-no-mutation, mopso-nav,
+    /// The algorithm: nmopso (default, the improved NMOPSO), nmopso-paper
+    /// (the paper's, as the SPEC gives it), nmopso-no-mutation, mopso-nav,
     /// mopso, nsga2, pesa2, pso, qpso, theta-pso, abc, de, ga. A baseline
     /// gets as many cost-function calls as NMOPSO makes at these parameters.
     #[arg(long, default_value = "nmopso", value_parser = parse_algorithm)]
@@ -118,6 +123,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Render(args) => outputs::render(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Sweep(args) => sweep::run(&args),
+        Command::Evaluate(args) => evaluate::run(&args),
     }
 }
 
