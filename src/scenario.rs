@@ -883,16 +883,7 @@ fn validate_common(s: &Scenario, o: &str, placed: &Placed, nodes: Option<usize>)
         ("start", placed.start, &s.start),
         ("goal", placed.goal, &s.goal),
     ] {
-        check_endpoint(
-            s,
-            o,
-            &map,
-            &placed.threats,
-            &placed.zones,
-            field,
-            p,
-            &shown.shown(),
-        )?;
+        check_endpoint(s, o, &map, placed, field, p, &shown.shown())?;
     }
     if placed.start[..2] == placed.goal[..2] {
         return Err(Error::field(
@@ -1076,8 +1067,7 @@ fn check_endpoint(
     s: &Scenario,
     o: &str,
     map: &MapArea,
-    threats: &[Threat],
-    zones: &[Zone],
+    placed: &Placed,
     field: &str,
     p: [f64; 3],
     value: &str,
@@ -1101,7 +1091,7 @@ fn check_endpoint(
             ),
         ));
     }
-    if let Some((i, gap)) = zones::first_blocking(zones, p[0], p[1], s.uav.size) {
+    if let Some((i, gap)) = zones::first_blocking(&placed.zones, p[0], p[1], s.uav.size) {
         return Err(Error::field(
             o,
             field,
@@ -1112,7 +1102,7 @@ fn check_endpoint(
             ),
         ));
     }
-    for (i, t) in threats.iter().enumerate() {
+    for (i, t) in placed.threats.iter().enumerate() {
         let d = (p[0] - t.x).hypot(p[1] - t.y);
         if d <= s.uav.size + t.radius {
             return Err(Error::field(

@@ -5,7 +5,7 @@
 
 use crate::optim::stream;
 use crate::problem::{TerrainCheck, Threat};
-use crate::scenario::{Scenario, builtin};
+use crate::scenario::{Position, Scenario, ThreatSpec, builtin};
 use rand::Rng;
 
 /// Threat radii are drawn from this range (frame units, DEM cells), the
@@ -58,12 +58,12 @@ pub fn generate(k: u64) -> Scenario {
         let y = rng.random_range(150.0..MAP - 150.0);
         let clear = |p: [f64; 2]| (p[0] - x).hypot(p[1] - y) > radius + reach;
         if clear(start) && clear(goal) {
-            threats.push(Threat { x, y, radius });
+            threats.push(ThreatSpec::Frame(Threat { x, y, radius }));
         }
     }
     s.name = format!("generated-{k}");
-    s.start = [start[0], start[1], 150.0];
-    s.goal = [goal[0], goal[1], 150.0];
+    s.start = Position::Frame([start[0], start[1], 150.0]);
+    s.goal = Position::Frame([goal[0], goal[1], 150.0]);
     s.threats = threats;
     s.terrain_check = TerrainCheck::Nodes;
     s
