@@ -635,7 +635,7 @@ pub fn check_writable(target: &Path) -> Result<()> {
 
 /// Write `bytes` to a hidden temporary beside `target`, sync it and rename it
 /// over `target`, so a reader sees the old file or the whole new one, never a
-/// part. The temporary is removed if anything fails. See [`landing`] for
+/// part. The temporary is removed if anything fails. See `landing` for
 /// symbolic links, devices and FIFOs.
 pub fn write_atomic(target: &Path, bytes: &[u8]) -> Result<()> {
     write_all_atomic(&[(target, bytes)])
