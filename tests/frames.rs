@@ -266,13 +266,9 @@ fn a_map_frame_plan_is_in_metres_and_keeps_the_band_along_its_segments() {
         );
         // Threats cleared by the UAV size, horizontally.
         for t in p["threats"].as_array().unwrap() {
-            let (cx, cy, r) = (f(&t["x"]), f(&t["y"]), f(&t["radius"]));
+            let (c, r) = ([f(&t["x"]), f(&t["y"])], f(&t["radius"]));
             for seg in w.windows(2) {
-                let (a, b) = (seg[0], seg[1]);
-                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-                let u =
-                    (((cx - a[0]) * dx + (cy - a[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
-                let dist = (a[0] + u * dx - cx).hypot(a[1] + u * dy - cy);
+                let dist = point_segment(&c, &[seg[0][0], seg[0][1]], &[seg[1][0], seg[1][1]]);
                 assert!(
                     dist > r + 5.0,
                     "solution {i} within {dist} m of a threat of radius {r}"
@@ -446,13 +442,9 @@ fn christmas_geo_plans_a_flyable_front() {
             .map(point)
             .collect();
         for t in p["threats"].as_array().unwrap() {
-            let (cx, cy, r) = (f(&t["x"]), f(&t["y"]), f(&t["radius"]));
+            let (c, r) = ([f(&t["x"]), f(&t["y"])], f(&t["radius"]));
             for seg in w.windows(2) {
-                let (a, b) = (seg[0], seg[1]);
-                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-                let u =
-                    (((cx - a[0]) * dx + (cy - a[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
-                let dist = (a[0] + u * dx - cx).hypot(a[1] + u * dy - cy);
+                let dist = point_segment(&c, &[seg[0][0], seg[0][1]], &[seg[1][0], seg[1][1]]);
                 assert!(
                     dist > r + 5.0,
                     "solution {i} within {dist} m of a threat of radius {r}"
