@@ -83,6 +83,37 @@ fn sanitise(cells: impl ExactSizeIterator<Item = (f64, bool)>) -> Sanitised {
     }
 }
 
+/// [`sanitise`] of float32 samples, in place: the same heights, NoData count
+/// and range (min and max of float32 values are exact in either type), in one
+/// pass without a second buffer; the common case, and a third of the time
+/// of loading a built-in DEM before it had its own loop.
+fn sanitise_f32(mut heights: Vec<f32>, nodata: Option<f32>) -> Sanitised {
+    let mut nodata_cells = 0;
+    let (mut min, mut max) = (f32::INFINITY, f32::NEG_INFINITY);
+    for h in &mut heights {
+        let value = *h;
+        if value.is_nan() || Some(value) == nodata {
+            nodata_cells += 1;
+            *h = 0.0;
+            continue;
+        }
+        min = min.min(value);
+        max = max.max(value);
+        if value < 0.0 {
+            *h = 0.0;
+        }
+    }
+    if min > max {
+        (min, max) = (0.0, 0.0);
+    }
+    Sanitised {
+        heights,
+        nodata_cells,
+        min_height: f64::from(min),
+        max_height: f64::from(max),
+    }
+}
+
 /// Index 0..n of a 1-based grid coordinate: round half away from zero, clamp
 /// into [1, n], subtract 1. `as usize` saturates (negative and NaN give 0), so
 /// nothing here can panic, even for n == 0.
@@ -118,11 +149,16 @@ impl Dem {
     /// `name` what [`Dem::name`] does.
     fn decode(bytes: &[u8], path: PathBuf, name: String) -> Result<Dem> {
         let raw = Raw::decode(bytes, &path)?;
-        let sanitised = sanitise_image(raw.image, raw.nodata).map_err(|reason| Error::Dem {
+        Dem::assemble(raw.header, raw.image, path, name)
+    }
+
+    /// The DEM of `header`'s tags and its decoded `image`, sanitised.
+    fn assemble(header: Header, image: DecodingResult, path: PathBuf, name: String) -> Result<Dem> {
+        let sanitised = sanitise_image(image, header.nodata).map_err(|reason| Error::Dem {
             path: path.clone(),
             reason,
         })?;
-        let (columns, rows) = (raw.columns, raw.rows);
+        let (columns, rows) = (header.columns, header.rows);
         if Some(sanitised.heights.len()) != columns.checked_mul(rows) {
             return Err(Error::Dem {
                 path,
@@ -136,11 +172,11 @@ impl Dem {
             columns,
             rows,
             heights: sanitised.heights,
-            pixel_scale: raw.pixel_scale,
-            tiepoint: raw.tiepoint,
-            epsg: raw.epsg,
-            geographic: raw.geographic,
-            nodata: raw.nodata,
+            pixel_scale: header.pixel_scale,
+            tiepoint: header.tiepoint,
+            epsg: header.epsg,
+            geographic: header.geographic,
+            nodata: header.nodata,
             nodata_cells: sanitised.nodata_cells,
             min_height: sanitised.min_height,
             max_height: sanitised.max_height,
@@ -333,17 +369,10 @@ impl Dem {
     }
 }
 
-/// What a GeoTIFF holds before sanitising: its georeferencing and its samples
-/// as the decoder returns them.
+/// What a GeoTIFF holds before sanitising: its tags and its samples as the
+/// decoder returns them.
 struct Raw {
-    columns: usize,
-    rows: usize,
-    pixel_scale: [f64; 2],
-    tiepoint: [f64; 2],
-    epsg: Option<u32>,
-    /// Whether the CRS is geographic (degrees of latitude and longitude).
-    geographic: bool,
-    nodata: Option<f64>,
+    header: Header,
     image: DecodingResult,
 }
 
@@ -352,21 +381,11 @@ impl Raw {
     /// single-band raster; `path` is what errors report.
     fn decode(bytes: &[u8], path: &Path) -> Result<Raw> {
         let (mut decoder, header) = open(Cursor::new(bytes), path)?;
-        let (columns, rows) = (header.columns, header.rows);
         let image = decoder.read_image().map_err(|e| Error::Dem {
             path: path.to_path_buf(),
             reason: describe(e),
         })?;
-        Ok(Raw {
-            columns,
-            rows,
-            pixel_scale: header.pixel_scale,
-            tiepoint: header.tiepoint,
-            epsg: header.epsg,
-            geographic: header.geographic,
-            nodata: header.nodata,
-            image,
-        })
+        Ok(Raw { header, image })
     }
 }
 
@@ -496,18 +515,13 @@ fn read_window<R: Read + Seek>(
         reason,
     };
     let (mut decoder, header) = open(reader, path)?;
+    check_window(&header, window, path)?;
     let Window {
         col0,
         row0,
         columns,
         rows,
     } = window;
-    if columns == 0 || rows == 0 || col0 + columns > header.columns || row0 + rows > header.rows {
-        return Err(fail(format!(
-            "window of {columns} x {rows} cells at column {col0}, row {row0} is not inside the {} x {} raster",
-            header.columns, header.rows
-        )));
-    }
     let (cw, ch) = decoder.chunk_dimensions();
     let (cw, ch) = (cw as usize, ch as usize);
     if cw == 0 || ch == 0 {
@@ -546,15 +560,41 @@ fn read_window<R: Read + Seek>(
             }
         }
     }
+    Ok(window_dem(&header, window, &raw, path, name))
+}
+
+/// An error unless `window` is a non-empty rectangle inside `header`'s raster.
+fn check_window(header: &Header, window: Window, path: &Path) -> Result<()> {
+    let Window {
+        col0,
+        row0,
+        columns,
+        rows,
+    } = window;
+    if columns == 0 || rows == 0 || col0 + columns > header.columns || row0 + rows > header.rows {
+        return Err(Error::Dem {
+            path: path.to_path_buf(),
+            reason: format!(
+                "window of {columns} x {rows} cells at column {col0}, row {row0} is not inside the {} x {} raster",
+                header.columns, header.rows
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The DEM of `window`'s `raw` samples (row-major, NoData as NaN), sanitised
+/// as a whole, its tiepoint moved to the window's corner.
+fn window_dem(header: &Header, window: Window, raw: &[f64], path: &Path, name: String) -> Dem {
     let sanitised = sanitise(raw.iter().map(|&v| (v, v.is_nan())));
     let [sx, sy] = header.pixel_scale;
     let [e0, n0] = header.tiepoint;
-    Ok(Dem {
-        columns,
-        rows,
+    Dem {
+        columns: window.columns,
+        rows: window.rows,
         heights: sanitised.heights,
         pixel_scale: header.pixel_scale,
-        tiepoint: [e0 + col0 as f64 * sx, n0 - row0 as f64 * sy],
+        tiepoint: [e0 + window.col0 as f64 * sx, n0 - window.row0 as f64 * sy],
         epsg: header.epsg,
         geographic: header.geographic,
         nodata: header.nodata,
@@ -564,7 +604,7 @@ fn read_window<R: Read + Seek>(
         path: path.to_path_buf(),
         name,
         pyramid: Arc::default(),
-    })
+    }
 }
 
 /// The samples of a decoded chunk as f64, NoData (compared in the sample's
@@ -773,10 +813,7 @@ fn sanitise_image(image: DecodingResult, nodata: Option<f64>) -> Result<Sanitise
         sanitise(samples.map(|s| (s, Some(s) == nodata)))
     }
     let sanitised = match image {
-        DecodingResult::F32(v) => {
-            let nd = nodata.map(|n| n as f32);
-            sanitise(v.into_iter().map(|s| (f64::from(s), Some(s) == nd)))
-        }
+        DecodingResult::F32(v) => sanitise_f32(v, nodata.map(|n| n as f32)),
         DecodingResult::F64(v) => via_f64(v.into_iter(), nodata),
         DecodingResult::I16(v) => via_f64(v.into_iter().map(f64::from), nodata),
         DecodingResult::U16(v) => via_f64(v.into_iter().map(f64::from), nodata),
@@ -886,12 +923,32 @@ const BUILT_IN_BYTES: [&[u8]; 3] = [
     include_bytes!("../data/ChristmasGeo.tif"),
 ];
 
+/// The samples of each of [`BUILT_IN_DEMS`] as stored (little-endian
+/// float32, row-major), decoded from the TIFF by `build.rs` at build time:
+/// reading a built-in DEM takes its tags from the TIFF and its samples from
+/// here, without inflating them.
+const BUILT_IN_SAMPLES: [&[u8]; 3] = [
+    include_bytes!(concat!(env!("OUT_DIR"), "/ChrismasTerrain.f32")),
+    include_bytes!(concat!(env!("OUT_DIR"), "/ChrismasTerrain2.f32")),
+    include_bytes!(concat!(env!("OUT_DIR"), "/ChristmasGeo.f32")),
+];
+
 /// The GeoTIFF bytes of the DEM built into the binary under file name `name`.
 pub fn built_in_dem(name: &str) -> Option<&'static [u8]> {
-    BUILT_IN_DEMS
+    built_in_index(name).map(|i| BUILT_IN_BYTES[i])
+}
+
+fn built_in_index(name: &str) -> Option<usize> {
+    BUILT_IN_DEMS.iter().position(|&n| n == name)
+}
+
+/// Float32 samples from their little-endian bytes.
+fn f32_samples(bytes: &[u8]) -> impl ExactSizeIterator<Item = f32> + '_ {
+    bytes
+        .as_chunks::<4>()
+        .0
         .iter()
-        .position(|&n| n == name)
-        .map(|i| BUILT_IN_BYTES[i])
+        .map(|&b| f32::from_le_bytes(b))
 }
 
 /// Where [`locate`] found a DEM.
@@ -920,7 +977,9 @@ impl DemSource {
         match self {
             DemSource::File(path) => Dem::read(path),
             DemSource::BuiltIn(name) => {
-                Dem::decode(self.built_in_bytes(name)?, self.path(), (*name).to_string())
+                let (header, samples) = self.built_in(name)?;
+                let image = DecodingResult::F32(f32_samples(samples).collect());
+                Dem::assemble(header, image, self.path(), (*name).to_string())
             }
         }
     }
@@ -945,12 +1004,30 @@ impl DemSource {
             DemSource::File(p) => {
                 read_window(BufReader::new(open_file(p)?), &path, file_name(p), window)
             }
-            DemSource::BuiltIn(name) => read_window(
-                Cursor::new(self.built_in_bytes(name)?),
-                &path,
-                (*name).to_string(),
-                window,
-            ),
+            DemSource::BuiltIn(name) => {
+                let (header, samples) = self.built_in(name)?;
+                check_window(&header, window, &path)?;
+                let nodata = header.nodata.map(|n| n as f32);
+                let mut raw = Vec::with_capacity(window.columns * window.rows);
+                for row in window.row0..window.row0 + window.rows {
+                    let first = row * header.columns + window.col0;
+                    let line = &samples[4 * first..4 * (first + window.columns)];
+                    raw.extend(f32_samples(line).map(|s| {
+                        if Some(s) == nodata {
+                            f64::NAN
+                        } else {
+                            f64::from(s)
+                        }
+                    }));
+                }
+                Ok(window_dem(
+                    &header,
+                    window,
+                    &raw,
+                    &path,
+                    (*name).to_string(),
+                ))
+            }
         }
     }
 
@@ -961,16 +1038,13 @@ impl DemSource {
     /// checksum.
     pub fn raw_sample_bytes(&self) -> Result<Vec<u8>> {
         let path = self.path();
-        let file;
-        let bytes = match self {
-            DemSource::File(p) => {
-                file = read_file(p)?;
-                &file[..]
-            }
-            DemSource::BuiltIn(name) => self.built_in_bytes(name)?,
+        let raw = match self {
+            DemSource::File(p) => Raw::decode(&read_file(p)?, &path)?,
+            // The samples build.rs decoded: what tests/data.rs checks against
+            // GDAL's checksums.
+            DemSource::BuiltIn(name) => return Ok(self.built_in(name)?.1.to_vec()),
         };
-        let raw = Raw::decode(bytes, &path)?;
-        let cells = raw.columns.checked_mul(raw.rows);
+        let cells = raw.header.columns.checked_mul(raw.header.rows);
         let fail = |reason: String| Error::Dem {
             path: path.clone(),
             reason,
@@ -979,10 +1053,30 @@ impl DemSource {
         if Some(samples) != cells {
             return Err(fail(format!(
                 "decoded {samples} samples for a {} x {} raster",
-                raw.columns, raw.rows
+                raw.header.columns, raw.header.rows
             )));
         }
         Ok(bytes)
+    }
+
+    /// The tags of built-in copy `name` and its samples, checked to be one
+    /// float32 per cell.
+    fn built_in(&self, name: &str) -> Result<(Header, &'static [u8])> {
+        let path = self.path();
+        let (_, header) = open(Cursor::new(self.built_in_bytes(name)?), &path)?;
+        let samples = built_in_index(name).map_or(&[][..], |i| BUILT_IN_SAMPLES[i]);
+        if Some(samples.len()) != (header.columns * header.rows).checked_mul(4) {
+            return Err(Error::Dem {
+                path,
+                reason: format!(
+                    "{} bytes of built-in samples for a {} x {} float32 raster",
+                    samples.len(),
+                    header.columns,
+                    header.rows
+                ),
+            });
+        }
+        Ok((header, samples))
     }
 
     /// The bytes of built-in copy `name`; an error for a name that is not
@@ -1057,4 +1151,48 @@ pub fn locate_with_env(
         searched: candidates,
         built_in: BUILT_IN_DEMS.to_vec(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_float32_loop_sanitises_as_the_general_one() {
+        let nodata = -3.402_823e38_f32;
+        let samples = [
+            12.5,
+            nodata,
+            f32::NAN,
+            -2.25,
+            -0.0,
+            0.0,
+            358.45,
+            1e-40,
+            48.92,
+            -1.0e30,
+        ];
+        let fast = sanitise_f32(samples.to_vec(), Some(nodata));
+        let general = sanitise(samples.iter().map(|&s| (f64::from(s), s == nodata)));
+        let bits = |h: &[f32]| h.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&fast.heights), bits(&general.heights));
+        // By hand: NoData and NaN are 2 cells; the range is over the rest,
+        // the negatives included; they become 0 like the missing cells.
+        assert_eq!((fast.nodata_cells, general.nodata_cells), (2, 2));
+        assert_eq!(
+            (fast.min_height, fast.max_height),
+            (-1.0e30_f32 as f64, 358.45_f32 as f64)
+        );
+        assert_eq!(
+            (fast.min_height, fast.max_height),
+            (general.min_height, general.max_height)
+        );
+        assert_eq!(bits(&fast.heights[..4]), bits(&[12.5, 0.0, 0.0, 0.0]));
+        // Nothing valid: a range of 0 .. 0 in both.
+        let empty = sanitise_f32(vec![f32::NAN, nodata], Some(nodata));
+        assert_eq!(
+            (empty.min_height, empty.max_height, empty.nodata_cells),
+            (0.0, 0.0, 2)
+        );
+    }
 }

@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use nmopso::terrain::{BUILT_IN_DEMS, DemSource, built_in_dem, locate_with_env};
+use nmopso::terrain::{BUILT_IN_DEMS, DemSource, Window, built_in_dem, locate_with_env};
 use sha2::{Digest, Sha256};
 
 /// What `data/README.md` records of a shipped DEM.
@@ -169,6 +169,66 @@ fn the_geographic_copy_keeps_gdals_georeferencing() {
         assert!(dem.geographic());
         // GDAL's count of NoData cells (the sea and the warp's corners).
         assert_eq!(dem.nodata_cells(), 56_692);
+    }
+}
+
+/// The built-in copies are read from samples decoded at build time; they
+/// must give the DEM (and every window of it) that decoding the shipped
+/// TIFF gives, bit for bit.
+#[test]
+fn built_in_samples_read_as_the_shipped_tiffs() {
+    let bits = |dem: &nmopso::terrain::Dem| -> Vec<u32> {
+        dem.heights().iter().map(|h| h.to_bits()).collect()
+    };
+    for name in BUILT_IN_DEMS {
+        let file = DemSource::File(data_dir().join(name));
+        let built_in = DemSource::BuiltIn(name);
+        let windows = [
+            None,
+            Some(Window {
+                col0: 0,
+                row0: 0,
+                columns: 1,
+                rows: 1,
+            }),
+            // Across tile boundaries (256 x 256 tiles), to the last row.
+            Some(Window {
+                col0: 200,
+                row0: 500,
+                columns: 333,
+                rows: 300,
+            }),
+            Some(Window {
+                col0: 17,
+                row0: 600,
+                columns: 600,
+                rows: 279,
+            }),
+        ];
+        for window in windows {
+            let (a, b) = match window {
+                None => (file.read().unwrap(), built_in.read().unwrap()),
+                Some(w) => (
+                    file.read_window(w).unwrap(),
+                    built_in.read_window(w).unwrap(),
+                ),
+            };
+            let what = format!("{name} {window:?}");
+            assert_eq!((a.columns(), a.rows()), (b.columns(), b.rows()), "{what}");
+            assert!(bits(&a) == bits(&b), "{what}: heights differ");
+            assert_eq!(a.tiepoint(), b.tiepoint(), "{what}");
+            assert_eq!(a.nodata_cells(), b.nodata_cells(), "{what}");
+            assert_eq!(a.min_height().to_bits(), b.min_height().to_bits(), "{what}");
+            assert_eq!(a.max_height().to_bits(), b.max_height().to_bits(), "{what}");
+        }
+        let outside = Window {
+            col0: 900,
+            row0: 0,
+            columns: 200,
+            rows: 1,
+        };
+        let error = built_in.read_window(outside).unwrap_err().to_string();
+        assert!(error.contains("is not inside"), "{error}");
     }
 }
 
