@@ -148,6 +148,14 @@ impl Dem {
     /// Decode GeoTIFF `bytes`; `path` is what errors and [`Dem::path`] report,
     /// `name` what [`Dem::name`] does.
     fn decode(bytes: &[u8], path: PathBuf, name: String) -> Result<Dem> {
+        // Bytes that are one of the built-in DEMs (a built-in copy, or its
+        // file in a checkout's data/) have their samples decoded already.
+        let same = |b: &&[u8]| std::ptr::eq(*b, bytes) || *b == bytes;
+        if let Some(i) = BUILT_IN_BYTES.iter().position(same) {
+            let (header, samples) = built_in(i, &path)?;
+            let image = DecodingResult::F32(f32_samples(samples).collect());
+            return Dem::assemble(header, image, path, name);
+        }
         let raw = Raw::decode(bytes, &path)?;
         Dem::assemble(raw.header, raw.image, path, name)
     }
@@ -942,6 +950,25 @@ fn built_in_index(name: &str) -> Option<usize> {
     BUILT_IN_DEMS.iter().position(|&n| n == name)
 }
 
+/// The tags of built-in DEM `i` (read from its TIFF) and its samples,
+/// checked to be one float32 per cell; `path` is what errors report.
+fn built_in(i: usize, path: &Path) -> Result<(Header, &'static [u8])> {
+    let (_, header) = open(Cursor::new(BUILT_IN_BYTES[i]), path)?;
+    let samples = BUILT_IN_SAMPLES[i];
+    if Some(samples.len()) != (header.columns * header.rows).checked_mul(4) {
+        return Err(Error::Dem {
+            path: path.to_path_buf(),
+            reason: format!(
+                "{} bytes of built-in samples for a {} x {} float32 raster",
+                samples.len(),
+                header.columns,
+                header.rows
+            ),
+        });
+    }
+    Ok((header, samples))
+}
+
 /// Float32 samples from their little-endian bytes.
 fn f32_samples(bytes: &[u8]) -> impl ExactSizeIterator<Item = f32> + '_ {
     bytes
@@ -977,9 +1004,7 @@ impl DemSource {
         match self {
             DemSource::File(path) => Dem::read(path),
             DemSource::BuiltIn(name) => {
-                let (header, samples) = self.built_in(name)?;
-                let image = DecodingResult::F32(f32_samples(samples).collect());
-                Dem::assemble(header, image, self.path(), (*name).to_string())
+                Dem::decode(self.built_in_bytes(name)?, self.path(), (*name).to_string())
             }
         }
     }
@@ -1059,30 +1084,20 @@ impl DemSource {
         Ok(bytes)
     }
 
-    /// The tags of built-in copy `name` and its samples, checked to be one
-    /// float32 per cell.
+    /// The tags of built-in copy `name` and its samples.
     fn built_in(&self, name: &str) -> Result<(Header, &'static [u8])> {
-        let path = self.path();
-        let (_, header) = open(Cursor::new(self.built_in_bytes(name)?), &path)?;
-        let samples = built_in_index(name).map_or(&[][..], |i| BUILT_IN_SAMPLES[i]);
-        if Some(samples.len()) != (header.columns * header.rows).checked_mul(4) {
-            return Err(Error::Dem {
-                path,
-                reason: format!(
-                    "{} bytes of built-in samples for a {} x {} float32 raster",
-                    samples.len(),
-                    header.columns,
-                    header.rows
-                ),
-            });
-        }
-        Ok((header, samples))
+        built_in(self.built_in_index(name)?, &self.path())
     }
 
     /// The bytes of built-in copy `name`; an error for a name that is not
     /// one of [`BUILT_IN_DEMS`] (which [`locate`] never returns).
     fn built_in_bytes(&self, name: &str) -> Result<&'static [u8]> {
-        built_in_dem(name).ok_or_else(|| Error::Dem {
+        Ok(BUILT_IN_BYTES[self.built_in_index(name)?])
+    }
+
+    /// The index of built-in copy `name` in [`BUILT_IN_DEMS`].
+    fn built_in_index(&self, name: &str) -> Result<usize> {
+        built_in_index(name).ok_or_else(|| Error::Dem {
             path: self.path(),
             reason: format!(
                 "no DEM of that name is built into the binary (only {})",

@@ -172,16 +172,23 @@ fn the_geographic_copy_keeps_gdals_georeferencing() {
     }
 }
 
-/// The built-in copies are read from samples decoded at build time; they
-/// must give the DEM (and every window of it) that decoding the shipped
-/// TIFF gives, bit for bit.
+/// The built-in copies (and files equal to them) are read from samples
+/// decoded at build time; they must give the DEM, and every window of it,
+/// that decoding the shipped TIFF gives, bit for bit.
 #[test]
 fn built_in_samples_read_as_the_shipped_tiffs() {
     let bits = |dem: &nmopso::terrain::Dem| -> Vec<u32> {
         dem.heights().iter().map(|h| h.to_bits()).collect()
     };
+    let dir = tempfile::tempdir().unwrap();
     for name in BUILT_IN_DEMS {
-        let file = DemSource::File(data_dir().join(name));
+        // A file that is byte for byte a built-in DEM is read from its
+        // built-in samples too; one byte more after the TIFF's end makes
+        // it decoded from the TIFF.
+        let mut bytes = std::fs::read(data_dir().join(name)).unwrap();
+        bytes.push(0);
+        std::fs::write(dir.path().join(name), bytes).unwrap();
+        let file = DemSource::File(dir.path().join(name));
         let built_in = DemSource::BuiltIn(name);
         let windows = [
             None,
