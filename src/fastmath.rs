@@ -15,6 +15,10 @@
 //! - [`angle`]: within 5e-16 absolute, and 2 ulp above 1e-8, for every
 //!   finite `y >= 0` and `x`; elsewhere it is `f64::atan2`.
 
+// The constants are quoted with fdlibm's digits, more than a double holds,
+// so they can be checked against its source.
+#![allow(clippy::excessive_precision)]
+
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI};
 
 /// The first 33 bits of pi/2 (so `k * PIO2_HI` is exact for `|k| < 2^20`)
