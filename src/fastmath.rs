@@ -60,7 +60,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.abs() <= FRAC_PI_4 {
         return kernel(x);
     }
-    if !(x.abs() <= REDUCED) {
+    if x.is_nan() || x.abs() > REDUCED {
         return x.sin_cos();
     }
     // Round to nearest by a truncating cast: `round` is a libm call on
@@ -110,7 +110,7 @@ const ATAN_HALF: (f64, f64) = (
     2.269_877_745_296_168_709_24e-17,
 );
 const ATAN_ONE: (f64, f64) = (
-    7.853_981_633_974_482_789_99e-01,
+    FRAC_PI_4,
     3.061_616_997_868_383_017_93e-17,
 );
 
