@@ -97,8 +97,13 @@ fn sanitise_f32(mut heights: Vec<f32>, nodata: Option<f32>) -> Sanitised {
             *h = 0.0;
             continue;
         }
-        min = min.min(value);
-        max = max.max(value);
+        // Not NaN here: plain comparisons, as `min` and `max` would give.
+        if value < min {
+            min = value;
+        }
+        if value > max {
+            max = value;
+        }
         if value < 0.0 {
             *h = 0.0;
         }
@@ -153,7 +158,11 @@ impl Dem {
         let same = |b: &&[u8]| std::ptr::eq(*b, bytes) || *b == bytes;
         if let Some(i) = BUILT_IN_BYTES.iter().position(same) {
             let (header, samples) = built_in(i, &path)?;
-            let image = DecodingResult::F32(f32_samples(samples).collect());
+            let mut heights = vec![0.0; samples.len() / 4];
+            for (h, s) in heights.iter_mut().zip(f32_samples(samples)) {
+                *h = s;
+            }
+            let image = DecodingResult::F32(heights);
             return Dem::assemble(header, image, path, name);
         }
         let raw = Raw::decode(bytes, &path)?;
