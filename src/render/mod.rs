@@ -18,6 +18,12 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
+mod view3d;
+pub use view3d::{
+    CAMERA_BEARING_DEG, CAMERA_ELEVATION_DEG, GOAL_COLOUR, MESH_QUADS, MESH_QUADS_SVG,
+    PATH_PIECE_BUDGET, START_COLOUR, VIEW3D_SIZE,
+};
+
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Width of the top view's map area, pixels.
@@ -712,16 +718,19 @@ pub enum Figure {
     Top,
     Profile,
     Pareto,
+    /// The 3D view over the shaded terrain ([`view3d`]).
+    View3d,
 }
 
 impl Figure {
-    pub const ALL: [Figure; 3] = [Figure::Top, Figure::Profile, Figure::Pareto];
+    pub const ALL: [Figure; 4] = [Figure::Top, Figure::Profile, Figure::Pareto, Figure::View3d];
 
     pub fn suffix(self) -> &'static str {
         match self {
             Figure::Top => "top",
             Figure::Profile => "profile",
             Figure::Pareto => "pareto",
+            Figure::View3d => "3d",
         }
     }
 
@@ -730,6 +739,7 @@ impl Figure {
             Figure::Top => s.top_size(),
             Figure::Profile => PROFILE_SIZE,
             Figure::Pareto => PARETO_SIZE,
+            Figure::View3d => view3d::view3d_size(s),
         }
     }
 
@@ -744,6 +754,7 @@ impl Figure {
             Figure::Top => top_view(s, root, cell),
             Figure::Profile => profile(s, root, cell),
             Figure::Pareto => pareto(s, root, cell),
+            Figure::View3d => view3d::view3d(s, root, cell),
         }
     }
 }
