@@ -302,10 +302,21 @@ fn ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
 fn tick_label(v: f64) -> String {
     let v = if v.abs() < 1e-9 { 0.0 } else { v };
     if v.fract().abs() < 1e-9 || v.abs() >= 1000.0 {
-        format!("{v:.0}")
-    } else {
-        format!("{v}")
+        return format!("{v:.0}");
     }
+    // Six decimals at most, trailing zeros dropped (0.30000000000000004 is 0.3).
+    let s = format!("{v:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// About as many ticks in `lo..=hi` as fit on an axis `pixels` long, one
+/// per 60 pixels, at most `count`; none on an axis too short for two.
+fn axis_ticks(lo: f64, hi: f64, count: usize, pixels: f64) -> Vec<f64> {
+    let fit = (pixels / 60.0).floor();
+    if !(fit >= 2.0) {
+        return Vec::new();
+    }
+    ticks(lo, hi, count.min(fit as usize))
 }
 
 /// Push `p` outwards from the centroid of `pts` by `by` pixels (hides the
@@ -799,6 +810,13 @@ fn path_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
     }
 }
 
+/// The height axis's ticks, as many as its length on screen holds.
+fn z_ticks(l: &Layout) -> Vec<f64> {
+    let zt = (l.top - l.world.floor) * l.world.exaggeration;
+    let (a, b) = (l.cam.px([0.0, 0.0, 0.0]), l.cam.px([0.0, 0.0, zt]));
+    axis_ticks(l.world.floor, l.top, 6, (b.1 - a.1).abs())
+}
+
 /// The box behind the scene: the two far walls and the floor, light grey
 /// with grid lines at the ticks, as MATLAB draws its axes.
 fn back_walls<DB: DrawingBackend>(
@@ -817,7 +835,7 @@ fn back_walls<DB: DrawingBackend>(
     ];
     let pane = RGBColor(240, 240, 242);
     let line = RGBColor(205, 205, 210);
-    let z_ticks = ticks(l.world.floor, l.top, 6);
+    let z_ticks = z_ticks(l);
     for (normal, [a, b]) in walls {
         if dot(normal, l.cam.toward) >= 0.0 {
             continue;
@@ -849,6 +867,19 @@ fn back_walls<DB: DrawingBackend>(
     }
     let _ = s;
     Ok(())
+}
+
+/// How far from its axis an axis title goes along the screen direction
+/// `o`: past the tick labels, as wide as their longest is along `o`.
+fn title_offset(ticks: &[f64], o: (f64, f64)) -> f64 {
+    let chars = ticks
+        .iter()
+        .map(|&v| tick_label(v).len())
+        .max()
+        .unwrap_or(1) as f64;
+    // About 7.5 pixels a character, 16 a line, at 13 px.
+    let along = (7.5 * chars * o.0.abs()).max(16.0 * o.1.abs());
+    16.0 + along + 14.0
 }
 
 /// Tick marks and labels along the floor's two near edges and the height
@@ -916,7 +947,13 @@ fn axes<DB: DrawingBackend>(
         }
     };
     let n_y = frame_y_of_n(n_edge);
-    for x in ticks(x0, x1, 5) {
+    let length = |a: [f64; 3], b: [f64; 3]| {
+        let (p, q) = (cam.px(a), cam.px(b));
+        (q.0 - p.0).hypot(q.1 - p.1)
+    };
+    let x_ticks = axis_ticks(x0, x1, 5, length([0.0, 0.0, 0.0], [ew, 0.0, 0.0]));
+    let y_ticks = axis_ticks(y0, y1, 5, length([0.0, 0.0, 0.0], [0.0, en, 0.0]));
+    for &x in &x_ticks {
         let a = l.world.point(x, n_y, l.world.floor);
         let (px, py) = cam.px(a);
         root.draw(&PathElement::new(
@@ -933,11 +970,14 @@ fn axes<DB: DrawingBackend>(
         )?;
     }
     let mid = cam.px([ew / 2.0, n_edge, 0.0]);
-    root.draw_text(
-        x_name,
-        &title.clone().pos(pos(ox)),
-        (round_px(mid.0 + 42.0 * ox.0), round_px(mid.1 + 42.0 * ox.1)),
-    )?;
+    let off = title_offset(&x_ticks, ox);
+    if !x_ticks.is_empty() {
+        root.draw_text(
+            x_name,
+            &title.clone().pos(pos(ox)),
+            (round_px(mid.0 + off * ox.0), round_px(mid.1 + off * ox.1)),
+        )?;
+    }
     // y axis.
     let oy = dir([out_e, 0.0, 0.0]);
     root.draw(&PathElement::new(
@@ -945,7 +985,7 @@ fn axes<DB: DrawingBackend>(
         edge.stroke_width(1),
     ))?;
     let e_x = x0 + e_edge / l.world.scale[0];
-    for y in ticks(y0, y1, 5) {
+    for &y in &y_ticks {
         let a = l.world.point(e_x, y, l.world.floor);
         let (px, py) = cam.px(a);
         root.draw(&PathElement::new(
@@ -962,11 +1002,14 @@ fn axes<DB: DrawingBackend>(
         )?;
     }
     let mid = cam.px([e_edge, en / 2.0, 0.0]);
-    root.draw_text(
-        y_name,
-        &title.clone().pos(pos(oy)),
-        (round_px(mid.0 + 42.0 * oy.0), round_px(mid.1 + 42.0 * oy.1)),
-    )?;
+    let off = title_offset(&y_ticks, oy);
+    if !y_ticks.is_empty() {
+        root.draw_text(
+            y_name,
+            &title.clone().pos(pos(oy)),
+            (round_px(mid.0 + off * oy.0), round_px(mid.1 + off * oy.1)),
+        )?;
+    }
     // Height axis at the leftmost floor corner.
     let corners = [[0.0, 0.0], [ew, 0.0], [0.0, en], [ew, en]];
     let left = corners
@@ -985,7 +1028,7 @@ fn axes<DB: DrawingBackend>(
         ],
         edge.stroke_width(1),
     ))?;
-    for z in ticks(l.world.floor, l.top, 6) {
+    for z in z_ticks(l) {
         let zz = (z - l.world.floor) * l.world.exaggeration;
         let (px, py) = cam.px([left[0], left[1], zz]);
         root.draw(&PathElement::new(
@@ -1091,9 +1134,11 @@ fn legend<DB: DrawingBackend>(
             c.mix(1.0).stroke_width(1),
         ))
     };
-    swatch(root, THREAT.mix(0.3), y)?;
-    text(root, "threat", y)?;
-    y += row;
+    if !s.front.problem.threats.is_empty() {
+        swatch(root, THREAT.mix(0.3), y)?;
+        text(root, "threat", y)?;
+        y += row;
+    }
     if !s.front.problem.zones.is_empty() {
         swatch(root, ZONE.mix(0.3), y)?;
         text(root, "no-fly zone", y)?;
