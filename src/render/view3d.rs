@@ -310,9 +310,9 @@ fn tick_label(v: f64) -> String {
 }
 
 /// About as many ticks in `lo..=hi` as fit on an axis `pixels` long, one
-/// per 60 pixels, at most `count`; none on an axis too short for two.
-fn axis_ticks(lo: f64, hi: f64, count: usize, pixels: f64) -> Vec<f64> {
-    let fit = (pixels / 60.0).floor();
+/// per `room` pixels, at most `count`; none on an axis too short for two.
+fn axis_ticks(lo: f64, hi: f64, count: usize, pixels: f64, room: f64) -> Vec<f64> {
+    let fit = (pixels / room).floor();
     if !(fit >= 2.0) {
         return Vec::new();
     }
@@ -814,7 +814,7 @@ fn path_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
 fn z_ticks(l: &Layout) -> Vec<f64> {
     let zt = (l.top - l.world.floor) * l.world.exaggeration;
     let (a, b) = (l.cam.px([0.0, 0.0, 0.0]), l.cam.px([0.0, 0.0, zt]));
-    axis_ticks(l.world.floor, l.top, 6, (b.1 - a.1).abs())
+    axis_ticks(l.world.floor, l.top, 6, (b.1 - a.1).abs(), 30.0)
 }
 
 /// The box behind the scene: the two far walls and the floor, light grey
@@ -951,8 +951,8 @@ fn axes<DB: DrawingBackend>(
         let (p, q) = (cam.px(a), cam.px(b));
         (q.0 - p.0).hypot(q.1 - p.1)
     };
-    let x_ticks = axis_ticks(x0, x1, 5, length([0.0, 0.0, 0.0], [ew, 0.0, 0.0]));
-    let y_ticks = axis_ticks(y0, y1, 5, length([0.0, 0.0, 0.0], [0.0, en, 0.0]));
+    let x_ticks = axis_ticks(x0, x1, 5, length([0.0, 0.0, 0.0], [ew, 0.0, 0.0]), 60.0);
+    let y_ticks = axis_ticks(y0, y1, 5, length([0.0, 0.0, 0.0], [0.0, en, 0.0]), 60.0);
     for &x in &x_ticks {
         let a = l.world.point(x, n_y, l.world.floor);
         let (px, py) = cam.px(a);
