@@ -810,11 +810,11 @@ fn path_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
     }
 }
 
-/// The height axis's ticks, as many as its length on screen holds.
+/// The height axis's ticks, one per 24 pixels of its length at most.
 fn z_ticks(l: &Layout) -> Vec<f64> {
     let zt = (l.top - l.world.floor) * l.world.exaggeration;
     let (a, b) = (l.cam.px([0.0, 0.0, 0.0]), l.cam.px([0.0, 0.0, zt]));
-    axis_ticks(l.world.floor, l.top, 6, (b.1 - a.1).abs(), 30.0)
+    axis_ticks(l.world.floor, l.top, 6, (b.1 - a.1).abs(), 24.0)
 }
 
 /// The box behind the scene: the two far walls and the floor, light grey
