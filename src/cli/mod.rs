@@ -50,7 +50,7 @@ pub enum Command {
     Validate(ValidateArgs),
     /// Write mission files (QGroundControl, Mission Planner) and GeoJSON from a front file.
     Export(outputs::ExportArgs),
-    /// Draw a front file: top view, side profile and Pareto scatter matrix (PNG, SVG).
+    /// Draw a front file: top view, side profile, Pareto scatter matrix and 3D view (PNG, SVG).
     Render(outputs::RenderArgs),
     /// Run NMOPSO and the paper's baselines on scenarios over many seeds and
     /// write every front, the comparison tables and convergence pictures.
