@@ -3,7 +3,8 @@
 //! zones, every Pareto
 //! path thin and the picked one bold, start and goal, a colour bar), the side
 //! profile of the picked path (its altitude, the ground under it and the
-//! altitude band) and the Pareto front as a scatter matrix of F1..F4.
+//! altitude band), the Pareto front as a scatter matrix of F1..F4, and a 3D
+//! view of the paths over the shaded terrain (`view3d.rs`).
 //!
 //! Each figure draws on any plotters backend; PNGs are drawn into a memory
 //! bitmap and encoded with `png`, SVGs into a string, and both are written
@@ -718,7 +719,7 @@ pub enum Figure {
     Top,
     Profile,
     Pareto,
-    /// The 3D view over the shaded terrain ([`view3d`]).
+    /// The 3D view over the shaded terrain.
     View3d,
 }
 

@@ -313,7 +313,7 @@ fn tick_label(v: f64) -> String {
 /// per `room` pixels, at most `count`; none on an axis too short for two.
 fn axis_ticks(lo: f64, hi: f64, count: usize, pixels: f64, room: f64) -> Vec<f64> {
     let fit = (pixels / room).floor();
-    if !(fit >= 2.0) {
+    if fit.is_nan() || fit < 2.0 {
         return Vec::new();
     }
     ticks(lo, hi, count.min(fit as usize))
