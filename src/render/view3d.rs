@@ -819,11 +819,7 @@ fn z_ticks(l: &Layout) -> Vec<f64> {
 
 /// The box behind the scene: the two far walls and the floor, light grey
 /// with grid lines at the ticks, as MATLAB draws its axes.
-fn back_walls<DB: DrawingBackend>(
-    s: &Scene,
-    l: &Layout,
-    root: &DrawingArea<DB, Shift>,
-) -> DrawResult<DB> {
+fn back_walls<DB: DrawingBackend>(l: &Layout, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
     let [ew, en] = l.world.extent();
     let zt = (l.top - l.world.floor) * l.world.exaggeration;
     // Far walls: those whose outward normal points away from the camera.
@@ -865,7 +861,6 @@ fn back_walls<DB: DrawingBackend>(
             RGBColor(150, 150, 155).stroke_width(1),
         ))?;
     }
-    let _ = s;
     Ok(())
 }
 
@@ -1197,7 +1192,6 @@ pub(super) fn view3d<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let l = layout(s, cell, root.dim_in_pixel());
-    let p = &s.front.problem;
     let title = ("sans-serif", 22).into_font().color(&BLACK);
     root.draw_text(
         &format!(
@@ -1232,7 +1226,7 @@ pub(super) fn view3d<DB: DrawingBackend>(
         &("sans-serif", 14).into_font().color(&RGBColor(70, 70, 70)),
         (24, 42),
     )?;
-    back_walls(s, &l, root)?;
+    back_walls(&l, root)?;
     let mut prims = Vec::new();
     terrain_prims(s, &l, &mut prims);
     threat_prims(s, &l, &mut prims);
@@ -1253,6 +1247,5 @@ pub(super) fn view3d<DB: DrawingBackend>(
     axes(s, &l, root)?;
     markers(s, &l, root)?;
     panel(s, &l, root)?;
-    let _ = p;
     root.present()
 }
