@@ -3,7 +3,8 @@
 //! zones, every Pareto
 //! path thin and the picked one bold, start and goal, a colour bar), the side
 //! profile of the picked path (its altitude, the ground under it and the
-//! altitude band) and the Pareto front as a scatter matrix of F1..F4.
+//! altitude band), the Pareto front as a scatter matrix of F1..F4, and a 3D
+//! view of the paths over the shaded terrain (`view3d.rs`).
 //!
 //! Each figure draws on any plotters backend; PNGs are drawn into a memory
 //! bitmap and encoded with `png`, SVGs into a string, and both are written
@@ -18,7 +19,13 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+mod view3d;
+pub use view3d::{
+    CAMERA_BEARING_DEG, CAMERA_ELEVATION_DEG, GOAL_COLOUR, MESH_QUADS, MESH_QUADS_SVG,
+    PATH_PIECE_BUDGET, START_COLOUR, VIEW3D_SIZE,
+};
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Width of the top view's map area, pixels.
 pub const TOP_MAP_WIDTH: u32 = 800;
@@ -712,16 +719,19 @@ pub enum Figure {
     Top,
     Profile,
     Pareto,
+    /// The 3D view over the shaded terrain.
+    View3d,
 }
 
 impl Figure {
-    pub const ALL: [Figure; 3] = [Figure::Top, Figure::Profile, Figure::Pareto];
+    pub const ALL: [Figure; 4] = [Figure::Top, Figure::Profile, Figure::Pareto, Figure::View3d];
 
     pub fn suffix(self) -> &'static str {
         match self {
             Figure::Top => "top",
             Figure::Profile => "profile",
             Figure::Pareto => "pareto",
+            Figure::View3d => "3d",
         }
     }
 
@@ -730,6 +740,7 @@ impl Figure {
             Figure::Top => s.top_size(),
             Figure::Profile => PROFILE_SIZE,
             Figure::Pareto => PARETO_SIZE,
+            Figure::View3d => view3d::view3d_size(s),
         }
     }
 
@@ -744,6 +755,7 @@ impl Figure {
             Figure::Top => top_view(s, root, cell),
             Figure::Profile => profile(s, root, cell),
             Figure::Pareto => pareto(s, root, cell),
+            Figure::View3d => view3d::view3d(s, root, cell),
         }
     }
 }
