@@ -109,10 +109,7 @@ const ATAN_HALF: (f64, f64) = (
     4.636_476_090_008_060_935_15e-01,
     2.269_877_745_296_168_709_24e-17,
 );
-const ATAN_ONE: (f64, f64) = (
-    FRAC_PI_4,
-    3.061_616_997_868_383_017_93e-17,
-);
+const ATAN_ONE: (f64, f64) = (FRAC_PI_4, 3.061_616_997_868_383_017_93e-17);
 
 /// atan(t) for `0 <= t <= 1`: fdlibm's reduction to `|t'| <= 7 / 16` about
 /// 1/2 or 1, then its polynomial.
