@@ -14,13 +14,19 @@
 //! objective written as `null` (JSON has no infinity). This is the
 //! problem every optimiser of the crate sees, so a peer planner driven
 //! through it (scripts/peers/) is scored on the same terms.
+//!
+//! With `--violation` each entry also has `"violation"`, how far the path
+//! is from feasible (see [`violation`]): 0 exactly when `feasible` is true,
+//! positive otherwise, for a constrained optimiser to rank infeasible paths
+//! by.
 
 use crate::cartesian::CartesianEncoding;
 use crate::front::write_atomic;
 use crate::optim::Evaluator;
 use crate::params::Params;
 use crate::path::{Encoding, NavEncoding, Point};
-use crate::problem::Scratch;
+use crate::problem::{Problem, Scratch, TerrainCheck, distance_to_segment};
+use crate::zones::Zone;
 use crate::scenario::Source;
 use crate::{Error, Result};
 use clap::Args;
@@ -40,6 +46,9 @@ pub struct EvaluateArgs {
     /// Directory searched first for the scenario's DEM.
     #[arg(long)]
     pub data_dir: Option<PathBuf>,
+    /// Also give each path's constraint violation (0 exactly when feasible).
+    #[arg(long)]
+    pub violation: bool,
 }
 
 /// One path of the input.
@@ -74,6 +83,8 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     let cartesian = CartesianEncoding::new(problem.start, problem.goal, n, problem.bounds);
     let mut scratch = Scratch::new(n);
     let mut out = Vec::with_capacity(entries.len());
+    // The interior nodes of the entry just scored, for its violation.
+    let mut held: Vec<Point> = Vec::with_capacity(n);
     for (i, entry) in entries.iter().enumerate() {
         let field = |what: &str| format!("[{i}].{what}");
         let cost = match entry {
@@ -93,6 +104,8 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
                         "every coordinate must be a finite number",
                     ));
                 }
+                held.clear();
+                held.extend_from_slice(nodes);
                 problem.evaluate(nodes, &mut scratch.abs)
             }
             Entry::Nav(x) | Entry::Cartesian(x) => {
@@ -120,17 +133,33 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
                     problem: &problem,
                     encoding,
                 };
-                eval.cost(x, &mut scratch)
+                let cost = eval.cost(x, &mut scratch);
+                held.clear();
+                held.extend_from_slice(&scratch.nodes);
+                cost
             }
         };
         let objectives: Vec<Value> = cost
             .iter()
             .map(|&v| if v.is_finite() { json!(v) } else { Value::Null })
             .collect();
-        out.push(json!({
+        let feasible = cost.iter().all(|v| v.is_finite());
+        let mut entry = json!({
             "objectives": objectives,
-            "feasible": cost.iter().all(|v| v.is_finite()),
-        }));
+            "feasible": feasible,
+        });
+        if args.violation {
+            let v = violation(&problem, &held, &scratch.abs);
+            // Tied to the verdict: a path on a constraint's edge (a segment
+            // exactly r_min long, exactly D + R from an axis) is infeasible
+            // by the objectives with nothing to measure.
+            entry["violation"] = json!(match (feasible, v > 0.0) {
+                (true, _) => 0.0,
+                (false, true) => v,
+                (false, false) => f64::MIN_POSITIVE,
+            });
+        }
+        out.push(entry);
     }
     let text = serde_json::to_string(&out).map_err(|e| Error::json(&origin, &e))? + "\n";
     match &args.out {
@@ -140,4 +169,49 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// How far the path through the interior `nodes` (`abs`: start, nodes and
+/// goal as `[x, y, z_abs]`, as [`Problem::evaluate`] left them) is from
+/// feasible: the sum of every amount by which it breaks a constraint of
+/// F1..F3, each in the frame's own units:
+///
+/// - `r_min - |segment|` for each segment shorter than `r_min` (F1);
+/// - `S + R - d` for each segment-threat pair whose horizontal distance `d`
+///   to the threat's axis is at most `S + R` (F2), and `S - g` for each
+///   segment whose gap `g` to a no-fly zone is at most `S`;
+/// - how far each node is below or above the altitude band (F3), and with
+///   the terrain checked along the segments, how far each segment's lowest
+///   and highest points above ground are outside it.
+///
+/// Zero for a feasible path; the caller ties the zero to the verdict.
+pub fn violation(problem: &Problem, nodes: &[Point], abs: &[[f64; 3]]) -> f64 {
+    let outside = |lo: f64, hi: f64, v: f64| (lo - v).max(0.0) + (v - hi).max(0.0);
+    let [h_min, h_max] = problem.bounds.h;
+    let size = problem.uav_size;
+    let mut v = 0.0;
+    for w in abs.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
+        v += (problem.r_min - len).max(0.0);
+        for t in &problem.threats {
+            v += (size + t.radius - distance_to_segment(t.x, t.y, a, b)).max(0.0);
+        }
+        for (zone, _) in problem.zones.with_boxes() {
+            v += match *zone {
+                Zone::Circle { x, y, radius } => {
+                    (size + radius - distance_to_segment(x, y, a, b)).max(0.0)
+                }
+                Zone::Polygon { .. } => (size - zone.gap(a, b)).max(0.0),
+            };
+        }
+        if problem.terrain_check == TerrainCheck::Segments {
+            let c = problem.terrain.segment_clearance(a, b);
+            v += outside(h_min, h_max, c.min) + outside(h_min, h_max, c.max);
+        }
+    }
+    v + nodes
+        .iter()
+        .map(|p| outside(h_min, h_max, p[2]))
+        .sum::<f64>()
 }
