@@ -7,6 +7,7 @@ pub mod compare;
 pub mod evaluate;
 pub mod outputs;
 pub mod progress;
+pub mod scenarios;
 pub mod sweep;
 
 use crate::front::{FrontFile, check_writable};
@@ -44,8 +45,9 @@ pub struct Cli {
 pub enum Command {
     /// Plan a scenario and write its Pareto front.
     Plan(Box<PlanArgs>),
-    /// List the built-in scenarios.
-    Scenarios,
+    /// List the built-in scenarios, or write a generated one
+    /// (`scenarios generate --seed K [--out FILE]`).
+    Scenarios(scenarios::ScenariosArgs),
     /// Check a scenario and its DEM and print what was found.
     Validate(ValidateArgs),
     /// Write mission files (QGroundControl, Mission Planner) and GeoJSON from a front file.
@@ -117,7 +119,7 @@ pub struct ValidateArgs {
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Plan(args) => plan(&args),
-        Command::Scenarios => scenarios(),
+        Command::Scenarios(args) => scenarios::run(&args),
         Command::Validate(args) => validate(&args),
         Command::Export(args) => outputs::export(&args),
         Command::Render(args) => outputs::render(&args),
@@ -240,6 +242,7 @@ pub fn summary(
     s
 }
 
+/// `nmopso scenarios`: one line per built-in scenario.
 fn scenarios() -> Result<()> {
     for name in BUILTIN_NAMES {
         if let Some(s) = builtin(name) {
