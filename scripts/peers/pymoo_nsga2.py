@@ -3,36 +3,46 @@
 
 Run by hand, not in CI (docs/RESULTS.md, "pymoo's NSGA-II"):
 
-    python3 -m venv venv && venv/bin/pip install pymoo==0.6.1.5
+    python3 -m venv venv && venv/bin/pip install pymoo==0.6.2
     cargo build --release
     venv/bin/python scripts/peers/pymoo_nsga2.py christmas-3 --seed 1 \
-        --out peers/christmas-3.seed1.json
+        --out docs/results/pymoo/christmas-3.seed1.json
 
 The problem is the one our Cartesian baselines search: 3 n variables
 (x, y, h above ground of each interior node) in the map and the altitude
-band, the same F1..F4. Each generation is scored by one `nmopso evaluate`
-call (whole generations at a time). Infeasible paths are ranked by pymoo's
-constraint violation: how deep the path goes into threats' collision zones
-(D + R minus the distance, summed over segment-threat pairs), plus how much
-shorter than r_min its segments are, plus how far nodes leave the band;
-computed here from the same geometry, and zero exactly when `evaluate` says
-the path is feasible. Nodes are ordered along the start-goal line at
-initialisation, as our Cartesian encoding arranges them. Population 50
-(`--pop`) for as many generations as the evaluation budget buys
-(`--evaluations`, default 66,783: NMOPSO's at the paper budget).
+band, the same F1..F4. Each generation is scored by one `nmopso evaluate
+--violation` call (the whole generation on stdin). Infeasible paths are
+ranked by pymoo's constraint violation, which is `evaluate`'s `violation`:
+how far segments are shorter than r_min, how deep they go into threats'
+collision zones (S + R minus the distance to the axis), how far nodes are
+outside the band, summed; 0 exactly when `evaluate` says the path is
+feasible, positive otherwise. pymoo's constrained dominance never looks at
+an infeasible path's objectives (given as 1 here). Nodes are put in order
+along the start-goal line at initialisation, as our Cartesian encoding
+arranges them (`src/cartesian.rs`). Population 50 (`--pop`) for as many
+generations as the evaluation budget buys (`--evaluations`, default 66,783,
+NMOPSO's at the paper budget; pymoo stops at the first generation that
+reaches it: 66,800 evaluations, the count of our own NSGA-II).
 
-Writes the final non-dominated feasible objective vectors and their
-hypervolume with respect to (1, 1, 1, 1) (computed by pymoo's HV).
+Writes the final front (the feasible non-dominated members of the last
+population: their decision vectors and their objectives as `evaluate`
+gave them) and its hypervolume with respect to (1, 1, 1, 1), computed by
+pymoo's HV (moocore, no normalisation: the objectives are already in
+[0, 1], as for `nmopso`'s own hypervolume). `tests/peers.rs` evaluates
+every committed front again through the crate and checks both the
+objectives and, with `nmopso::metrics::hypervolume`, the hypervolume.
 """
 
 import argparse
 import json
-import math
+import os
 import subprocess
 import sys
 import tempfile
+import time
 
 import numpy as np
+import pymoo
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.problem import Problem
 from pymoo.core.sampling import Sampling
@@ -42,17 +52,19 @@ from pymoo.termination import get_termination
 
 
 def probe(binary, scenario):
-    """Start, goal (x, y, h), map, band, threats, D, nodes from a tiny plan."""
+    """The planning problem as a front file states it (map, band, start,
+    goal) and the node count, from a tiny `nmopso plan`."""
     with tempfile.TemporaryDirectory() as d:
-        out = f"{d}/probe.json"
-        subprocess.run(
-            [binary, "plan", scenario, "--algorithm", "ga", "--particles", "4",
-             "--iterations", "1", "--quiet", "--out", out],
-            check=False, capture_output=True)
-        front = json.load(open(out))
-    p = front["problem"]
-    nodes = len(front["solutions"][0]["waypoints"]) - 2 if front["solutions"] else 10
-    return p, nodes
+        out = os.path.join(d, "probe.json")
+        r = subprocess.run(
+            [binary, "plan", scenario, "--particles", "4", "--iterations", "2",
+             "--quiet", "--out", out],
+            capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit(f"probe of {scenario} failed: {r.stderr.strip()}")
+        with open(out) as f:
+            front = json.load(f)
+    return front["problem"], front["params"]["nodes"]
 
 
 class PathProblem(Problem):
@@ -62,48 +74,29 @@ class PathProblem(Problem):
         xl = np.tile([x0, y0, h0], nodes)
         xu = np.tile([x1, y1, h1], nodes)
         super().__init__(n_var=3 * nodes, n_obj=4, n_ieq_constr=1, xl=xl, xu=xu)
-        self.binary, self.scenario, self.p, self.nodes = binary, scenario, p, nodes
+        self.binary, self.scenario = binary, scenario
         self.calls = 0
 
-    def _evaluate(self, X, out, *args, **kwargs):
-        entries = [{"cartesian": list(map(float, x))} for x in X]
-        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-            json.dump(entries, f)
-            name = f.name
-        r = subprocess.run([self.binary, "evaluate", self.scenario, name],
-                           check=True, capture_output=True, text=True)
+    def score(self, X):
+        """`nmopso evaluate --violation` of the rows of X, in order."""
+        entries = [{"cartesian": [float(v) for v in x]} for x in X]
+        r = subprocess.run([self.binary, "evaluate", self.scenario, "-", "--violation"],
+                           input=json.dumps(entries), capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit(f"nmopso evaluate failed: {r.stderr.strip()}")
         res = json.loads(r.stdout)
+        assert len(res) == len(X)
+        return res
+
+    def _evaluate(self, X, out, *args, **kwargs):
+        res = self.score(X)
         self.calls += len(X)
-        F = np.array([[1.0 if v is None else v for v in e["objectives"]] for e in res])
-        G = np.array([[0.0 if e["feasible"] else max(self.violation(x), 1e-9)]
-                      for e, x in zip(res, X)])
-        # An infeasible path's objectives do not rank it: its violation does.
-        out["F"], out["G"] = F, G
-
-    def violation(self, x):
-        p = self.p
-        pts = [p["start"][:2]] + [x[3 * k:3 * k + 2] for k in range(self.nodes)] + [p["goal"][:2]]
-        v = 0.0
-        for t in p["threats"]:
-            reach = p["uav_size"] + t["radius"]
-            for a, b in zip(pts, pts[1:]):
-                d = seg_dist(t["x"], t["y"], a, b)
-                v += max(0.0, reach - d)
-        start = np.array(pts[0])
-        goal = np.array(pts[-1])
-        r_min = 3 * np.linalg.norm(goal - start) / self.nodes / 9
-        for a, b in zip(pts, pts[1:]):
-            v += max(0.0, r_min - math.dist(a, b))
-        return v
-
-
-def seg_dist(cx, cy, a, b):
-    ax, ay = a
-    bx, by = b
-    dx, dy = bx - ax, by - ay
-    l2 = dx * dx + dy * dy
-    t = 0.0 if l2 == 0 else max(0.0, min(1.0, ((cx - ax) * dx + (cy - ay) * dy) / l2))
-    return math.hypot(cx - ax - t * dx, cy - ay - t * dy)
+        for e in res:
+            # The contract the constraint relies on.
+            assert (e["violation"] == 0) == e["feasible"], e
+        out["F"] = np.array([[1.0 if v is None else v for v in e["objectives"]]
+                             for e in res])
+        out["G"] = np.array([[e["violation"]] for e in res])
 
 
 class AlongTheLine(Sampling):
@@ -113,12 +106,14 @@ class AlongTheLine(Sampling):
         super().__init__()
         self.start, self.goal = np.array(start[:2]), np.array(goal[:2])
 
-    def _do(self, problem, n_samples, **kwargs):
-        X = problem.xl + np.random.random((n_samples, problem.n_var)) * (problem.xu - problem.xl)
+    def _do(self, problem, n_samples, *args, random_state=None, **kwargs):
+        # pymoo 0.6.2 passes the run's seeded generator; 0.6.1 seeds np.random.
+        rng = random_state if random_state is not None else np.random
+        X = problem.xl + rng.random((n_samples, problem.n_var)) * (problem.xu - problem.xl)
         d = self.goal - self.start
         for x in X:
             nodes = x.reshape(-1, 3)
-            order = np.argsort((nodes[:, :2] - self.start) @ d)
+            order = np.argsort((nodes[:, :2] - self.start) @ d, kind="stable")
             x[:] = nodes[order].reshape(-1)
         return X
 
@@ -132,22 +127,40 @@ def main():
     ap.add_argument("--binary", default="target/release/nmopso")
     ap.add_argument("--out")
     a = ap.parse_args()
+    t0 = time.time()
     p, nodes = probe(a.binary, a.scenario)
     problem = PathProblem(a.binary, a.scenario, p, nodes)
     algorithm = NSGA2(pop_size=a.pop, sampling=AlongTheLine(p["start"], p["goal"]))
     res = minimize(problem, algorithm, get_termination("n_eval", a.evaluations),
                    seed=a.seed, verbose=False)
-    F = res.F if res.F is not None else np.zeros((0, 4))
-    G = res.G if res.G is not None else np.zeros((0, 1))
-    F = np.atleast_2d(F)[np.atleast_2d(G)[:, 0] <= 0]
+    # res.opt: the feasible non-dominated members of the final population
+    # (the least infeasible member when none is feasible).
+    feasible = np.atleast_2d(res.opt.get("G"))[:, 0] <= 0
+    X = np.atleast_2d(res.opt.get("X"))[feasible]
+    F = np.atleast_2d(res.opt.get("F"))[feasible]
     hv = float(HV(ref_point=np.ones(4))(F)) if len(F) else 0.0
-    result = {"scenario": a.scenario, "seed": a.seed, "population": a.pop,
-              "evaluations": problem.calls, "hypervolume": hv, "front": F.tolist()}
-    text = json.dumps(result)
+    result = {
+        "format": "nmopso-peer/1",
+        "peer": "pymoo NSGA2",
+        "pymoo": pymoo.__version__,
+        "scenario": a.scenario,
+        "seed": a.seed,
+        "population": a.pop,
+        "generations": problem.calls // a.pop,
+        "evaluations": problem.calls,
+        "wall_seconds": round(time.time() - t0, 1),
+        "hypervolume": hv,
+        "front": [{"cartesian": [float(v) for v in x], "objectives": [float(v) for v in f]}
+                  for x, f in zip(X, F)],
+    }
     if a.out:
-        open(a.out, "w").write(text + "\n")
-    print(f"{a.scenario} seed {a.seed}: HV {hv:.4f}, {len(F)} points, {problem.calls} evaluations",
-          file=sys.stderr)
+        tmp = a.out + ".tmp"
+        with open(tmp, "w") as f:
+            json.dump(result, f)
+            f.write("\n")
+        os.replace(tmp, a.out)
+    print(f"{a.scenario} seed {a.seed}: HV {hv:.4f}, {len(F)} points, "
+          f"{problem.calls} evaluations, {result['wall_seconds']} s", file=sys.stderr)
 
 
 if __name__ == "__main__":
