@@ -60,7 +60,7 @@ fn check_promises(k: u64, s: &Value) {
     assert_eq!(s["frame"], "grid");
     // The DEM of christmas-1 for even k, of christmas-3 for odd, by the
     // name the built-in scenarios give it.
-    let dem = if k % 2 == 0 {
+    let dem = if k.is_multiple_of(2) {
         "ChrismasTerrain.tif"
     } else {
         "ChrismasTerrain2.tif"
