@@ -163,7 +163,7 @@ fn violation_agrees_with_the_verdict_on_random_cartesian_paths() {
 /// Scenarios and seeds the committed pymoo runs cover at least; every
 /// run file present is checked.
 const SCENARIOS: [&str; 4] = ["christmas-1", "christmas-2", "christmas-3", "christmas-4"];
-const SEEDS: std::ops::RangeInclusive<u64> = 1..=5;
+const SEEDS: std::ops::RangeInclusive<u64> = 1..=7;
 
 /// The seeds of `scenario`'s run files in `dir`, each of [`SEEDS`] included.
 fn seeds_on_file(dir: &Path, scenario: &str) -> Vec<u64> {
