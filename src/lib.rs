@@ -31,6 +31,7 @@ pub mod scenario;
 pub mod seeds;
 pub mod sweep;
 pub mod terrain;
+pub mod violation;
 pub mod zones;
 
 pub use error::{Error, Result};

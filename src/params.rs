@@ -64,6 +64,11 @@ pub struct Params {
     /// Interior path nodes; `None` keeps the scenario's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nodes: Option<usize>,
+    /// Population of every baseline (not NMOPSO's swarm, which is
+    /// `particles`); `None` gives each baseline its default: `particles`,
+    /// but NSGA-II's own [`crate::optim::algorithm::NSGA2_POPULATION`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub population: Option<usize>,
     /// Initial inertia weight.
     pub w: f64,
     /// Inertia damping per iteration.
@@ -137,6 +142,7 @@ impl Default for Params {
             iterations: 500,
             repository: 50,
             nodes: None,
+            population: None,
             w: 1.0,
             w_damp: 0.98,
             c1: 1.5,
@@ -190,6 +196,7 @@ impl Params {
             ("repository", self.repository, 100_000),
             ("init_attempts", self.init_attempts, 100_000),
             ("nodes", self.nodes.unwrap_or(1), MAX_NODES),
+            ("population", self.population.unwrap_or(1), 1_000_000),
         ];
         for (field, v, max) in counts {
             if !(1..=max).contains(&v) {

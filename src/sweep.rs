@@ -258,6 +258,7 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
 pub fn parameter_names() -> Vec<String> {
     let all = Params {
         nodes: Some(1),
+        population: Some(1),
         ..Params::default()
     };
     match serde_json::to_value(all) {

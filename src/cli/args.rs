@@ -45,6 +45,11 @@ pub struct ParamArgs {
     /// Swarm (population) size [default: 100].
     #[arg(long)]
     pub particles: Option<usize>,
+    /// Population of every baseline (GA, DE, ABC's colony, PSO, QPSO,
+    /// theta-PSO, MOPSO, PESA-II's internal population, NSGA-II); NMOPSO's
+    /// swarm is --particles [default: --particles, NSGA-II 50].
+    #[arg(long)]
+    pub population: Option<usize>,
     /// Iterations [default: 500].
     #[arg(long)]
     pub iterations: Option<usize>,
@@ -126,6 +131,9 @@ impl ParamArgs {
             velocity_limit,
             init_attempts
         );
+        if self.population.is_some() {
+            p.population = self.population;
+        }
         if self.nodes.is_some() {
             p.nodes = self.nodes;
         }

@@ -8,7 +8,7 @@ use crate::compare::{Comparison, Outcome, overlay, plot};
 use crate::front::write_atomic;
 use crate::geo;
 use crate::optim::Algorithm;
-use crate::optim::algorithm::nmopso_evaluations;
+use crate::optim::algorithm::{nmopso_evaluations, population};
 use crate::run::{Budget, Progress};
 use crate::scenario::Source;
 use crate::{Error, Result};
@@ -54,6 +54,9 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         let source = Source::load(name)?;
         let problem = source.problem(args.data_dir.as_deref(), params.nodes)?;
         crate::params::check_swarm(params.particles, problem.nodes, "command line")?;
+        if let Some(n) = params.population {
+            crate::params::check_swarm(n, problem.nodes, "command line")?;
+        }
         geos.push(
             geo::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
                 if !args.quiet {
@@ -102,7 +105,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         .into_par_iter()
         .map(|s| {
             let mine: Vec<&Outcome> = outcomes.iter().filter(|o| o.scenario == s).collect();
-            report::summarise(&mine, &comparison.algorithms)
+            report::summarise(&mine, &comparison.algorithms, &comparison.params)
         })
         .collect();
     let header = Header {
@@ -111,6 +114,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         budget: args.budget,
         budget_evaluations: nmopso_evaluations(&comparison.params),
         particles: comparison.params.particles,
+        populations: populations_text(&comparison.algorithms, &comparison.params),
         iterations: comparison.params.iterations,
         threads: rayon::current_num_threads(),
         seconds,
@@ -169,4 +173,22 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         crate::say!("wrote {}", out.join("compare.md").display());
     }
     Ok(())
+}
+
+/// The header's populations line: each distinct population and the
+/// algorithms that ran with it, e.g. "100 (nmopso, ga, ...), 50 (nsga2)".
+fn populations_text(algorithms: &[Algorithm], params: &crate::params::Params) -> String {
+    let mut groups: Vec<(usize, Vec<&str>)> = Vec::new();
+    for &a in algorithms {
+        let n = population(a, params);
+        match groups.iter_mut().find(|(m, _)| *m == n) {
+            Some((_, names)) => names.push(a.name()),
+            None => groups.push((n, vec![a.name()])),
+        }
+    }
+    groups
+        .iter()
+        .map(|(n, names)| format!("{n} ({})", names.join(", ")))
+        .collect::<Vec<_>>()
+        .join("; ")
 }

@@ -120,6 +120,8 @@ fn pm(values: &[f64]) -> String {
 /// What the seeds of one (scenario, algorithm) add up to.
 pub struct Summary {
     pub algorithm: Algorithm,
+    /// Its population (NMOPSO's swarm, a baseline's population; ABC's colony).
+    pub population: usize,
     pub runs: usize,
     pub feasible: usize,
     pub metrics: Vec<RunMetrics>,
@@ -189,7 +191,13 @@ pub fn convergence(outcomes: &[&Outcome]) -> Vec<[f64; 4]> {
 }
 
 /// The summaries of one scenario, one per algorithm, in table order.
-pub fn summarise(outcomes: &[&Outcome], algorithms: &[Algorithm]) -> Vec<Summary> {
+/// The summary of every algorithm of `algorithms` over `outcomes` (one
+/// scenario's), whose runs used `params`.
+pub fn summarise(
+    outcomes: &[&Outcome],
+    algorithms: &[Algorithm],
+    params: &crate::params::Params,
+) -> Vec<Summary> {
     let all: Vec<Objectives> = outcomes
         .iter()
         .flat_map(|o| o.front.iter().copied())
@@ -209,6 +217,7 @@ pub fn summarise(outcomes: &[&Outcome], algorithms: &[Algorithm]) -> Vec<Summary
                 .collect();
             Summary {
                 algorithm: a,
+                population: crate::optim::algorithm::population(a, params),
                 runs: runs.len(),
                 feasible: metrics.iter().filter(|m| m.size > 0).count(),
                 hypervolumes: metrics.iter().map(|m| m.hypervolume).collect(),
@@ -242,6 +251,8 @@ pub struct Header<'a> {
     pub budget: Budget,
     pub budget_evaluations: u64,
     pub particles: usize,
+    /// The populations the algorithms ran with, in words.
+    pub populations: String,
     pub iterations: usize,
     pub threads: usize,
     pub seconds: f64,
@@ -293,6 +304,7 @@ fn write_header(s: &mut String, h: &Header) {
         h.seeds.len()
     );
     let _ = writeln!(s, "- budget: {}", budget_text(h));
+    let _ = writeln!(s, "- populations: {}", h.populations);
     let _ = writeln!(
         s,
         "- wall time: {:.1} s on {} threads\n",
@@ -329,11 +341,11 @@ fn write_hypervolume_tables(s: &mut String, h: &Header, per_scenario: &[Vec<Summ
         let _ = writeln!(s, "### {name}\n");
         let _ = writeln!(
             s,
-            "| algorithm | encoding | feasible | front size | HV median | HV | p vs NMOPSO | IGD | s_d | evaluations | time (s) |"
+            "| algorithm | encoding | population | feasible | front size | HV median | HV | p vs NMOPSO | IGD | s_d | evaluations | time (s) |"
         );
         let _ = writeln!(
             s,
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
         );
         for x in sums {
             write_hypervolume_row(s, x, nm);
@@ -367,9 +379,10 @@ fn write_hypervolume_row(s: &mut String, x: &Summary, nm: Option<f64>) {
     let p = p_cell(x.p_vs_nmopso, hv_median, nm);
     let _ = writeln!(
         s,
-        "| {} | {} | {}/{} | {} | {} | {} | {p} | {} | {} | {:.0} | {:.3} |",
+        "| {} | {} | {} | {}/{} | {} | {} | {} | {p} | {} | {} | {:.0} | {:.3} |",
         x.algorithm.label(),
         encoding_name(x.algorithm),
+        x.population,
         x.feasible,
         x.runs,
         {
@@ -493,7 +506,7 @@ fn write_multi_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<S
 /// `compare.csv`: one row per (scenario, algorithm), every column of both tables.
 pub fn csv(scenarios: &[String], per_scenario: &[Vec<Summary>]) -> String {
     let mut s = String::from(
-        "scenario,algorithm,encoding,runs,feasible_runs,front_size_mean,hv_median,hv_mean,hv_std,hv_p_vs_nmopso,igd_mean,igd_std,sd_mean,sd_std",
+        "scenario,algorithm,encoding,population,runs,feasible_runs,front_size_mean,hv_median,hv_mean,hv_std,hv_p_vs_nmopso,igd_mean,igd_std,sd_mean,sd_std",
     );
     for f in ["f1", "f2", "f3", "f4"] {
         for k in ["max", "min", "mean", "std"] {
@@ -518,9 +531,10 @@ pub fn csv(scenarios: &[String], per_scenario: &[Vec<Summary>]) -> String {
             let (sd_m, sd_s) = mean_std(&x.sd());
             let _ = write!(
                 s,
-                "{name},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{name},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 x.algorithm.name(),
                 encoding_name(x.algorithm),
+                x.population,
                 x.runs,
                 x.feasible,
                 cell(mean_std(&x.size()).0),
@@ -561,7 +575,7 @@ pub fn runs_csv(
     per_scenario: &[Vec<Summary>],
 ) -> String {
     let mut s = String::from(
-        "scenario,algorithm,seed,front_size,hypervolume,igd,sd,evaluations,seconds,file\n",
+        "scenario,algorithm,population,seed,front_size,hypervolume,igd,sd,evaluations,seconds,file\n",
     );
     for (si, sums) in per_scenario.iter().enumerate() {
         for x in sums {
@@ -571,9 +585,10 @@ pub fn runs_csv(
             for (o, m) in runs.zip(&x.metrics) {
                 let _ = writeln!(
                     s,
-                    "{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{}",
                     scenarios[si],
                     x.algorithm.name(),
+                    x.population,
                     o.seed,
                     m.size,
                     m.hypervolume,

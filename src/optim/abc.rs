@@ -2,7 +2,9 @@
 //! weighted sum F. Half the colony are employed bees, one per food source;
 //! each tries a neighbour `v_j = x_j + phi (x_j - x_kj)` of its source in one
 //! random component `j` with another source `k`, `phi` uniform in [-1, 1],
-//! and keeps it if it is strictly better (greedy selection). Onlookers then
+//! and keeps it if it is strictly better (greedy selection, Deb's way as
+//! in Karaboga and Akay's constrained ABC: [`super::baseline::Score`],
+//! feasible by F, infeasible by degree of violation). Onlookers then
 //! pick sources by roulette over the fitness `1 / (1 + F)` (0 for an
 //! infeasible path) and do the same; a source not improved for `limit`
 //! trials is abandoned for a random one by a scout (at most one a cycle).
@@ -11,7 +13,8 @@
 
 use super::baseline::best_path_accessors;
 use super::baseline::{
-    Best, SHARED_STREAM, evaluate_all, initial_population, random_position, weighted_sum,
+    Best, SHARED_STREAM, Score, evaluate_scored, initial_population, random_position, scores,
+    violations,
 };
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
@@ -66,7 +69,7 @@ pub struct Abc<'a> {
     params: AbcParams,
     seed: u64,
     x: Vec<Vec<f64>>,
-    f: Vec<f64>,
+    f: Vec<Score>,
     trials: Vec<usize>,
     best: Best,
     evaluations: u64,
@@ -100,12 +103,12 @@ impl<'a> Abc<'a> {
                 neighbour(&self.x[i], &self.x[k], lower, upper, rng)
             })
             .collect();
-        let cost: Vec<Objectives> = evaluate_all(&self.eval, &candidates);
+        let (cost, violation): (Vec<Objectives>, Vec<f64>) =
+            evaluate_scored(&self.eval, &candidates);
         self.evaluations += candidates.len() as u64;
         self.best.offer_all(&candidates, &cost);
-        for ((&i, v), c) in which.iter().zip(candidates).zip(&cost) {
-            let f = weighted_sum(c);
-            if f < self.f[i] {
+        for ((&i, v), f) in which.iter().zip(candidates).zip(scores(&cost, &violation)) {
+            if f.better(&self.f[i]) {
                 self.x[i] = v;
                 self.f[i] = f;
                 self.trials[i] = 0;
@@ -131,7 +134,7 @@ impl Optimizer for Abc<'_> {
             &mut self.evaluations,
         )?;
         self.best.offer_all(&x, &cost);
-        self.f = cost.iter().map(weighted_sum).collect();
+        self.f = scores(&cost, &violations(&self.eval, &x, &cost));
         self.trials = vec![0; x.len()];
         self.x = x;
         Ok(())
@@ -142,7 +145,7 @@ impl Optimizer for Abc<'_> {
         let n = self.x.len();
         let employed: Vec<usize> = (0..n).collect();
         self.visit(&employed, &mut rng);
-        let weights = cumulative(self.f.iter().map(|&f| fitness(f)));
+        let weights = cumulative(self.f.iter().map(|s| fitness(s.f)));
         let onlookers: Vec<usize> = (0..n).map(|_| roulette(&weights, &mut rng)).collect();
         self.visit(&onlookers, &mut rng);
         // Scout: the most tried source past the limit (the first on a tie).
@@ -153,11 +156,11 @@ impl Optimizer for Abc<'_> {
             .fold((0, &0), |acc, (i, t)| if t > acc.1 { (i, t) } else { acc });
         if tries > self.params.limit {
             let x = random_position(&self.eval, &mut rng);
-            let cost = evaluate_all(&self.eval, std::slice::from_ref(&x))[0];
+            let (cost, violation) = evaluate_scored(&self.eval, std::slice::from_ref(&x));
             self.evaluations += 1;
-            self.best.offer(&x, &cost);
+            self.best.offer(&x, &cost[0]);
             self.x[worst] = x;
-            self.f[worst] = weighted_sum(&cost);
+            self.f[worst] = Score::new(&cost[0], violation[0]);
             self.trials[worst] = 0;
         }
     }

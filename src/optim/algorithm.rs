@@ -141,6 +141,12 @@ impl Algorithm {
         if COMMON.contains(&name) {
             return true;
         }
+        if name == "population" {
+            return !matches!(
+                self,
+                Algorithm::Nmopso | Algorithm::NmopsoPaper | Algorithm::NmopsoNoMutation
+            );
+        }
         match self {
             Algorithm::Nmopso | Algorithm::NmopsoPaper | Algorithm::NmopsoNoMutation => true,
             Algorithm::MopsoNav => ARCHIVE.contains(&name) || CHAIN.contains(&name),
@@ -262,8 +268,30 @@ pub fn run_algorithm(
     })
 }
 
+/// NSGA-II's population when `population` is not given: pymoo's setting
+/// in the comparison the issue measured (pymoo 0.6 `NSGA2(pop_size=50)`),
+/// which is better than 100 at this budget (docs/RESULTS.md).
+pub const NSGA2_POPULATION: usize = 50;
+
+/// The population of the baseline `a` at `p`: `population` if given, else
+/// `particles` (NSGA-II: [`NSGA2_POPULATION`]); NMOPSO's is `particles`.
+/// ABC's is its colony (employed and onlooker bees), at least 4 as DE's;
+/// GA's at least 2.
+pub fn population(a: Algorithm, p: &Params) -> usize {
+    match (a, p.population) {
+        (Algorithm::Nmopso | Algorithm::NmopsoPaper | Algorithm::NmopsoNoMutation, _) => {
+            p.particles
+        }
+        (Algorithm::Abc | Algorithm::De, n) => n.unwrap_or(p.particles).max(4),
+        (Algorithm::Ga, n) => n.unwrap_or(p.particles).max(2),
+        (_, Some(n)) => n,
+        (Algorithm::Nsga2, None) => NSGA2_POPULATION,
+        (_, None) => p.particles,
+    }
+}
+
 /// The parameters of every baseline from the shared ones: population
-/// `particles`, archive `repository`, `init_attempts`; the rest are each
+/// [`population`], archive `repository`, `init_attempts`; the rest are each
 /// algorithm's published defaults.
 struct Settings {
     mopso: MopsoParams,
@@ -278,7 +306,8 @@ struct Settings {
 
 impl Settings {
     fn new(p: &Params) -> Settings {
-        let (n, attempts) = (p.particles, p.init_attempts);
+        let (n, attempts) = (p.population.unwrap_or(p.particles), p.init_attempts);
+        let size = |a| population(a, p);
         Settings {
             mopso: MopsoParams {
                 particles: n,
@@ -288,7 +317,7 @@ impl Settings {
                 ..MopsoParams::default()
             },
             nsga2: Nsga2Params {
-                population: n,
+                population: size(Algorithm::Nsga2),
                 init_attempts: attempts,
                 ..Nsga2Params::default()
             },
@@ -314,17 +343,17 @@ impl Settings {
                 ..QpsoParams::default()
             },
             abc: AbcParams {
-                colony: n.max(4),
+                colony: size(Algorithm::Abc),
                 init_attempts: attempts,
                 ..AbcParams::default()
             },
             de: DeParams {
-                population: n.max(4),
+                population: size(Algorithm::De),
                 init_attempts: attempts,
                 ..DeParams::default()
             },
             ga: GaParams {
-                population: n.max(2),
+                population: size(Algorithm::Ga),
                 init_attempts: attempts,
                 ..GaParams::default()
             },
@@ -355,6 +384,14 @@ impl Settings {
         };
         // The node count is the problem's; the front file records it once.
         map.remove("nodes");
+        // NMOPSO's swarm is `particles`; the baselines' population is not its
+        // (GA, DE and NSGA-II keep their own `population` field).
+        if matches!(
+            a,
+            Algorithm::Nmopso | Algorithm::NmopsoPaper | Algorithm::NmopsoNoMutation
+        ) {
+            map.remove("population");
+        }
         if a == Algorithm::Nmopso
             && let Ok(v) = serde_json::to_value(Variant::IMPROVED)
         {
@@ -369,13 +406,14 @@ impl Settings {
 
     /// Cost-function calls of one iteration (on average) and of initialisation.
     fn calls(&self, a: Algorithm, p: &Params) -> (f64, f64) {
-        let n = p.particles as f64;
+        let n = population(a, p) as f64;
         match a {
-            Algorithm::Nmopso | Algorithm::NmopsoPaper => (n, n),
             Algorithm::MopsoNav | Algorithm::Mopso => {
                 (mopso::evaluations_per_iteration(&self.mopso), n)
             }
             Algorithm::Abc => (self.abc.colony as f64, (self.abc.colony / 2) as f64),
+            Algorithm::De => (self.de.population as f64, self.de.population as f64),
+            Algorithm::Ga => (self.ga.population as f64, self.ga.population as f64),
             _ => (n, n),
         }
     }

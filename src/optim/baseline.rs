@@ -28,6 +28,35 @@ pub fn evaluate_all(eval: &Evaluator, xs: &[Vec<f64>]) -> Vec<Objectives> {
         .collect()
 }
 
+/// Evaluate every vector of `xs`, in parallel, in order, with the degree of
+/// constraint violation of each ([`Evaluator::violation`]: 0 for a feasible
+/// one, computed only for the infeasible ones).
+pub fn evaluate_scored(eval: &Evaluator, xs: &[Vec<f64>]) -> (Vec<Objectives>, Vec<f64>) {
+    let nodes = eval.encoding.nodes();
+    xs.par_iter()
+        .with_min_len(8)
+        .map_init(
+            || Scratch::new(nodes),
+            |s, x| {
+                let cost = eval.cost(x, s);
+                let v = eval.violation(x, &cost, s);
+                (cost, v)
+            },
+        )
+        .unzip()
+}
+
+/// The degree of constraint violation of every vector of `xs` whose
+/// objectives are `costs`, in parallel, in order (0 for the feasible ones).
+pub fn violations(eval: &Evaluator, xs: &[Vec<f64>], costs: &[Objectives]) -> Vec<f64> {
+    let nodes = eval.encoding.nodes();
+    xs.par_iter()
+        .zip(costs)
+        .with_min_len(8)
+        .map_init(|| Scratch::new(nodes), |s, (x, c)| eval.violation(x, c, s))
+        .collect()
+}
+
 /// A vector uniform within the encoding's bounds, arranged by the encoding.
 pub fn random_position(eval: &Evaluator, rng: &mut impl Rng) -> Vec<f64> {
     let (lower, upper) = (eval.encoding.lower(), eval.encoding.upper());
@@ -103,18 +132,72 @@ pub fn weighted_sum(f: &Objectives) -> f64 {
     }
 }
 
-/// Where position `i`'s F beats its personal best, take it: `best_x[i]` and
-/// `best_f[i]` follow `x[i]` and `cost[i]`.
+/// What a single-objective search ranks a solution by, Deb's way (Deb
+/// 2000, "An efficient constraint handling method for genetic
+/// algorithms"): a feasible solution (violation 0) beats every infeasible
+/// one, two feasible ones compare by F = F1 + F2 + F3 + F4, two infeasible
+/// ones by their degree of violation ([`crate::violation`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Score {
+    /// Degree of constraint violation, 0 exactly when feasible.
+    pub violation: f64,
+    /// The weighted sum, inf when infeasible.
+    pub f: f64,
+}
+
+impl Score {
+    /// Worse than every solution.
+    pub const WORST: Score = Score {
+        violation: f64::INFINITY,
+        f: f64::INFINITY,
+    };
+
+    /// The score of a solution with objectives `cost` and violation `violation`.
+    pub fn new(cost: &Objectives, violation: f64) -> Score {
+        Score {
+            violation,
+            f: weighted_sum(cost),
+        }
+    }
+
+    /// Strictly better than `other`: less violation, or as little and a lower F.
+    #[inline]
+    pub fn better(&self, other: &Score) -> bool {
+        match self.violation.total_cmp(&other.violation) {
+            std::cmp::Ordering::Less => true,
+            std::cmp::Ordering::Greater => false,
+            std::cmp::Ordering::Equal => self.f < other.f,
+        }
+    }
+
+    /// Total order, best first (for sorting and extremes).
+    pub fn cmp(&self, other: &Score) -> std::cmp::Ordering {
+        self.violation
+            .total_cmp(&other.violation)
+            .then(self.f.total_cmp(&other.f))
+    }
+}
+
+/// The scores of solutions with objectives `costs` and violations `violations`.
+pub fn scores(costs: &[Objectives], violations: &[f64]) -> Vec<Score> {
+    costs
+        .iter()
+        .zip(violations)
+        .map(|(c, &v)| Score::new(c, v))
+        .collect()
+}
+
+/// Where position `i`'s score beats its personal best's, take it:
+/// `best_x[i]` and `best_s[i]` follow `x[i]` and `score[i]`.
 pub fn update_personal_bests(
     best_x: &mut [Vec<f64>],
-    best_f: &mut [f64],
+    best_s: &mut [Score],
     x: &[Vec<f64>],
-    cost: &[Objectives],
+    score: &[Score],
 ) {
-    for (i, c) in cost.iter().enumerate() {
-        let f = weighted_sum(c);
-        if f < best_f[i] {
-            best_f[i] = f;
+    for (i, s) in score.iter().enumerate() {
+        if s.better(&best_s[i]) {
+            best_s[i] = *s;
             best_x[i].clone_from(&x[i]);
         }
     }
@@ -272,6 +355,36 @@ mod tests {
     fn weighted_sum_is_inf_when_any_objective_is() {
         assert_eq!(weighted_sum(&[0.1, 0.2, 0.3, 0.4]), 1.0);
         assert_eq!(weighted_sum(&[0.0, f64::INFINITY, 0.0, 0.0]), f64::INFINITY);
+    }
+
+    #[test]
+    fn scores_rank_feasible_first_then_by_violation_then_by_f() {
+        let feasible_bad = Score::new(&[0.5, 0.5, 0.5, 0.5], 0.0);
+        let feasible_good = Score::new(&[0.1, 0.1, 0.1, 0.1], 0.0);
+        let shallow = Score::new(&[f64::INFINITY, 0.0, 0.0, 0.0], 0.5);
+        let deep = Score::new(&[0.0, f64::INFINITY, 0.0, 0.0], 7.0);
+        assert!(feasible_good.better(&feasible_bad));
+        assert!(feasible_bad.better(&shallow));
+        assert!(shallow.better(&deep));
+        assert!(!deep.better(&shallow));
+        assert!(!shallow.better(&shallow));
+        assert!(deep.better(&Score::WORST));
+        let mut all = [deep, feasible_bad, Score::WORST, shallow, feasible_good];
+        all.sort_by(Score::cmp);
+        assert_eq!(all, [feasible_good, feasible_bad, shallow, deep, Score::WORST]);
+    }
+
+    #[test]
+    fn personal_bests_follow_the_better_score() {
+        let mut best_x = vec![vec![0.0], vec![1.0]];
+        let mut best_s = vec![Score::new(&[f64::INFINITY; 4], 3.0), Score::new(&[0.1; 4], 0.0)];
+        let x = vec![vec![5.0], vec![6.0]];
+        // Particle 0: a shallower infeasible position is taken. Particle 1:
+        // an infeasible one never replaces a feasible best.
+        let s = [Score::new(&[f64::INFINITY; 4], 1.0), Score::new(&[f64::INFINITY; 4], 0.1)];
+        update_personal_bests(&mut best_x, &mut best_s, &x, &s);
+        assert_eq!(best_x, vec![vec![5.0], vec![1.0]]);
+        assert_eq!(best_s[0].violation, 1.0);
     }
 
     #[test]

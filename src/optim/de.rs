@@ -2,11 +2,14 @@
 //! weighted sum F: for each target a mutant `x_r1 + F (x_r2 - x_r3)` of three
 //! other distinct members, binomial crossover with rate CR (one component
 //! always from the mutant), clamped into the bounds; the trial replaces its
-//! target when its F is no worse. The best is tracked apart and only ever
-//! holds a feasible path.
+//! target when it is no worse, Deb's way ([`Score`]: feasible by F,
+//! infeasible by degree of constraint violation, feasible first). The best
+//! is tracked apart and only ever holds a feasible path.
 
 use super::baseline::best_path_accessors;
-use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, weighted_sum};
+use super::baseline::{
+    Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
+};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use rand::Rng;
@@ -77,7 +80,7 @@ pub struct De<'a> {
     params: DeParams,
     seed: u64,
     x: Vec<Vec<f64>>,
-    f: Vec<f64>,
+    f: Vec<Score>,
     best: Best,
     evaluations: u64,
 }
@@ -110,7 +113,7 @@ impl Optimizer for De<'_> {
             &mut self.evaluations,
         )?;
         self.best.offer_all(&x, &cost);
-        self.f = cost.iter().map(weighted_sum).collect();
+        self.f = scores(&cost, &violations(&self.eval, &x, &cost));
         self.x = x;
         Ok(())
     }
@@ -134,12 +137,11 @@ impl Optimizer for De<'_> {
                 )
             })
             .collect();
-        let cost = evaluate_all(&self.eval, &trials);
+        let (cost, violation) = evaluate_scored(&self.eval, &trials);
         self.evaluations += n as u64;
         self.best.offer_all(&trials, &cost);
-        for (i, (u, c)) in trials.into_iter().zip(&cost).enumerate() {
-            let f = weighted_sum(c);
-            if f <= self.f[i] {
+        for (i, (u, f)) in trials.into_iter().zip(scores(&cost, &violation)).enumerate() {
+            if !self.f[i].better(&f) {
                 self.x[i] = u;
                 self.f[i] = f;
             }

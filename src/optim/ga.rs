@@ -4,10 +4,14 @@
 //! Gaussian mutation of each component with probability `1 / dimension`
 //! (standard deviation a fraction of its range, clamped), generational
 //! replacement with the best of the previous generation kept (elitism).
+//! Solutions are ranked Deb's way ([`Score`]): feasible by F, infeasible by
+//! their degree of constraint violation, every feasible before every
+//! infeasible.
 
 use super::baseline::best_path_accessors;
 use super::baseline::{
-    Best, SHARED_STREAM, evaluate_all, initial_population, tournament, weighted_sum,
+    Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, tournament,
+    violations,
 };
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
@@ -71,7 +75,7 @@ pub struct Ga<'a> {
     params: GaParams,
     seed: u64,
     x: Vec<Vec<f64>>,
-    f: Vec<f64>,
+    f: Vec<Score>,
     best: Best,
     evaluations: u64,
 }
@@ -104,7 +108,7 @@ impl Optimizer for Ga<'_> {
             &mut self.evaluations,
         )?;
         self.best.offer_all(&x, &cost);
-        self.f = cost.iter().map(weighted_sum).collect();
+        self.f = scores(&cost, &violations(&self.eval, &x, &cost));
         self.x = x;
         Ok(())
     }
@@ -115,7 +119,7 @@ impl Optimizer for Ga<'_> {
         let p = &self.params;
         let rate = p.mutation_rate.unwrap_or(1.0 / lower.len().max(1) as f64);
         let n = self.x.len();
-        let better = |a: usize, b: usize| self.f[a] < self.f[b];
+        let better = |a: usize, b: usize| self.f[a].better(&self.f[b]);
         let mut children: Vec<Vec<f64>> = Vec::with_capacity(n + 1);
         while children.len() < n {
             let mut a = self.x[tournament(n, better, &mut rng)].clone();
@@ -129,18 +133,16 @@ impl Optimizer for Ga<'_> {
             children.push(b);
         }
         children.truncate(n);
-        let cost = evaluate_all(&self.eval, &children);
+        let (cost, violation) = evaluate_scored(&self.eval, &children);
         self.evaluations += n as u64;
         self.best.offer_all(&children, &cost);
-        let mut f: Vec<f64> = cost.iter().map(weighted_sum).collect();
+        let mut f = scores(&cost, &violation);
         // Elitism: the previous generation's best replaces the worst child
         // unless some child is already as good.
-        let elite = (0..n)
-            .min_by(|&a, &b| self.f[a].total_cmp(&self.f[b]))
-            .unwrap_or(0);
-        let worst = (0..n).max_by(|&a, &b| f[a].total_cmp(&f[b])).unwrap_or(0);
-        let child_best = f.iter().copied().fold(f64::INFINITY, f64::min);
-        if self.f[elite] < child_best {
+        let elite = (0..n).min_by(|&a, &b| self.f[a].cmp(&self.f[b])).unwrap_or(0);
+        let worst = (0..n).max_by(|&a, &b| f[a].cmp(&f[b])).unwrap_or(0);
+        let child_best = f.iter().copied().min_by(Score::cmp).unwrap_or(Score::WORST);
+        if self.f[elite].better(&child_best) {
             children[worst] = self.x[elite].clone();
             f[worst] = self.f[elite];
         }

@@ -136,6 +136,19 @@ impl Evaluator<'_> {
         self.encoding.decode(x, &mut scratch.nodes);
         self.problem.evaluate(&scratch.nodes, &mut scratch.abs)
     }
+
+    /// The degree of constraint violation of `x`, whose objectives are
+    /// `cost` ([`crate::violation::violation`]): 0, with nothing computed,
+    /// when `cost` is feasible.
+    pub fn violation(&self, x: &[f64], cost: &Objectives, scratch: &mut Scratch) -> f64 {
+        if crate::pareto::feasible(cost) {
+            return 0.0;
+        }
+        self.encoding.decode(x, &mut scratch.nodes);
+        self.problem
+            .absolute_path(&scratch.nodes, &mut scratch.abs);
+        crate::violation::violation(self.problem, &scratch.nodes, &scratch.abs, cost)
+    }
 }
 
 fn splitmix64(mut z: u64) -> u64 {

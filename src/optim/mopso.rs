@@ -4,9 +4,14 @@
 //! members, more likely) and a mutation whose rate and range shrink over the
 //! run. Runs on any encoding: the paper's baseline is the Cartesian one,
 //! and on [`crate::path::NavEncoding`] it shows what NMOPSO's own mutation
-//! adds to the navigation variables.
+//! adds to the navigation variables. Constraints are handled Deb's way
+//! ([`keep_constrained`]): a feasible position beats an infeasible one, two
+//! infeasible ones compare by degree of violation ([`crate::violation`]);
+//! the repository holds feasible members only.
 
-use super::baseline::{ARCHIVE_STREAM, SHARED_STREAM, evaluate_all, initial_population};
+use super::baseline::{
+    ARCHIVE_STREAM, SHARED_STREAM, evaluate_scored, initial_population, violations,
+};
 use super::nmopso::{keep_new, mutation_rate};
 use super::pso::{mirrored_move, velocity, velocity_limits};
 use super::{Evaluator, Optimizer, stream};
@@ -63,6 +68,25 @@ pub fn evaluations_per_iteration(p: &MopsoParams) -> f64 {
     p.particles as f64 * (1.0 + p.mu / (1.0 + p.mu))
 }
 
+/// Whether a new position (objectives `new`, violation `new_v`) replaces an
+/// old one (`old`, `old_v`), by constrained domination: the feasible one of
+/// a feasible and an infeasible; of two infeasible, the one with less
+/// violation; of two feasible, the dominating one; otherwise (mutually
+/// non-dominated, or equal violations) a fair coin.
+pub fn keep_constrained(
+    new: &Objectives,
+    new_v: f64,
+    old: &Objectives,
+    old_v: f64,
+    rng: &mut impl Rng,
+) -> bool {
+    if new_v > 0.0 && old_v > 0.0 && new_v != old_v {
+        new_v < old_v
+    } else {
+        keep_new(new, old, rng)
+    }
+}
+
 /// Coello's mutation of one random component: uniform within
 /// `+- rate * (upper - lower)` of its value, clamped into the bounds.
 pub fn mutate(x: &mut [f64], lower: &[f64], upper: &[f64], rate: f64, rng: &mut impl Rng) {
@@ -80,8 +104,10 @@ pub struct Mopso<'a> {
     x: Vec<Vec<f64>>,
     v: Vec<Vec<f64>>,
     cost: Vec<Objectives>,
+    violation: Vec<f64>,
     best_x: Vec<Vec<f64>>,
     best_cost: Vec<Objectives>,
+    best_violation: Vec<f64>,
     vmax: Vec<f64>,
     w: f64,
     repository: Repository,
@@ -102,8 +128,10 @@ impl<'a> Mopso<'a> {
             x: Vec::new(),
             v: Vec::new(),
             cost: Vec::new(),
+            violation: Vec::new(),
             best_x: Vec::new(),
             best_cost: Vec::new(),
+            best_violation: Vec::new(),
             vmax,
             evaluations: 0,
         }
@@ -133,6 +161,8 @@ impl Optimizer for Mopso<'_> {
         self.v = x.iter().map(|xi| vec![0.0; xi.len()]).collect();
         self.best_x = x.clone();
         self.best_cost = cost.clone();
+        self.violation = violations(&self.eval, &x, &cost);
+        self.best_violation = self.violation.clone();
         self.x = x;
         self.cost = cost;
         self.update_repository(0);
@@ -165,7 +195,7 @@ impl Optimizer for Mopso<'_> {
                 self.v[i][k] = mirrored_move(&mut self.x[i][k], v, lower[k], upper[k]);
             }
         }
-        self.cost = evaluate_all(&self.eval, &self.x);
+        (self.cost, self.violation) = evaluate_scored(&self.eval, &self.x);
         self.evaluations += self.x.len() as u64;
 
         let rate = mutation_rate(t, iterations, p.mu);
@@ -180,20 +210,28 @@ impl Optimizer for Mopso<'_> {
                 m
             })
             .collect();
-        let trial_cost = evaluate_all(&self.eval, &trial);
+        let (trial_cost, trial_violation) = evaluate_scored(&self.eval, &trial);
         self.evaluations += trial.len() as u64;
-        for ((&i, m), c) in mutants.iter().zip(trial).zip(trial_cost) {
-            if keep_new(&c, &self.cost[i], &mut rng) {
+        for (((&i, m), c), v) in mutants.iter().zip(trial).zip(trial_cost).zip(trial_violation) {
+            if keep_constrained(&c, v, &self.cost[i], self.violation[i], &mut rng) {
                 self.x[i] = m;
                 self.cost[i] = c;
+                self.violation[i] = v;
             }
         }
 
         self.update_repository(phase);
         for i in 0..self.x.len() {
-            if keep_new(&self.cost[i], &self.best_cost[i], &mut rng) {
+            if keep_constrained(
+                &self.cost[i],
+                self.violation[i],
+                &self.best_cost[i],
+                self.best_violation[i],
+                &mut rng,
+            ) {
                 self.best_x[i].clone_from(&self.x[i]);
                 self.best_cost[i] = self.cost[i];
+                self.best_violation[i] = self.violation[i];
             }
         }
         self.w *= self.params.w_damp;
@@ -240,6 +278,31 @@ mod tests {
         }
         // Uniform over the whole +-2: both ends are reached.
         assert!(lo_seen < 3.01 && hi_seen > 6.99);
+    }
+
+    #[test]
+    fn constrained_replacement_prefers_feasible_then_less_violation() {
+        const INF: f64 = f64::INFINITY;
+        let mut rng = stream(4, 0, 0);
+        let good = [0.1, 0.1, 0.1, 0.1];
+        let worse = [0.2, 0.2, 0.2, 0.2];
+        let bad = [INF, 0.0, 0.0, 0.0];
+        for _ in 0..100 {
+            // Feasible against infeasible, either way round.
+            assert!(keep_constrained(&good, 0.0, &bad, 5.0, &mut rng));
+            assert!(!keep_constrained(&bad, 0.1, &good, 0.0, &mut rng));
+            // Two infeasible: the smaller violation, whatever the objectives.
+            assert!(keep_constrained(&bad, 1.0, &[0.0, INF, 0.0, 0.0], 2.0, &mut rng));
+            assert!(!keep_constrained(&bad, 3.0, &bad, 2.0, &mut rng));
+            // Two feasible: domination.
+            assert!(keep_constrained(&good, 0.0, &worse, 0.0, &mut rng));
+            assert!(!keep_constrained(&worse, 0.0, &good, 0.0, &mut rng));
+        }
+        // Equal violations: a fair coin.
+        let kept = (0..10_000)
+            .filter(|_| keep_constrained(&bad, 1.0, &bad, 1.0, &mut rng))
+            .count();
+        assert!((kept as f64 / 10_000.0 - 0.5).abs() < 0.03, "{kept}");
     }
 
     #[test]

@@ -1,12 +1,16 @@
 //! PSO (Kennedy and Eberhart 1995, with inertia weight) on the weighted sum
 //! F = F1 + F2 + F3 + F4, global-best topology, with NMOPSO's swarm
 //! settings (the paper chose them the same): inertia 1 damped by 0.98, c1 =
-//! c2 = 1.5, velocity limit half the range, mirroring at the bounds. A
-//! particle's best and the global best only ever hold a feasible path.
+//! c2 = 1.5, velocity limit half the range, mirroring at the bounds. The
+//! global best only ever holds a feasible path; a particle's best is kept
+//! Deb's way ([`super::baseline::Score`]: feasible by F, infeasible by
+//! degree of constraint violation, feasible first).
 //! Its velocity rule ([`velocity_limits`], [`velocity`], [`mirrored_move`])
 //! is the one NMOPSO, MOPSO and theta-PSO move by.
 
-use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, weighted_sum};
+use super::baseline::{
+    Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
+};
 use super::baseline::{best_path_accessors, update_personal_bests};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
@@ -87,7 +91,7 @@ pub struct Pso<'a> {
     x: Vec<Vec<f64>>,
     v: Vec<Vec<f64>>,
     best_x: Vec<Vec<f64>>,
-    best_f: Vec<f64>,
+    best_f: Vec<Score>,
     vmax: Vec<f64>,
     w: f64,
     best: Best,
@@ -127,7 +131,7 @@ impl Optimizer for Pso<'_> {
             &mut self.evaluations,
         )?;
         self.best.offer_all(&x, &cost);
-        self.best_f = cost.iter().map(weighted_sum).collect();
+        self.best_f = scores(&cost, &violations(&self.eval, &x, &cost));
         self.v = x.iter().map(|xi| vec![0.0; xi.len()]).collect();
         self.best_x = x.clone();
         self.x = x;
@@ -156,9 +160,10 @@ impl Optimizer for Pso<'_> {
                 self.v[i][k] = mirrored_move(&mut self.x[i][k], v, lower[k], upper[k]);
             }
         }
-        let cost = evaluate_all(&self.eval, &self.x);
+        let (cost, violation) = evaluate_scored(&self.eval, &self.x);
         self.evaluations += cost.len() as u64;
-        update_personal_bests(&mut self.best_x, &mut self.best_f, &self.x, &cost);
+        let score = scores(&cost, &violation);
+        update_personal_bests(&mut self.best_x, &mut self.best_f, &self.x, &score);
         self.best.offer_all(&self.x, &cost);
         self.w *= self.params.w_damp;
     }

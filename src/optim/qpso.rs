@@ -3,9 +3,13 @@
 //! `p = phi pbest + (1 - phi) gbest` by `beta |mbest - x| ln(1/u)` either
 //! way, `mbest` being the mean of the personal bests and the
 //! contraction-expansion coefficient `beta` falling linearly from 1 to 0.5
-//! over the run; positions are clamped into the bounds.
+//! over the run; positions are clamped into the bounds. Personal bests are
+//! kept Deb's way ([`super::baseline::Score`]: feasible by F, infeasible by
+//! degree of constraint violation, feasible first).
 
-use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population, weighted_sum};
+use super::baseline::{
+    Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
+};
 use super::baseline::{best_path_accessors, update_personal_bests};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
@@ -65,7 +69,7 @@ pub struct Qpso<'a> {
     seed: u64,
     x: Vec<Vec<f64>>,
     best_x: Vec<Vec<f64>>,
-    best_f: Vec<f64>,
+    best_f: Vec<Score>,
     best: Best,
     evaluations: u64,
 }
@@ -99,7 +103,7 @@ impl Optimizer for Qpso<'_> {
             &mut self.evaluations,
         )?;
         self.best.offer_all(&x, &cost);
-        self.best_f = cost.iter().map(weighted_sum).collect();
+        self.best_f = scores(&cost, &violations(&self.eval, &x, &cost));
         self.best_x = x.clone();
         self.x = x;
         Ok(())
@@ -134,9 +138,10 @@ impl Optimizer for Qpso<'_> {
                 );
             }
         }
-        let cost = evaluate_all(&self.eval, &self.x);
+        let (cost, violation) = evaluate_scored(&self.eval, &self.x);
         self.evaluations += cost.len() as u64;
-        update_personal_bests(&mut self.best_x, &mut self.best_f, &self.x, &cost);
+        let score = scores(&cost, &violation);
+        update_personal_bests(&mut self.best_x, &mut self.best_f, &self.x, &score);
         self.best.offer_all(&self.x, &cost);
     }
 

@@ -4,9 +4,13 @@
 //! onto its range by `x = (hi - lo) / 2 sin(theta) + (hi + lo) / 2`, so the
 //! search is smooth inside the box and slows at its walls. The angles move
 //! by the PSO rule with PSO's settings; bests and the front are kept as the
-//! mapped positions.
+//! mapped positions. Personal bests are kept Deb's way
+//! ([`super::baseline::Score`]: feasible by F, infeasible by degree of
+//! constraint violation, feasible first).
 
-use super::baseline::{Best, SHARED_STREAM, evaluate_all, initial_population};
+use super::baseline::{
+    Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
+};
 use super::baseline::{best_path_accessors, update_personal_bests};
 use super::pso::{PsoParams, mirrored_move, velocity};
 use super::{Evaluator, Optimizer, stream};
@@ -40,7 +44,7 @@ pub struct ThetaPso<'a> {
     v: Vec<Vec<f64>>,
     x: Vec<Vec<f64>>,
     best_theta: Vec<Vec<f64>>,
-    best_f: Vec<f64>,
+    best_f: Vec<Score>,
     /// The angles of the global best.
     global_theta: Option<Vec<f64>>,
     w: f64,
@@ -67,8 +71,9 @@ impl<'a> ThetaPso<'a> {
     }
 
     /// Personal bests keep the angles, the front the positions they map to.
-    fn offer(&mut self, cost: &[Objectives]) {
-        update_personal_bests(&mut self.best_theta, &mut self.best_f, &self.theta, cost);
+    fn offer(&mut self, cost: &[Objectives], violation: &[f64]) {
+        let score = scores(cost, violation);
+        update_personal_bests(&mut self.best_theta, &mut self.best_f, &self.theta, &score);
         for (i, c) in cost.iter().enumerate() {
             if self.best.offer(&self.x[i], c) {
                 self.global_theta = Some(self.theta[i].clone());
@@ -101,9 +106,10 @@ impl Optimizer for ThetaPso<'_> {
             .collect();
         self.v = x.iter().map(|xi| vec![0.0; xi.len()]).collect();
         self.best_theta = self.theta.clone();
-        self.best_f = vec![f64::INFINITY; x.len()];
+        self.best_f = vec![Score::WORST; x.len()];
+        let violation = violations(&self.eval, &x, &cost);
         self.x = x;
-        self.offer(&cost);
+        self.offer(&cost, &violation);
         Ok(())
     }
 
@@ -131,9 +137,9 @@ impl Optimizer for ThetaPso<'_> {
                 self.x[i][k] = to_position(self.theta[i][k], lower[k], upper[k]);
             }
         }
-        let cost = evaluate_all(&self.eval, &self.x);
+        let (cost, violation) = evaluate_scored(&self.eval, &self.x);
         self.evaluations += cost.len() as u64;
-        self.offer(&cost);
+        self.offer(&cost, &violation);
         self.w *= self.params.w_damp;
     }
 

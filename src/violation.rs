@@ -1,0 +1,114 @@
+//! How far an infeasible path is from feasible: the degree of constraint
+//! violation the baselines rank infeasible paths by (Deb 2000: feasible
+//! beats infeasible, two infeasible paths compare by their violation).
+//!
+//! [`Problem::evaluate`] gives an infeasible path an infinite objective and
+//! nothing else, so without this measure every infeasible path ties with
+//! every other. [`violation`] sums, in the problem's frame units (and the
+//! band's units for heights), how deep the path goes into each constraint:
+//!
+//! - **threats**: `D + R - d` for every segment-threat pair whose horizontal
+//!   distance `d` from the threat's axis is at most `D + R` (the collision
+//!   zone of F2);
+//! - **no-fly zones**: `D - g` for every segment-zone pair whose gap `g` is
+//!   at most `D` (a circle zone as a threat of its radius);
+//! - **short segments**: `r_min - |segment|` for every segment shorter than
+//!   `r_min` (F1);
+//! - **altitude band**: with [`TerrainCheck::Nodes`], `h_min - h` or
+//!   `h - h_max` for every interior node outside the band (below the ground
+//!   is below `h_min`); with [`TerrainCheck::Segments`], the same of the
+//!   lowest and highest point above ground along every segment.
+//!
+//! Every term is zero for a feasible path and the sum is positive for an
+//! infeasible one (a path on the very boundary of a constraint, whose depth
+//! rounds to zero, counts [`f64::MIN_POSITIVE`]). It is computed only for
+//! infeasible paths ([`crate::optim::Evaluator::violation`]), so the
+//! feasible hot path pays nothing for it.
+
+use crate::path::Point;
+use crate::pareto::feasible;
+use crate::problem::{Objectives, Problem, TerrainCheck, distance_to_segment};
+use crate::zones::Zone;
+
+/// The degree of violation of the path through the interior `nodes`
+/// (`(x, y, h)`), whose absolute polyline `abs` (start, nodes, goal in
+/// `(x, y, z_abs)`, as [`Problem::absolute_path`] fills it) and objectives
+/// `cost` are given: 0 if `cost` is feasible, else the sum of the module's
+/// terms, at least [`f64::MIN_POSITIVE`].
+pub fn violation(problem: &Problem, nodes: &[Point], abs: &[[f64; 3]], cost: &Objectives) -> f64 {
+    if feasible(cost) {
+        return 0.0;
+    }
+    let total = threat_depth(problem, abs)
+        + zone_depth(problem, abs)
+        + shortness(abs, problem.r_min)
+        + altitude_excess(problem, nodes, abs);
+    // NaN (from NaN coordinates) ranks last; a path infeasible by a
+    // constraint it only touches still ranks behind every feasible one.
+    if total.is_nan() {
+        f64::INFINITY
+    } else {
+        total.max(f64::MIN_POSITIVE)
+    }
+}
+
+/// Sum over segment-threat pairs of `D + R - d` where it is positive.
+pub fn threat_depth(problem: &Problem, abs: &[[f64; 3]]) -> f64 {
+    let mut sum = 0.0;
+    for t in &problem.threats {
+        let collide = problem.uav_size + t.radius;
+        for w in abs.windows(2) {
+            let d = distance_to_segment(t.x, t.y, w[0], w[1]);
+            sum += (collide - d).max(0.0);
+        }
+    }
+    sum
+}
+
+/// Sum over segment-zone pairs of `D - g` where it is positive (`g` the
+/// zone's gap to the segment, a circle's `d - R`).
+pub fn zone_depth(problem: &Problem, abs: &[[f64; 3]]) -> f64 {
+    let size = problem.uav_size;
+    let mut sum = 0.0;
+    for (zone, _) in problem.zones.with_boxes() {
+        for w in abs.windows(2) {
+            let g = match *zone {
+                Zone::Circle { x, y, radius } => distance_to_segment(x, y, w[0], w[1]) - radius,
+                Zone::Polygon { .. } => zone.gap(w[0], w[1]),
+            };
+            sum += (size - g).max(0.0);
+        }
+    }
+    sum
+}
+
+/// Sum over segments (3D, as F1 measures them) of `r_min - length` where
+/// it is positive.
+pub fn shortness(abs: &[[f64; 3]], r_min: f64) -> f64 {
+    abs.windows(2)
+        .map(|w| {
+            let d = [w[1][0] - w[0][0], w[1][1] - w[0][1], w[1][2] - w[0][2]];
+            let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            (r_min - len).max(0.0)
+        })
+        .sum()
+}
+
+/// How far the path leaves the altitude band: at the interior nodes
+/// ([`TerrainCheck::Nodes`]) or along every segment
+/// ([`TerrainCheck::Segments`], the lowest and the highest point above
+/// ground of each).
+pub fn altitude_excess(problem: &Problem, nodes: &[Point], abs: &[[f64; 3]]) -> f64 {
+    let [lo, hi] = problem.bounds.h;
+    let outside = |h: f64| (lo - h).max(0.0) + (h - hi).max(0.0);
+    match problem.terrain_check {
+        TerrainCheck::Nodes => nodes.iter().map(|p| outside(p[2])).sum(),
+        TerrainCheck::Segments => abs
+            .windows(2)
+            .map(|w| {
+                let c = problem.terrain.segment_clearance(w[0], w[1]);
+                (lo - c.min).max(0.0) + (c.max - hi).max(0.0)
+            })
+            .sum(),
+    }
+}
