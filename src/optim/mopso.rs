@@ -80,7 +80,10 @@ pub fn keep_constrained(
     old_v: f64,
     rng: &mut impl Rng,
 ) -> bool {
-    if new_v > 0.0 && old_v > 0.0 && new_v != old_v {
+    // Violation 0 is feasible: this decides feasible against infeasible
+    // too, which domination does not when the infeasible path is infinite
+    // in one objective and better in another.
+    if new_v != old_v {
         new_v < old_v
     } else {
         keep_new(new, old, rng)
