@@ -14,10 +14,13 @@
 //!   at most `D` (a circle zone as a threat of its radius);
 //! - **short segments**: `r_min - |segment|` for every segment shorter than
 //!   `r_min` (F1);
-//! - **altitude band**: with [`TerrainCheck::Nodes`], `h_min - h` or
-//!   `h - h_max` for every interior node outside the band (below the ground
-//!   is below `h_min`); with [`TerrainCheck::Segments`], the same of the
-//!   lowest and highest point above ground along every segment.
+//! - **altitude band**: `h_min - h` or `h - h_max` for every interior node
+//!   outside the band (below the ground is below `h_min`); with
+//!   [`TerrainCheck::Segments`], when every term so far is zero (the path
+//!   is infeasible along its segments only), the same of the lowest and
+//!   highest point above ground along every segment instead. As in
+//!   [`Problem::evaluate`], the ground is walked only for a path that is
+//!   otherwise feasible: the walk is most of an evaluation's time.
 //!
 //! Every term is zero for a feasible path and the sum is positive for an
 //! infeasible one (a path on the very boundary of a constraint, whose depth
@@ -39,10 +42,13 @@ pub fn violation(problem: &Problem, nodes: &[Point], abs: &[[f64; 3]], cost: &Ob
     if feasible(cost) {
         return 0.0;
     }
-    let total = threat_depth(problem, abs)
+    let mut total = threat_depth(problem, abs)
         + zone_depth(problem, abs)
         + shortness(abs, problem.r_min)
-        + altitude_excess(problem, nodes, abs);
+        + node_excess(problem, nodes);
+    if total == 0.0 && problem.terrain_check == TerrainCheck::Segments {
+        total = segment_excess(problem, abs);
+    }
     // NaN (from NaN coordinates) ranks last; a path infeasible by a
     // constraint it only touches still ranks behind every feasible one.
     if total.is_nan() {
@@ -94,21 +100,23 @@ pub fn shortness(abs: &[[f64; 3]], r_min: f64) -> f64 {
         .sum()
 }
 
-/// How far the path leaves the altitude band: at the interior nodes
-/// ([`TerrainCheck::Nodes`]) or along every segment
-/// ([`TerrainCheck::Segments`], the lowest and the highest point above
-/// ground of each).
-pub fn altitude_excess(problem: &Problem, nodes: &[Point], abs: &[[f64; 3]]) -> f64 {
+/// How far the interior nodes leave the altitude band.
+pub fn node_excess(problem: &Problem, nodes: &[Point]) -> f64 {
     let [lo, hi] = problem.bounds.h;
-    let outside = |h: f64| (lo - h).max(0.0) + (h - hi).max(0.0);
-    match problem.terrain_check {
-        TerrainCheck::Nodes => nodes.iter().map(|p| outside(p[2])).sum(),
-        TerrainCheck::Segments => abs
-            .windows(2)
-            .map(|w| {
-                let c = problem.terrain.segment_clearance(w[0], w[1]);
-                (lo - c.min).max(0.0) + (c.max - hi).max(0.0)
-            })
-            .sum(),
-    }
+    nodes
+        .iter()
+        .map(|p| (lo - p[2]).max(0.0) + (p[2] - hi).max(0.0))
+        .sum()
+}
+
+/// How far the path leaves the altitude band along its segments: the
+/// lowest and the highest point above ground of each.
+pub fn segment_excess(problem: &Problem, abs: &[[f64; 3]]) -> f64 {
+    let [lo, hi] = problem.bounds.h;
+    abs.windows(2)
+        .map(|w| {
+            let c = problem.terrain.segment_clearance(w[0], w[1]);
+            (lo - c.min).max(0.0) + (c.max - hi).max(0.0)
+        })
+        .sum()
 }

@@ -94,16 +94,15 @@ fn a_short_segment_violates_by_what_it_lacks() {
 fn a_node_out_of_the_band_violates_by_its_distance_from_it() {
     let nodes = flat(vec![], TerrainCheck::Nodes);
     let segments = flat(vec![], TerrainCheck::Segments);
-    // 5 m above ground: 5 below the band's 10.
+    // 5 m above ground: 5 below the band's 10. A node out of the band
+    // counts the same along segments (the ground is not walked for it).
     let (cost, v) = measure(&nodes, [50.0, 50.0, 5.0]);
     assert_eq!(cost[2], f64::INFINITY);
     assert!(close(v, 5.0), "{v}");
-    // Along segments: each of the two segments reaches 5 m at the node
-    // (flat ground, height linear along it): 5 + 5.
-    assert!(close(measure(&segments, [50.0, 50.0, 5.0]).1, 10.0));
-    // 60 m: 10 above the band's 50; along segments 10 + 10.
+    assert!(close(measure(&segments, [50.0, 50.0, 5.0]).1, 5.0));
+    // 60 m: 10 above the band's 50.
     assert!(close(measure(&nodes, [50.0, 50.0, 60.0]).1, 10.0));
-    assert!(close(measure(&segments, [50.0, 50.0, 60.0]).1, 20.0));
+    assert!(close(measure(&segments, [50.0, 50.0, 60.0]).1, 10.0));
     // 3 m under the ground: 13 below the band.
     assert!(close(measure(&nodes, [50.0, 50.0, -3.0]).1, 13.0));
 }
