@@ -28,8 +28,8 @@
 //! infeasible paths ([`crate::optim::Evaluator::violation`]), so the
 //! feasible hot path pays nothing for it.
 
-use crate::path::Point;
 use crate::pareto::feasible;
+use crate::path::Point;
 use crate::problem::{Objectives, Problem, TerrainCheck, distance_to_segment};
 use crate::zones::Zone;
 

@@ -56,7 +56,14 @@ fn close(a: f64, b: f64) -> bool {
 fn a_feasible_path_violates_nothing() {
     // Threat of radius 5 at (50, 60): 10 from the straight path, outside
     // the collision distance D + R = 6 (inside the danger zone, so F2 > 0).
-    let p = flat(vec![Threat { x: 50.0, y: 60.0, radius: 5.0 }], TerrainCheck::Nodes);
+    let p = flat(
+        vec![Threat {
+            x: 50.0,
+            y: 60.0,
+            radius: 5.0,
+        }],
+        TerrainCheck::Nodes,
+    );
     let (cost, v) = measure(&p, [50.0, 50.0, 30.0]);
     assert!(feasible(&cost) && cost[1] > 0.0, "{cost:?}");
     assert_eq!(v, 0.0);
@@ -67,17 +74,38 @@ fn a_path_through_a_threat_violates_by_its_depth() {
     // Threat of radius 5 at (50, 53): both segments (y = 50, x from 0 to
     // 50 and 50 to 100) pass 3 from its axis, 6 - 3 = 3 inside the
     // collision distance each: 6 in all.
-    let p = flat(vec![Threat { x: 50.0, y: 53.0, radius: 5.0 }], TerrainCheck::Nodes);
+    let p = flat(
+        vec![Threat {
+            x: 50.0,
+            y: 53.0,
+            radius: 5.0,
+        }],
+        TerrainCheck::Nodes,
+    );
     let (cost, v) = measure(&p, [50.0, 50.0, 30.0]);
     assert_eq!(cost[1], f64::INFINITY);
     assert!(close(v, 6.0), "{v}");
     // Deeper: the axis on the path, 6 per segment.
-    let p = flat(vec![Threat { x: 50.0, y: 50.0, radius: 5.0 }], TerrainCheck::Nodes);
+    let p = flat(
+        vec![Threat {
+            x: 50.0,
+            y: 50.0,
+            radius: 5.0,
+        }],
+        TerrainCheck::Nodes,
+    );
     assert!(close(measure(&p, [50.0, 50.0, 30.0]).1, 12.0));
     // A threat the second segment only grazes: (80, 54.5) is 4.5 from
     // the line y = 50 (1.5 deep) for the second segment; the first ends
     // at x = 50, sqrt(30^2 + 4.5^2) away: 1.5 in all.
-    let p = flat(vec![Threat { x: 80.0, y: 54.5, radius: 5.0 }], TerrainCheck::Nodes);
+    let p = flat(
+        vec![Threat {
+            x: 80.0,
+            y: 54.5,
+            radius: 5.0,
+        }],
+        TerrainCheck::Nodes,
+    );
     assert!(close(measure(&p, [50.0, 50.0, 30.0]).1, 1.5));
 }
 
@@ -112,7 +140,14 @@ fn violations_add_up() {
     // Node at (20, 50, 5): short by 40/3, 5 below the band, and a threat
     // of radius 5 at (10, 51) 1 from the first segment (5 deep; the second
     // segment, from x = 20, is sqrt(100 + 1) away, outside 6).
-    let p = flat(vec![Threat { x: 10.0, y: 51.0, radius: 5.0 }], TerrainCheck::Nodes);
+    let p = flat(
+        vec![Threat {
+            x: 10.0,
+            y: 51.0,
+            radius: 5.0,
+        }],
+        TerrainCheck::Nodes,
+    );
     let (_, v) = measure(&p, [20.0, 50.0, 5.0]);
     // The 3D lengths: the first segment from (0, 50, 30) to (20, 50, 5) is
     // sqrt(400 + 625) = 32.02 (short by 100/3 - 32.02), the second
@@ -200,12 +235,8 @@ fn violation_is_zero_exactly_for_the_paths_evaluate_calls_feasible() {
             .problem(Some(&data), None)
             .unwrap()
             .with_terrain_check(check);
-        let enc = CartesianEncoding::new(
-            problem.start,
-            problem.goal,
-            problem.nodes,
-            problem.bounds,
-        );
+        let enc =
+            CartesianEncoding::new(problem.start, problem.goal, problem.nodes, problem.bounds);
         let eval = Evaluator {
             problem: &problem,
             encoding: &enc,

@@ -171,7 +171,7 @@ impl Score {
     }
 
     /// Total order, best first (for sorting and extremes).
-    pub fn cmp(&self, other: &Score) -> std::cmp::Ordering {
+    pub fn order(&self, other: &Score) -> std::cmp::Ordering {
         self.violation
             .total_cmp(&other.violation)
             .then(self.f.total_cmp(&other.f))
@@ -370,18 +370,27 @@ mod tests {
         assert!(!shallow.better(&shallow));
         assert!(deep.better(&Score::WORST));
         let mut all = [deep, feasible_bad, Score::WORST, shallow, feasible_good];
-        all.sort_by(Score::cmp);
-        assert_eq!(all, [feasible_good, feasible_bad, shallow, deep, Score::WORST]);
+        all.sort_by(Score::order);
+        assert_eq!(
+            all,
+            [feasible_good, feasible_bad, shallow, deep, Score::WORST]
+        );
     }
 
     #[test]
     fn personal_bests_follow_the_better_score() {
         let mut best_x = vec![vec![0.0], vec![1.0]];
-        let mut best_s = vec![Score::new(&[f64::INFINITY; 4], 3.0), Score::new(&[0.1; 4], 0.0)];
+        let mut best_s = vec![
+            Score::new(&[f64::INFINITY; 4], 3.0),
+            Score::new(&[0.1; 4], 0.0),
+        ];
         let x = vec![vec![5.0], vec![6.0]];
         // Particle 0: a shallower infeasible position is taken. Particle 1:
         // an infeasible one never replaces a feasible best.
-        let s = [Score::new(&[f64::INFINITY; 4], 1.0), Score::new(&[f64::INFINITY; 4], 0.1)];
+        let s = [
+            Score::new(&[f64::INFINITY; 4], 1.0),
+            Score::new(&[f64::INFINITY; 4], 0.1),
+        ];
         update_personal_bests(&mut best_x, &mut best_s, &x, &s);
         assert_eq!(best_x, vec![vec![5.0], vec![1.0]]);
         assert_eq!(best_s[0].violation, 1.0);

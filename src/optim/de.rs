@@ -140,7 +140,11 @@ impl Optimizer for De<'_> {
         let (cost, violation) = evaluate_scored(&self.eval, &trials);
         self.evaluations += n as u64;
         self.best.offer_all(&trials, &cost);
-        for (i, (u, f)) in trials.into_iter().zip(scores(&cost, &violation)).enumerate() {
+        for (i, (u, f)) in trials
+            .into_iter()
+            .zip(scores(&cost, &violation))
+            .enumerate()
+        {
             if !self.f[i].better(&f) {
                 self.x[i] = u;
                 self.f[i] = f;

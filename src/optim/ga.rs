@@ -10,8 +10,7 @@
 
 use super::baseline::best_path_accessors;
 use super::baseline::{
-    Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, tournament,
-    violations,
+    Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, tournament, violations,
 };
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
@@ -139,9 +138,15 @@ impl Optimizer for Ga<'_> {
         let mut f = scores(&cost, &violation);
         // Elitism: the previous generation's best replaces the worst child
         // unless some child is already as good.
-        let elite = (0..n).min_by(|&a, &b| self.f[a].cmp(&self.f[b])).unwrap_or(0);
-        let worst = (0..n).max_by(|&a, &b| f[a].cmp(&f[b])).unwrap_or(0);
-        let child_best = f.iter().copied().min_by(Score::cmp).unwrap_or(Score::WORST);
+        let elite = (0..n)
+            .min_by(|&a, &b| self.f[a].order(&self.f[b]))
+            .unwrap_or(0);
+        let worst = (0..n).max_by(|&a, &b| f[a].order(&f[b])).unwrap_or(0);
+        let child_best = f
+            .iter()
+            .copied()
+            .min_by(Score::order)
+            .unwrap_or(Score::WORST);
         if self.f[elite].better(&child_best) {
             children[worst] = self.x[elite].clone();
             f[worst] = self.f[elite];

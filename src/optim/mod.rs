@@ -145,8 +145,7 @@ impl Evaluator<'_> {
             return 0.0;
         }
         self.encoding.decode(x, &mut scratch.nodes);
-        self.problem
-            .absolute_path(&scratch.nodes, &mut scratch.abs);
+        self.problem.absolute_path(&scratch.nodes, &mut scratch.abs);
         crate::violation::violation(self.problem, &scratch.nodes, &scratch.abs, cost)
     }
 }

@@ -215,7 +215,12 @@ impl Optimizer for Mopso<'_> {
             .collect();
         let (trial_cost, trial_violation) = evaluate_scored(&self.eval, &trial);
         self.evaluations += trial.len() as u64;
-        for (((&i, m), c), v) in mutants.iter().zip(trial).zip(trial_cost).zip(trial_violation) {
+        for (((&i, m), c), v) in mutants
+            .iter()
+            .zip(trial)
+            .zip(trial_cost)
+            .zip(trial_violation)
+        {
             if keep_constrained(&c, v, &self.cost[i], self.violation[i], &mut rng) {
                 self.x[i] = m;
                 self.cost[i] = c;
@@ -295,7 +300,13 @@ mod tests {
             assert!(keep_constrained(&good, 0.0, &bad, 5.0, &mut rng));
             assert!(!keep_constrained(&bad, 0.1, &good, 0.0, &mut rng));
             // Two infeasible: the smaller violation, whatever the objectives.
-            assert!(keep_constrained(&bad, 1.0, &[0.0, INF, 0.0, 0.0], 2.0, &mut rng));
+            assert!(keep_constrained(
+                &bad,
+                1.0,
+                &[0.0, INF, 0.0, 0.0],
+                2.0,
+                &mut rng
+            ));
             assert!(!keep_constrained(&bad, 3.0, &bad, 2.0, &mut rng));
             // Two feasible: domination.
             assert!(keep_constrained(&good, 0.0, &worse, 0.0, &mut rng));
