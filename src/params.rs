@@ -66,7 +66,8 @@ pub struct Params {
     pub nodes: Option<usize>,
     /// Population of every baseline (not NMOPSO's swarm, which is
     /// `particles`); `None` gives each baseline its default: `particles`,
-    /// but NSGA-II's own [`crate::optim::algorithm::NSGA2_POPULATION`].
+    /// but NSGA-II's own [`crate::optim::algorithm::NSGA2_POPULATION`] (or
+    /// `particles` if fewer).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub population: Option<usize>,
     /// Initial inertia weight.

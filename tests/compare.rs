@@ -259,7 +259,8 @@ fn a_run_with_nothing_feasible_writes_an_empty_front_and_the_tables_say_so() {
         std::fs::read_to_string(out.join("christmas-4/pso.seed1.front.json")).expect("front");
     assert!(text.contains("\"solutions\": []"));
     let md = std::fs::read_to_string(out.join("compare.md")).expect("md");
-    assert!(md.contains("| PSO | cartesian | 0/1 |"), "{md}");
+    // Population 2 (`--particles 2`), no feasible run of 1.
+    assert!(md.contains("| PSO | cartesian | 2 | 0/1 |"), "{md}");
     assert!(md.contains("no feasible path"));
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -47,7 +47,8 @@ pub struct ParamArgs {
     pub particles: Option<usize>,
     /// Population of every baseline (GA, DE, ABC's colony, PSO, QPSO,
     /// theta-PSO, MOPSO, PESA-II's internal population, NSGA-II); NMOPSO's
-    /// swarm is --particles [default: --particles, NSGA-II 50].
+    /// swarm is --particles [default: --particles; NSGA-II 50, or
+    /// --particles if fewer].
     #[arg(long)]
     pub population: Option<usize>,
     /// Iterations [default: 500].

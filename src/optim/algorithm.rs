@@ -274,7 +274,8 @@ pub fn run_algorithm(
 pub const NSGA2_POPULATION: usize = 50;
 
 /// The population of the baseline `a` at `p`: `population` if given, else
-/// `particles` (NSGA-II: [`NSGA2_POPULATION`]); NMOPSO's is `particles`.
+/// `particles` (NSGA-II: [`NSGA2_POPULATION`], or `particles` if fewer);
+/// NMOPSO's is `particles`.
 /// ABC's is its colony (employed and onlooker bees), at least 4 as DE's;
 /// GA's at least 2.
 pub fn population(a: Algorithm, p: &Params) -> usize {
@@ -285,7 +286,7 @@ pub fn population(a: Algorithm, p: &Params) -> usize {
         (Algorithm::Abc | Algorithm::De, n) => n.unwrap_or(p.particles).max(4),
         (Algorithm::Ga, n) => n.unwrap_or(p.particles).max(2),
         (_, Some(n)) => n,
-        (Algorithm::Nsga2, None) => NSGA2_POPULATION,
+        (Algorithm::Nsga2, None) => NSGA2_POPULATION.min(p.particles),
         (_, None) => p.particles,
     }
 }
