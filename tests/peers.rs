@@ -73,9 +73,9 @@ fn violation_is_zero_exactly_for_feasible_paths_and_measures_the_rest() {
     // 2. Round the threats by the bottom and right edges at 17.5 m
     //    (tests/evaluate.rs shows it feasible): 0.
     let around = [[50.0, 5.0, 17.5], [95.0, 5.0, 17.5], [95.0, 50.0, 17.5]];
-    // 3. Its middle node at 40 m, 10 above the band: the node is 10 out,
-    //    and along each of its two segments (straight lines over flat
-    //    ground) the highest point is that node, 10 out again: 30.
+    // 3. Its middle node at 40 m, 10 above the band: the node is 10 out.
+    //    The ground along the segments is walked only for a path feasible
+    //    at its nodes (src/violation.rs), so that is all: 10.
     let high = [[50.0, 5.0, 17.5], [95.0, 5.0, 40.0], [95.0, 50.0, 17.5]];
     // 4. Its first node twice: one segment of length 0, r_min short.
     let twice = [
@@ -104,7 +104,7 @@ fn violation_is_zero_exactly_for_feasible_paths_and_measures_the_rest() {
         v[0]
     );
     assert_eq!(v[1], 0.0);
-    assert!((v[2] - 30.0).abs() < 1e-9, "{}", v[2]);
+    assert!((v[2] - 10.0).abs() < 1e-9, "{}", v[2]);
     assert!((v[3] - r_min).abs() < 1e-9, "{} against {r_min}", v[3]);
     // Without the flag the entries are as they were: no violation.
     let plain = evaluate(&paths, &[]);

@@ -16,18 +16,18 @@
 //! through it (scripts/peers/) is scored on the same terms.
 //!
 //! With `--violation` each entry also has `"violation"`, how far the path
-//! is from feasible (see [`violation`]): 0 exactly when `feasible` is true,
-//! positive otherwise, for a constrained optimiser to rank infeasible paths
-//! by.
+//! is from feasible ([`crate::violation`], the measure the baselines rank
+//! infeasible paths by): 0 exactly when `feasible` is true, positive
+//! otherwise, for a constrained optimiser to rank infeasible paths by.
 
 use crate::cartesian::CartesianEncoding;
 use crate::front::write_atomic;
 use crate::optim::Evaluator;
 use crate::params::Params;
 use crate::path::{Encoding, NavEncoding, Point};
-use crate::problem::{Problem, Scratch, TerrainCheck, distance_to_segment};
+use crate::problem::Scratch;
 use crate::scenario::Source;
-use crate::zones::Zone;
+use crate::violation::violation;
 use crate::{Error, Result};
 use clap::Args;
 use serde::Deserialize;
@@ -149,15 +149,10 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
             "feasible": feasible,
         });
         if args.violation {
-            let v = violation(&problem, &held, &scratch.abs);
-            // Tied to the verdict: a path on a constraint's edge (a segment
-            // exactly r_min long, exactly D + R from an axis) is infeasible
-            // by the objectives with nothing to measure.
-            entry["violation"] = json!(match (feasible, v > 0.0) {
-                (true, _) => 0.0,
-                (false, true) => v,
-                (false, false) => f64::MIN_POSITIVE,
-            });
+            // The baselines' measure: 0 exactly when feasible, and a path
+            // on a constraint's edge (a segment exactly r_min long, exactly
+            // D + R from an axis) counts the smallest positive number.
+            entry["violation"] = json!(violation(&problem, &held, &scratch.abs, &cost));
         }
         out.push(entry);
     }
@@ -171,47 +166,3 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     }
 }
 
-/// How far the path through the interior `nodes` (`abs`: start, nodes and
-/// goal as `[x, y, z_abs]`, as [`Problem::evaluate`] left them) is from
-/// feasible: the sum of every amount by which it breaks a constraint of
-/// F1..F3, each in the frame's own units:
-///
-/// - `r_min - |segment|` for each segment shorter than `r_min` (F1);
-/// - `S + R - d` for each segment-threat pair whose horizontal distance `d`
-///   to the threat's axis is at most `S + R` (F2), and `S - g` for each
-///   segment whose gap `g` to a no-fly zone is at most `S`;
-/// - how far each node is below or above the altitude band (F3), and with
-///   the terrain checked along the segments, how far each segment's lowest
-///   and highest points above ground are outside it.
-///
-/// Zero for a feasible path; the caller ties the zero to the verdict.
-pub fn violation(problem: &Problem, nodes: &[Point], abs: &[[f64; 3]]) -> f64 {
-    let outside = |lo: f64, hi: f64, v: f64| (lo - v).max(0.0) + (v - hi).max(0.0);
-    let [h_min, h_max] = problem.bounds.h;
-    let size = problem.uav_size;
-    let mut v = 0.0;
-    for w in abs.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
-        v += (problem.r_min - len).max(0.0);
-        for t in &problem.threats {
-            v += (size + t.radius - distance_to_segment(t.x, t.y, a, b)).max(0.0);
-        }
-        for (zone, _) in problem.zones.with_boxes() {
-            v += match *zone {
-                Zone::Circle { x, y, radius } => {
-                    (size + radius - distance_to_segment(x, y, a, b)).max(0.0)
-                }
-                Zone::Polygon { .. } => (size - zone.gap(a, b)).max(0.0),
-            };
-        }
-        if problem.terrain_check == TerrainCheck::Segments {
-            let c = problem.terrain.segment_clearance(a, b);
-            v += outside(h_min, h_max, c.min) + outside(h_min, h_max, c.max);
-        }
-    }
-    v + nodes
-        .iter()
-        .map(|p| outside(h_min, h_max, p[2]))
-        .sum::<f64>()
-}
