@@ -7,8 +7,6 @@
 
 use nalgebra::Vector3;
 
-use crate::fastmath;
-
 /// A point `(x, y, h)`: horizontal position and height above ground.
 pub type Point = [f64; 3];
 
@@ -75,12 +73,11 @@ pub fn segment_limits(start: Point, goal: Point, n: usize) -> [f64; 2] {
     [r_max / 9.0, r_max]
 }
 
-/// `Rz(psi) Ry(-theta)` multiplied out, row-major, one matrix product per
-/// step; the sines and cosines are [`fastmath::sin_cos`]'s.
+/// `Rz(psi) Ry(-theta)` multiplied out, row-major, one matrix product per step.
 #[inline]
 fn turn_then_climb(psi: f64, theta: f64) -> [[f64; 3]; 3] {
-    let (sp, cp) = fastmath::sin_cos(psi);
-    let (st, ct) = fastmath::sin_cos(theta);
+    let (sp, cp) = psi.sin_cos();
+    let (st, ct) = theta.sin_cos();
     [
         [cp * ct, -sp, -cp * st],
         [sp * ct, cp, -sp * st],

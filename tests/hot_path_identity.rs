@@ -94,8 +94,8 @@ fn reference(problem: &Problem, nodes: &[Point]) -> [f64; 4] {
 /// The chain as it was written with nalgebra before the hand-written product.
 fn nalgebra_decode(start: Point, goal: Point, bounds: Bounds, x: &[f64]) -> Vec<Point> {
     let turn_then_climb = |psi: f64, theta: f64| {
-        let (sp, cp) = nmopso::fastmath::sin_cos(psi);
-        let (st, ct) = nmopso::fastmath::sin_cos(theta);
+        let (sp, cp) = psi.sin_cos();
+        let (st, ct) = theta.sin_cos();
         Matrix3::new(cp * ct, -sp, -cp * st, sp * ct, cp, -sp * st, st, 0.0, ct)
     };
     let s = Vector3::from(start);
