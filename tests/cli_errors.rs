@@ -811,7 +811,7 @@ fn dem_not_found_lists_every_place_searched() {
     }
     assert!(
         !line.contains("shared"),
-        "no ../shared/data any more: {line}"
+        "no place beyond the searched ones (the old sibling data directory): {line}"
     );
     sb.assert_no_output();
 }

@@ -165,4 +165,3 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         }
     }
 }
-
