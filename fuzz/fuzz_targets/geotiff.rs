@@ -3,7 +3,9 @@
 //! Errors are fine; a panic, a hang or a blow-up of memory is a crash.
 #![cfg_attr(fuzzing, no_main)]
 
-use std::path::PathBuf;
+#[path = "../src/scratch.rs"]
+mod scratch;
+use scratch::scratch;
 
 /// Run `data` through the reader (also called by tests/fuzz_corpus.rs).
 pub fn check(data: &[u8]) {
@@ -17,26 +19,6 @@ pub fn check(data: &[u8]) {
         assert!(dem.height_at(x, y).is_finite());
     }
     let _ = dem.segment_clearance([1.0, 1.0, 0.0], [c, r, 100.0]);
-}
-
-/// `data` written to `name` in a directory of this process and thread alone
-/// (the readers take paths), which holds nothing else the reader could find.
-fn scratch(name: &str, data: &[u8]) -> PathBuf {
-    let base = if std::path::Path::new("/dev/shm").is_dir() {
-        PathBuf::from("/dev/shm")
-    } else {
-        std::env::temp_dir()
-    };
-    let thread = format!("{:?}", std::thread::current().id());
-    let dir = base.join(format!(
-        "nmopso-fuzz-{}-{}",
-        std::process::id(),
-        thread.trim_start_matches("ThreadId(").trim_end_matches(')')
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, data).unwrap();
-    path
 }
 
 #[cfg(fuzzing)]
