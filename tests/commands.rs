@@ -5,26 +5,9 @@
 
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn nmopso(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nmopso"))
-        .current_dir(dir)
-        .env_remove("NMOPSO_DATA_DIR")
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn ok(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "exit {:?}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).to_string()
-}
+mod common;
+use common::{nmopso, ok};
 
 fn read(path: &Path) -> Value {
     serde_json::from_slice(&std::fs::read(path).expect("file")).expect("JSON")

@@ -7,26 +7,10 @@
 
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn nmopso(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nmopso"))
-        .current_dir(dir)
-        .env_remove("NMOPSO_DATA_DIR")
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn ok(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "exit {:?}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).to_string()
-}
+mod common;
+use common::{nmopso, ok};
 
 /// Exit code and stderr of a run that must fail with one line.
 fn fails(out: &Output) -> (i32, String) {
