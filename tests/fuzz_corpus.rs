@@ -6,6 +6,9 @@
 
 // The targets' `cfg(fuzzing)` is set by cargo-fuzz, unknown here.
 #![allow(unexpected_cfgs)]
+// Each target is a crate of its own under cargo-fuzz and includes
+// fuzz/src/scratch.rs itself; here the four targets share one crate.
+#![allow(clippy::duplicate_mod)]
 
 use std::path::Path;
 
