@@ -35,14 +35,7 @@ pub fn evaluate_scored(eval: &Evaluator, xs: &[Vec<f64>]) -> (Vec<Objectives>, V
     let nodes = eval.encoding.nodes();
     xs.par_iter()
         .with_min_len(8)
-        .map_init(
-            || Scratch::new(nodes),
-            |s, x| {
-                let cost = eval.cost(x, s);
-                let v = eval.violation(x, &cost, s);
-                (cost, v)
-            },
-        )
+        .map_init(|| Scratch::new(nodes), |s, x| eval.cost_and_violation(x, s))
         .unzip()
 }
 

@@ -137,6 +137,15 @@ impl Evaluator<'_> {
         self.problem.evaluate(&scratch.nodes, &mut scratch.abs)
     }
 
+    /// [`Evaluator::cost`] of `x` and its degree of constraint violation
+    /// ([`crate::violation::violation`], from the path `cost` left in
+    /// `scratch`: nothing decoded twice, nothing computed for a feasible one).
+    pub fn cost_and_violation(&self, x: &[f64], scratch: &mut Scratch) -> (Objectives, f64) {
+        let cost = self.cost(x, scratch);
+        let v = crate::violation::violation(self.problem, &scratch.nodes, &scratch.abs, &cost);
+        (cost, v)
+    }
+
     /// The degree of constraint violation of `x`, whose objectives are
     /// `cost` ([`crate::violation::violation`]): 0, with nothing computed,
     /// when `cost` is feasible.
