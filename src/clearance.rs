@@ -859,7 +859,7 @@ mod tests {
         let dem = Dem::from_heights(c, r, heights, [5.0, 5.0], [0.0, 0.0]);
         let (mut passed, mut failed) = (0, 0);
         for n in 0..20_000 {
-            let point = |rng: &mut rand_chacha::ChaCha8Rng| {
+            let point = |rng: &mut crate::optim::Stream| {
                 let (x, y) = if n % 5 == 0 {
                     // On cell boundaries and centres, and axis-parallel runs.
                     (

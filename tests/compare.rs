@@ -6,6 +6,9 @@
 //! count, and bad input fails with exit code 2 and one line.
 
 use nmopso::front::FrontFile;
+use nmopso::optim::baseline::initial_population;
+use nmopso::optim::{Algorithm, Evaluator};
+use nmopso::params::Params;
 use nmopso::pareto::dominates;
 use nmopso::problem::{Problem, distance_to_segment};
 use nmopso::scenario::Source;
@@ -105,6 +108,26 @@ fn assert_feasible(front: &FrontFile, p: &Problem) {
     }
 }
 
+/// Cost-function calls of the initial population of baseline `name` in a
+/// run of [`SMALL`] on `p` (12 paths, 6 food sources for ABC), drawn again
+/// until one is feasible.
+fn initial_evaluations(p: &Problem, name: &str, seed: u64) -> u64 {
+    let algorithm = Algorithm::from_name(name).expect("an algorithm");
+    let params = Params {
+        particles: 12,
+        ..Params::default()
+    };
+    let encoding = algorithm.encoding(p, &params);
+    let eval = Evaluator {
+        problem: p,
+        encoding: encoding.as_ref(),
+    };
+    let n = if name == "abc" { 6 } else { 12 };
+    let mut spent = 0;
+    initial_population(&eval, n, params.init_attempts, seed, &mut spent).expect("feasible");
+    spent
+}
+
 const SMALL: [&str; 4] = ["--particles", "12", "--iterations", "15"];
 
 #[test]
@@ -170,11 +193,16 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
                 // mutations. The others stop at the first iteration past the
                 // budget, or at their planned iterations (MOPSO's include an
                 // expected number of mutations).
+                // An initial population redrawn past the budget (christmas-3
+                // seed 1: 29 draws of 12 Cartesian paths before one is
+                // feasible) leaves no iteration to run.
                 let e = front.evaluations;
                 if name.starts_with("nmopso") && name != "nmopso-no-mutation" {
                     assert!((12 + 12 * 15..=12 + 2 * 12 * 15).contains(&e), "{name} {e}");
                 } else {
-                    assert!((230..=254 + 2 * 12).contains(&e), "{name} {e}");
+                    let init = initial_evaluations(&p, name, seed);
+                    let budget = 254.max(init);
+                    assert!((230..=budget + 2 * 12).contains(&e), "{name} {e} {init}");
                 }
                 if !nav && !["mopso", "nsga2", "pesa2"].contains(&name) {
                     assert!(front.solutions.len() <= 1);

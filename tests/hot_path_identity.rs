@@ -151,6 +151,10 @@ fn evaluate_and_decode_match_the_reference_bit_for_bit() {
             std::f64::consts::FRAC_PI_4,
             std::f64::consts::FRAC_PI_4,
         );
+        // Steered vectors (as the planner starts a segments run) climb to
+        // the middle of the band: among uniform ones a feasible path along
+        // the segments is rare.
+        let steered = enc.clone().steered();
         let (lo, hi) = (enc.lower(), enc.upper());
         let mut rng = stream(7, 0, 0);
         let mut nodes = vec![[0.0; 3]; enc.nodes()];
@@ -160,7 +164,7 @@ fn evaluate_and_decode_match_the_reference_bit_for_bit() {
             // Every fourth vector pushes components past their bounds, so
             // nodes pile up on the map's edge: repeated points, zero segments.
             let stretch = if i % 4 == 0 { 3.0 } else { 1.0 };
-            let x: Vec<f64> = lo
+            let mut x: Vec<f64> = lo
                 .iter()
                 .zip(hi)
                 .map(|(&a, &b)| {
@@ -168,6 +172,9 @@ fn evaluate_and_decode_match_the_reference_bit_for_bit() {
                     mid + stretch * (b - a) * (rng.random::<f64>() - 0.5)
                 })
                 .collect();
+            if i % 4 == 2 {
+                steered.arrange(&mut x);
+            }
             enc.decode(&x, &mut nodes);
             assert_eq!(
                 nodes,

@@ -390,20 +390,40 @@ fn export_refuses_a_path_below_the_uav_size_and_warns_out_of_the_band() {
     };
     std::fs::write(dir.join("nodes.json"), scenario(Some("nodes"))).unwrap();
     std::fs::write(dir.join("segments.json"), scenario(None)).unwrap();
-    plan(dir, "nodes.json", "n.front.json", false);
     plan(dir, "segments.json", "s.front.json", false);
-    let front = read_json(&dir.join("n.front.json"));
+    // The fixture: a nodes front with a path below the UAV size (1 pixel of
+    // 5 m). Most seeds give one (seeds 2..5 of this version: 31 to 50 of
+    // their paths), some do not (seed 1: its lowest is 14 m), so take the
+    // first seed that does.
+    let lowest = |front: &Value| {
+        let sols = front["solutions"].as_array().unwrap();
+        (0..sols.len())
+            .min_by(|&a, &b| {
+                let c = |i: usize| f(&sols[i]["min_clearance"]);
+                c(a).total_cmp(&c(b))
+            })
+            .unwrap()
+    };
+    let front = (1..=5)
+        .map(|seed| {
+            let seed = seed.to_string();
+            let args = [
+                "plan",
+                "nodes.json",
+                "--quiet",
+                "--out",
+                "n.front.json",
+                "--seed",
+                &seed,
+            ];
+            ok(&run(dir, &args));
+            read_json(&dir.join("n.front.json"))
+        })
+        .find(|front| f(&front["solutions"][lowest(front)]["min_clearance"]) < 5.0)
+        .expect("a nodes front with a path below 5 m in seeds 1..5");
     let sols = front["solutions"].as_array().unwrap();
     let clearance = |i: usize| f(&sols[i]["min_clearance"]);
-    // The UAV size is 1 pixel of 5 m.
-    let low = (0..sols.len())
-        .min_by(|&a, &b| clearance(a).total_cmp(&clearance(b)))
-        .unwrap();
-    assert!(
-        clearance(low) < 5.0,
-        "no path below 5 m: {}",
-        clearance(low)
-    );
+    let low = lowest(&front);
     let index = format!("index:{low}");
     let export = |pick: &str, extra: &[&str]| {
         let mut args = vec![

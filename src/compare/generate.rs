@@ -3,10 +3,11 @@
 //! the two Christmas Island DEMs, start and goal far apart. Scenario `k`
 //! is a pure function of `k`.
 
-use crate::optim::stream;
+use crate::optim::stream_key;
 use crate::problem::{TerrainCheck, Threat};
 use crate::scenario::{Position, Scenario, ThreatSpec, builtin};
-use rand::Rng;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 /// Threat radii are drawn from this range (frame units, DEM cells), the
 /// Christmas scenarios' 40 to 80.
@@ -31,8 +32,10 @@ pub fn generate(k: u64) -> Scenario {
         "christmas-3"
     };
     let mut s = builtin(base).expect("the Christmas scenarios are built in");
-    let mut rng = stream(k, 0, 0);
-    let corner = |rng: &mut rand_chacha::ChaCha8Rng, cx: f64, cy: f64| {
+    // ChaCha8, as when the generator was written: scenario K stays the same
+    // whatever generator the runs use.
+    let mut rng = ChaCha8Rng::seed_from_u64(stream_key(k, 0, 0));
+    let corner = |rng: &mut ChaCha8Rng, cx: f64, cy: f64| {
         let dx: f64 = rng.random_range(20.0..120.0);
         let dy: f64 = rng.random_range(20.0..120.0);
         [

@@ -23,7 +23,7 @@ use crate::path::Encoding;
 use crate::problem::{Objectives, Problem, Scratch};
 use crate::run::{IterationStatus, RunResult};
 use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+use rand_xoshiro::Xoshiro256PlusPlus;
 use std::time::Instant;
 
 pub use algorithm::{Algorithm, run_algorithm};
@@ -166,9 +166,21 @@ fn splitmix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// The random stream of one (seed, phase, index): phase 0 is initialisation,
-/// phase `t + 1` iteration `t`; the index names a particle or a shared step.
-pub fn stream(seed: u64, phase: u64, index: u64) -> ChaCha8Rng {
-    let key = splitmix64(splitmix64(splitmix64(seed) ^ phase) ^ index.rotate_left(32));
-    ChaCha8Rng::seed_from_u64(key)
+/// The key of the random stream of one (seed, phase, index): phase 0 is
+/// initialisation, phase `t + 1` iteration `t`; the index names a particle or
+/// a shared step.
+pub fn stream_key(seed: u64, phase: u64, index: u64) -> u64 {
+    splitmix64(splitmix64(splitmix64(seed) ^ phase) ^ index.rotate_left(32))
+}
+
+/// The generator of every stream of a run: xoshiro256++ (Blackman and
+/// Vigna), whose state is filled from the key by SplitMix64. A particle
+/// takes a fresh stream every iteration, so seeding and the first draws
+/// must be cheap: ChaCha8 spent about 2,000 instructions per particle step
+/// in its seeding and block refills, xoshiro256++ about 300.
+pub type Stream = Xoshiro256PlusPlus;
+
+/// The random stream of one (seed, phase, index) ([`stream_key`]).
+pub fn stream(seed: u64, phase: u64, index: u64) -> Stream {
+    Stream::seed_from_u64(stream_key(seed, phase, index))
 }
