@@ -228,18 +228,38 @@ impl Repository {
         self.groups.len()
     }
 
+    /// Whether [`Repository::update`] could add a candidate of objectives
+    /// `cost`: it is feasible and no member dominates or equals it. A
+    /// candidate this refuses is refused by the update too, whatever the
+    /// update adds before it: a member that leaves does so for a newcomer
+    /// that dominates it, and so dominates the candidate as well. So the
+    /// swarm can sort out its candidates in parallel, before the sequential
+    /// update, and hand it only those admitted.
+    pub fn admits(&self, cost: &Objectives) -> bool {
+        feasible(cost)
+            && !self
+                .members
+                .iter()
+                .any(|m| dominates(&m.cost, cost) || m.cost == *cost)
+    }
+
     /// Merge `candidates` into the archive one at a time by
     /// [`insert_non_dominated`], rebuild the grid, then while over capacity
     /// delete a member chosen by roulette over cells with weight
-    /// `exp(gamma N_m)`.
+    /// `exp(gamma N_m)`. When no candidate enters, nothing changes (the
+    /// grid of the same members is the same) and nothing is recomputed.
     pub fn update<'a>(
         &mut self,
         candidates: impl IntoIterator<Item = (&'a [f64], &'a Objectives)>,
         gamma: f64,
         rng: &mut impl Rng,
     ) {
+        let mut added = false;
         for (position, cost) in candidates {
-            insert_non_dominated(&mut self.members, position, cost);
+            added |= insert_non_dominated(&mut self.members, position, cost);
+        }
+        if !added {
+            return;
         }
         self.rebuild();
         if self.members.len() > self.capacity {

@@ -27,6 +27,10 @@ struct Particle {
     /// Buffer for the mutant, so mutation does not allocate.
     mutant: Vec<f64>,
     scratch: Scratch,
+    /// Whether the repository the step saw admits the current position
+    /// ([`Repository::admits`]), worked out in the parallel step so the
+    /// sequential update only looks at these.
+    admitted: bool,
 }
 
 /// What the improved NMOPSO (`nmopso`) changes in the paper's algorithm
@@ -191,16 +195,28 @@ impl<'a> Nmopso<'a> {
     /// Merge the swarm's current positions into the repository.
     fn update_repository(&mut self, phase: u64) {
         let mut rng = stream(self.seed, phase, ARCHIVE_STREAM);
-        let candidates = self.particles.iter().map(|p| (p.x.as_slice(), &p.cost));
+        let candidates = self
+            .particles
+            .iter()
+            .filter(|p| p.admitted)
+            .map(|p| (p.x.as_slice(), &p.cost));
         self.repository
             .update(candidates, self.params.gamma, &mut rng);
     }
 }
 
 impl Particle {
-    /// Move by eq. (MOPSO2), evaluate, mutate, update the personal best.
-    /// Returns the number of evaluations made.
+    /// Move by eq. (MOPSO2), evaluate, mutate, update the personal best,
+    /// and note whether the repository admits the new position. Returns the
+    /// number of evaluations made.
     fn step(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut impl Rng) -> u64 {
+        let evaluations = self.move_and_mutate(shared, eval, rng);
+        self.admitted = shared.repository.admits(&self.cost);
+        evaluations
+    }
+
+    /// [`Particle::step`] but the admission.
+    fn move_and_mutate(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut impl Rng) -> u64 {
         let leader = shared
             .repository
             .select_leader(rng)
@@ -378,6 +394,7 @@ impl Optimizer for Nmopso<'_> {
                 cost,
                 best_cost: cost,
                 scratch: Scratch::new(nodes),
+                admitted: true,
             })
             .collect();
         self.update_repository(0);
