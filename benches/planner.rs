@@ -4,10 +4,11 @@
 //! usual lookup (`$NMOPSO_DATA_DIR`, `./data`, the built-in copies).
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use nmopso::optim::{self, Evaluator, Nmopso, Optimizer, stream};
+use nmopso::optim::{self, Algorithm, Evaluator, Nmopso, Optimizer, run_algorithm, stream};
 use nmopso::params::Params;
 use nmopso::path::{Encoding, NavEncoding};
 use nmopso::problem::{Problem, Scratch, TerrainCheck};
+use nmopso::run::Budget;
 use nmopso::scenario::Source;
 use rand::Rng;
 use std::hint::black_box;
@@ -262,6 +263,9 @@ fn iteration(c: &mut Criterion) {
     group.finish();
 }
 
+/// A whole run of `nmopso plan`'s default algorithm and budget (the
+/// improved NMOPSO, paper evaluations), as `plan` runs it: on a worker of a
+/// pool of 1 or 2 threads.
 fn whole_run(c: &mut Criterion) {
     let params = Params::default();
     let mut group = c.benchmark_group("run");
@@ -276,12 +280,19 @@ fn whole_run(c: &mut Criterion) {
         for threads in [1, 2] {
             let pool = pool(threads);
             group.bench_function(
-                format!("{name}/paper budget (100 x 500), {threads} threads"),
+                format!("{name}/plan's default (nmopso, paper budget), {threads} threads"),
                 |b| {
                     b.iter(|| {
                         pool.install(|| {
-                            let mut opt = Nmopso::new(eval, &params, 1);
-                            optim::run(&mut opt, params.iterations, |_| {}).expect("feasible")
+                            run_algorithm(
+                                Algorithm::Nmopso,
+                                eval,
+                                &params,
+                                1,
+                                Budget::Evaluations,
+                                |_, _| {},
+                            )
+                            .expect("feasible")
                         })
                     })
                 },
