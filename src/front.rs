@@ -12,6 +12,7 @@ use crate::run::{AlgorithmRun, Budget};
 use crate::scenario::TerrainSpec;
 use crate::zones::{self, Zone};
 use crate::{Error, Result};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 use std::io::Write;
@@ -190,11 +191,14 @@ impl FrontFile {
         result: &AlgorithmRun,
     ) -> FrontFile {
         let run = &result.run;
-        let mut nodes = vec![[0.0; 3]; encoding.nodes()];
+        // In parallel: each path's clearance walks the ground under all its
+        // segments, and a front of 50 is most of the time `plan` spends
+        // after its run.
         let solutions = run
             .members
-            .iter()
+            .par_iter()
             .map(|m| {
+                let mut nodes = vec![[0.0; 3]; encoding.nodes()];
                 encoding.decode(&m.position, &mut nodes);
                 let chain: Vec<Point> = std::iter::once(problem.start)
                     .chain(nodes.iter().copied())
