@@ -12,6 +12,7 @@ pub mod cli;
 pub mod compare;
 pub mod error;
 pub mod export;
+pub mod fastmath;
 pub mod foxglove;
 pub mod frames;
 pub mod front;
