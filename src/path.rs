@@ -74,10 +74,13 @@ pub fn segment_limits(start: Point, goal: Point, n: usize) -> [f64; 2] {
 }
 
 /// `Rz(psi) Ry(-theta)` multiplied out, row-major, one matrix product per step.
+/// Sines and cosines from [`crate::fastmath::sin_cos`] (within an ulp of
+/// std's), for the start frame's arbitrary yaw and pitch too: one function
+/// for every rotation of the chain, so a reference only has to call it.
 #[inline]
 fn turn_then_climb(psi: f64, theta: f64) -> [[f64; 3]; 3] {
-    let (sp, cp) = psi.sin_cos();
-    let (st, ct) = theta.sin_cos();
+    let (sp, cp) = crate::fastmath::sin_cos(psi);
+    let (st, ct) = crate::fastmath::sin_cos(theta);
     [
         [cp * ct, -sp, -cp * st],
         [sp * ct, cp, -sp * st],

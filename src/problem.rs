@@ -654,7 +654,10 @@ fn is_zero(v: [f64; 3]) -> bool {
     v == [0.0; 3]
 }
 
-/// Angle between two vectors, `atan2(|a x b|, a . b)`, in `[0, pi]`.
+/// Angle between two vectors, `atan2(|a x b|, a . b)`, in `[0, pi]`. The
+/// norm is `+0` or positive, so [`crate::fastmath::atan2_nonneg_y`] serves
+/// (within an ulp of std's atan2); F4's two paths both come here, so they
+/// agree to the bit.
 #[inline]
 pub fn angle_between(a: [f64; 3], b: [f64; 3]) -> f64 {
     let c = [
@@ -662,7 +665,7 @@ pub fn angle_between(a: [f64; 3], b: [f64; 3]) -> f64 {
         a[2] * b[0] - a[0] * b[2],
         a[0] * b[1] - a[1] * b[0],
     ];
-    norm(c).atan2(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
+    crate::fastmath::atan2_nonneg_y(norm(c), a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
 }
 
 /// F4, eq. (F4): mean of `|eta| / pi` over the interior points. A zero-length

@@ -8,6 +8,7 @@
 //! bounding-box cull.
 
 use nalgebra::{Matrix3, Vector3};
+use nmopso::fastmath::sin_cos;
 use nmopso::optim::stream;
 use nmopso::path::{Bounds, Encoding, NavEncoding, Point};
 use nmopso::problem::{
@@ -91,11 +92,13 @@ fn reference(problem: &Problem, nodes: &[Point]) -> [f64; 4] {
     [f1, f2, f3, smoothness_cost(&abs)]
 }
 
-/// The chain as it was written with nalgebra before the hand-written product.
+/// The chain as it was written with nalgebra before the hand-written product,
+/// its sines and cosines from the same `fastmath::sin_cos` as the chain's (a
+/// check of the restructured product, not of libm).
 fn nalgebra_decode(start: Point, goal: Point, bounds: Bounds, x: &[f64]) -> Vec<Point> {
     let turn_then_climb = |psi: f64, theta: f64| {
-        let (sp, cp) = psi.sin_cos();
-        let (st, ct) = theta.sin_cos();
+        let (sp, cp) = sin_cos(psi);
+        let (st, ct) = sin_cos(theta);
         Matrix3::new(cp * ct, -sp, -cp * st, sp * ct, cp, -sp * st, st, 0.0, ct)
     };
     let s = Vector3::from(start);
