@@ -271,7 +271,8 @@ pub fn atan2_nonneg_y(y: f64, x: f64) -> f64 {
     let u = (p * n - q * d) / (p * d + q * n);
     let negative = x < 0.0;
     let octant = 2 * usize::from(swap) + usize::from(negative);
-    let v = if swap != negative { -u } else { u };
+    // The sign flip as a bit operation, not a branch on the data.
+    let v = f64::from_bits(u.to_bits() ^ (u64::from(swap != negative) << 63));
     // atan(u) = u - u (s1 + s2), as fdlibm.
     let z = v * v;
     let w = z * z;

@@ -657,8 +657,10 @@ fn is_zero(v: [f64; 3]) -> bool {
 /// Angle between two vectors, `atan2(|a x b|, a . b)`, in `[0, pi]`. The
 /// norm is `+0` or positive, so [`crate::fastmath::atan2_nonneg_y`] serves
 /// (within an ulp of std's atan2); F4's two paths both come here, so they
-/// agree to the bit.
-#[inline]
+/// agree to the bit. Always inlined: as a call it takes its arrays through
+/// memory, and its 16-byte loads of the caller's 8- and 16-byte stores
+/// miss store forwarding (F4 took 2.4x as long on christmas-4's front).
+#[inline(always)]
 pub fn angle_between(a: [f64; 3], b: [f64; 3]) -> f64 {
     let c = [
         a[1] * b[2] - a[2] * b[1],
