@@ -263,21 +263,53 @@ impl Repository {
         }
         self.rebuild();
         if self.members.len() > self.capacity {
-            let mut cells: Vec<Cell> = self
-                .members
-                .iter()
-                .map(|m| self.grid.cell(&m.cost))
-                .collect();
-            while self.members.len() > self.capacity {
-                let groups = group_by_cell(&cells);
-                let weights =
-                    cumulative(groups.iter().map(|(_, g)| (gamma * g.len() as f64).exp()));
-                let group = &groups[roulette(&weights, rng)].1;
-                let victim = group[rng.random_range(0..group.len())];
-                self.members.remove(victim);
-                cells.remove(victim);
-            }
+            self.truncate(gamma, rng);
             self.rebuild();
+        }
+    }
+
+    /// Delete members until `capacity` remain, each chosen by roulette over
+    /// the occupied cells (weight `exp(gamma N_m)`, cells in order of first
+    /// appearance among the members) and then uniformly in its cell. The
+    /// cells are grouped once and kept up to date after each deletion,
+    /// instead of grouped again: the same groups in the same order, so the
+    /// same draws delete the same members.
+    fn truncate(&mut self, gamma: f64, rng: &mut impl Rng) {
+        // The rebuild just made them: the cells of the members as they are.
+        let mut groups = self.groups.clone();
+        // exp(gamma k) of every possible count k, as each draw computed it.
+        let weight: Vec<f64> = (0..=self.members.len())
+            .map(|k| (gamma * k as f64).exp())
+            .collect();
+        let mut sums = Vec::with_capacity(groups.len());
+        while self.members.len() > self.capacity {
+            sums.clear();
+            let mut total = 0.0;
+            for (_, g) in &groups {
+                total += weight[g.len()];
+                sums.push(total);
+            }
+            let chosen = roulette(&sums, rng);
+            let at = rng.random_range(0..groups[chosen].1.len());
+            let victim = groups[chosen].1.remove(at);
+            self.members.remove(victim);
+            for (_, g) in &mut groups {
+                for i in g.iter_mut().filter(|i| **i > victim) {
+                    *i -= 1;
+                }
+            }
+            if groups[chosen].1.is_empty() {
+                groups.remove(chosen);
+            } else if at == 0 {
+                // Its first member is later now: the group moves back past
+                // those that now appear first.
+                let first = groups[chosen].1[0];
+                let mut j = chosen;
+                while j + 1 < groups.len() && groups[j + 1].1[0] < first {
+                    groups.swap(j, j + 1);
+                    j += 1;
+                }
+            }
         }
     }
 
@@ -307,5 +339,58 @@ impl Repository {
         }
         let group = &self.groups[roulette(&self.leader_weights, rng)].1;
         Some(&self.members[group[rng.random_range(0..group.len())]])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::stream;
+
+    /// The deletion as first written: the cells grouped again after every
+    /// deletion.
+    fn truncate_by_regrouping(repo: &mut Repository, gamma: f64, rng: &mut impl Rng) {
+        let mut cells: Vec<Cell> = repo
+            .members
+            .iter()
+            .map(|m| repo.grid.cell(&m.cost))
+            .collect();
+        while repo.members.len() > repo.capacity {
+            let groups = group_by_cell(&cells);
+            let weights = cumulative(groups.iter().map(|(_, g)| (gamma * g.len() as f64).exp()));
+            let group = &groups[roulette(&weights, rng)].1;
+            let victim = group[rng.random_range(0..group.len())];
+            repo.members.remove(victim);
+            cells.remove(victim);
+        }
+    }
+
+    #[test]
+    fn truncation_deletes_the_members_that_regrouping_would() {
+        for seed in 0..300 {
+            let mut rng = stream(seed, 0, 0);
+            // Objectives summing to 3 are mutually non-dominated; eighths
+            // put several members in one cell, and the cell of a deleted
+            // group's first member moves in the order.
+            let n = rng.random_range(51..140);
+            let members = (0..n)
+                .map(|i| {
+                    let f: [f64; 3] =
+                        std::array::from_fn(|_| f64::from(rng.random_range(0..8u8)) / 8.0);
+                    Member {
+                        position: vec![i as f64],
+                        cost: [f[0], f[1], f[2], 3.0 - f[0] - f[1] - f[2]],
+                    }
+                })
+                .collect();
+            let mut fast = Repository::new(50, 7, 2.0).with_exact_grid(seed % 2 == 0);
+            fast.members = members;
+            fast.rebuild();
+            let mut slow = fast.clone();
+            fast.truncate(2.0, &mut stream(seed, 1, 0));
+            truncate_by_regrouping(&mut slow, 2.0, &mut stream(seed, 1, 0));
+            assert_eq!(fast.members.len(), 50);
+            assert_eq!(fast.members, slow.members, "seed {seed}");
+        }
     }
 }
