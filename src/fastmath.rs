@@ -250,7 +250,7 @@ const fn pow2(e: i32) -> f64 {
 ///
 /// Measured against glibc 2.36 over 1 million pairs: at most 1 ulp for
 /// any `x` and `y >= 0`, tiny, subnormal or huge, in any ratio (7% of the
-/// results differ at all on the unit box and on `angle_between`'s
+/// results differ at all on the unit box, 8% on `angle_between`'s
 /// arguments, fewer for far-apart magnitudes); std's own values at the
 /// zeros and infinities.
 ///
