@@ -170,11 +170,7 @@ pub fn insert_non_dominated(
     position: &[f64],
     cost: &Objectives,
 ) -> bool {
-    if !feasible(cost)
-        || members
-            .iter()
-            .any(|m| dominates(&m.cost, cost) || m.cost == *cost)
-    {
+    if !admissible(members, cost) {
         return false;
     }
     members.retain(|m| !dominates(cost, &m.cost));
@@ -183,6 +179,15 @@ pub fn insert_non_dominated(
         cost: *cost,
     });
     true
+}
+
+/// Whether [`insert_non_dominated`] adds a candidate of objectives `cost` to
+/// `members`: it is feasible, and no member dominates or equals it.
+fn admissible(members: &[Member], cost: &Objectives) -> bool {
+    feasible(cost)
+        && !members
+            .iter()
+            .any(|m| dominates(&m.cost, cost) || m.cost == *cost)
 }
 
 /// The bounded archive of non-dominated feasible solutions with its grid.
@@ -236,11 +241,7 @@ impl Repository {
     /// swarm can sort out its candidates in parallel, before the sequential
     /// update, and hand it only those admitted.
     pub fn admits(&self, cost: &Objectives) -> bool {
-        feasible(cost)
-            && !self
-                .members
-                .iter()
-                .any(|m| dominates(&m.cost, cost) || m.cost == *cost)
+        admissible(&self.members, cost)
     }
 
     /// Merge `candidates` into the archive one at a time by
