@@ -95,6 +95,28 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     x.sin_cos()
 }
 
+/// [`sin_cos`] of each of `x`, bit for bit, into `sin` and `cos` (as
+/// long as `x`).
+///
+/// When every argument is within `[-pi/4, pi/4]` (every turn and climb
+/// of the chain with the default limits), the kernels run in one straight
+/// loop, which the compiler turns into vector instructions; otherwise each
+/// goes through [`sin_cos`].
+#[inline(always)]
+pub fn sin_cos_slice(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    let lanes = x.iter().zip(sin.iter_mut()).zip(cos.iter_mut());
+    if x.iter().all(|a| a.abs() <= FRAC_PI_4) {
+        for ((&x, s), c) in lanes {
+            *s = sin_kernel(x).copysign(x);
+            *c = cos_kernel(x, 0.0);
+        }
+    } else {
+        for ((&x, s), c) in lanes {
+            (*s, *c) = sin_cos(x);
+        }
+    }
+}
+
 /// `|x|` in `(pi/4, 2^19)`: the kernels at [`reduce`]'s remainder, by the
 /// quadrant `n mod 4`.
 fn reduced_sin_cos(x: f64) -> (f64, f64) {

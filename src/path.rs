@@ -81,6 +81,16 @@ pub fn segment_limits(start: Point, goal: Point, n: usize) -> [f64; 2] {
 fn turn_then_climb(psi: f64, theta: f64) -> [[f64; 3]; 3] {
     let (sp, cp) = crate::fastmath::sin_cos(psi);
     let (st, ct) = crate::fastmath::sin_cos(theta);
+    rotation_of(sp, cp, st, ct)
+}
+
+/// Nodes decoded together by [`NavEncoding`]'s `decode`: their angles'
+/// sines and cosines are taken in one batch.
+const BATCH: usize = 16;
+
+/// [`turn_then_climb`] from the sines and cosines of `psi` and `theta`.
+#[inline(always)]
+fn rotation_of(sp: f64, cp: f64, st: f64, ct: f64) -> [[f64; 3]; 3] {
     [
         [cp * ct, -sp, -cp * st],
         [sp * ct, cp, -sp * st],
@@ -227,19 +237,33 @@ impl Encoding for NavEncoding {
         let mut rotation = self.start_rotation;
         let mut p = self.start;
         let b = &self.bounds;
-        for (nav, node) in x.chunks_exact(3).zip(out.iter_mut()) {
-            rotation = product(&rotation, &turn_then_climb(nav[PSI], nav[THETA]));
-            let r = nav[R];
-            p = [
-                p[0] + rotation[0][0] * r,
-                p[1] + rotation[1][0] * r,
-                p[2] + rotation[2][0] * r,
-            ];
-            *node = [
-                p[0].clamp(b.x[0], b.x[1]),
-                p[1].clamp(b.y[0], b.y[1]),
-                p[2].clamp(b.h[0], b.h[1]),
-            ];
+        // By blocks of nodes: the sines and cosines of the block's turns
+        // and climbs first (independent of each other, so in vector lanes),
+        // then the chain through them.
+        for (navs, nodes) in x.chunks(3 * BATCH).zip(out.chunks_mut(BATCH)) {
+            let n = nodes.len().min(navs.len() / 3);
+            let mut angles = [0.0; 2 * BATCH];
+            for (k, nav) in navs.chunks_exact(3).take(n).enumerate() {
+                angles[k] = nav[PSI];
+                angles[n + k] = nav[THETA];
+            }
+            let (mut sin, mut cos) = ([0.0; 2 * BATCH], [0.0; 2 * BATCH]);
+            crate::fastmath::sin_cos_slice(&angles[..2 * n], &mut sin[..2 * n], &mut cos[..2 * n]);
+            for (k, (nav, node)) in navs.chunks_exact(3).zip(nodes).enumerate() {
+                let turn = rotation_of(sin[k], cos[k], sin[n + k], cos[n + k]);
+                rotation = product(&rotation, &turn);
+                let r = nav[R];
+                p = [
+                    p[0] + rotation[0][0] * r,
+                    p[1] + rotation[1][0] * r,
+                    p[2] + rotation[2][0] * r,
+                ];
+                *node = [
+                    p[0].clamp(b.x[0], b.x[1]),
+                    p[1].clamp(b.y[0], b.y[1]),
+                    p[2].clamp(b.h[0], b.h[1]),
+                ];
+            }
         }
     }
 }

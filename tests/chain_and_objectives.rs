@@ -335,3 +335,37 @@ fn max_turn_and_climb_cover_the_last_leg() {
     ];
     assert!((max_turn_and_climb(&wrap).0 - 20.0).abs() < 1e-9);
 }
+
+#[test]
+fn a_long_chain_of_equal_turns_then_of_equal_climbs_walks_a_polygon() {
+    // 40 nodes, more than one batch of the decoder's sines and cosines.
+    // Turning by a = pi/10 at every node, segments of length 1 from the
+    // origin facing +x: segment j (1-based) heads j a, so node k is at
+    // (sum cos(j a), sum sin(j a)) over j = 1..k: a regular 20-gon, walked
+    // twice, back at the origin after node 20 and node 40.
+    let n = 40;
+    let a = PI / 10.0;
+    let enc = NavEncoding::new([0.0; 3], [100.0, 0.0, 0.0], n, WIDE, FRAC_PI_4, FRAC_PI_4);
+    let nodes = decode(&enc, &vec![[1.0, 0.0, a]; n]);
+    let (mut x, mut y) = (0.0, 0.0);
+    for (k, node) in nodes.iter().enumerate() {
+        let heading = (k + 1) as f64 * a;
+        x += heading.cos();
+        y += heading.sin();
+        assert_close(*node, [x, y, 0.0]);
+    }
+    assert_close(nodes[19], [0.0; 3]);
+    assert_close(nodes[39], [0.0; 3]);
+
+    // The same with climbs of a / 2 in the vertical plane through x: a
+    // 40-gon in (x, z), once round.
+    let nodes = decode(&enc, &vec![[1.0, a / 2.0, 0.0]; n]);
+    let (mut x, mut z) = (0.0, 0.0);
+    for (k, node) in nodes.iter().enumerate() {
+        let pitch = (k + 1) as f64 * a / 2.0;
+        x += pitch.cos();
+        z += pitch.sin();
+        assert_close(*node, [x, 0.0, z]);
+    }
+    assert_close(nodes[39], [0.0; 3]);
+}

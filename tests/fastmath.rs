@@ -3,7 +3,7 @@
 //! uses and beyond, within the bound its documentation states; and the
 //! special values (zeros, infinities, NaN) exactly as std gives them.
 
-use nmopso::fastmath::{atan2_nonneg_y, sin_cos};
+use nmopso::fastmath::{atan2_nonneg_y, sin_cos, sin_cos_slice};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// The bounds documented in `src/fastmath.rs`.
@@ -337,4 +337,31 @@ fn atan2_special_values_are_std_s() {
     assert!(atan2_nonneg_y(f64::NAN, f64::NAN).is_nan());
     assert_eq!(atan2_nonneg_y(0.0, -0.0), PI);
     assert_eq!(atan2_nonneg_y(inf, -inf), 3.0 * FRAC_PI_4);
+}
+
+#[test]
+fn sin_cos_slice_is_sin_cos_bit_for_bit() {
+    // Slices of every length up to 40, within the kernels' range (the
+    // batch) and with one argument beyond it (each through sin_cos).
+    let mut rng = Rng(7);
+    for len in 0..=40 {
+        for outlier in [None, Some(len / 2)] {
+            let mut xs: Vec<f64> = (0..len)
+                .map(|_| rng.uniform(-FRAC_PI_4, FRAC_PI_4))
+                .collect();
+            if let (Some(k), true) = (outlier, len > 0) {
+                xs[k] = rng.uniform(1.0, 3.0) * rng.sign();
+            }
+            xs.iter_mut()
+                .take(2)
+                .for_each(|x| *x = if *x > 0.0 { FRAC_PI_4 } else { -0.0 });
+            let (mut sin, mut cos) = (vec![f64::NAN; len], vec![f64::NAN; len]);
+            sin_cos_slice(&xs, &mut sin, &mut cos);
+            for (k, &x) in xs.iter().enumerate() {
+                let (s, c) = sin_cos(x);
+                assert_eq!(sin[k].to_bits(), s.to_bits(), "sin of {x:e} (length {len})");
+                assert_eq!(cos[k].to_bits(), c.to_bits(), "cos of {x:e} (length {len})");
+            }
+        }
+    }
 }
