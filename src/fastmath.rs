@@ -19,6 +19,10 @@
 //! 2^-58; the arctangent's, on `[0, 7/16]`, is 2^-57.6 relative
 //! (measured with mpmath).
 //!
+//! [`sin_cos_slice`] and [`atan2_nonneg_y_slice`] take a path's angles in
+//! one batch, in vector lanes (SSE2's two, or AVX2's four where the CPU
+//! has it), with the same bits as one call per angle.
+//!
 //! Everything is plain `*`, `+`, `-` and `/` in a fixed order (no
 //! `mul_add`, which is a libm call on baseline x86_64), so the result is the
 //! same on every target and with or without FMA hardware. The errors stated
@@ -102,8 +106,30 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// of the chain with the default limits), the kernels run in one straight
 /// loop, which the compiler turns into vector instructions; otherwise each
 /// goes through [`sin_cos`].
-#[inline(always)]
+///
+/// On x86_64 with AVX2 the loop is compiled for it too (four lanes instead
+/// of SSE2's two) and chosen at run time; the operations are the same
+/// (no fused multiply-add), so are the bits.
+#[inline]
 pub fn sin_cos_slice(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe { sin_cos_slice_avx2(x, sin, cos) };
+    }
+    sin_cos_lanes(x, sin, cos);
+}
+
+/// [`sin_cos_lanes`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sin_cos_slice_avx2(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    sin_cos_lanes(x, sin, cos);
+}
+
+/// [`sin_cos_slice`]'s loop, for whichever instructions it is compiled.
+#[inline(always)]
+fn sin_cos_lanes(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let lanes = x.iter().zip(sin.iter_mut()).zip(cos.iter_mut());
     if x.iter().all(|a| a.abs() <= FRAC_PI_4) {
         for ((&x, s), c) in lanes {
@@ -282,12 +308,64 @@ const fn pow2(e: i32) -> f64 {
 /// through that one function, so they still agree to the bit.
 #[inline]
 pub fn atan2_nonneg_y(y: f64, x: f64) -> f64 {
+    if !atan2_in_range(y, x) {
+        return atan2_edge(y, x);
+    }
+    atan2_kernel(y, x)
+}
+
+/// [`atan2_nonneg_y`] of each pair `(y[k], x[k])`, bit for bit, into `out`
+/// (as long as `y` and `x`).
+///
+/// When no pair is an edge case, the kernel runs in one straight loop, in
+/// vector lanes (with AVX2 where the CPU has it, chosen at run time, as
+/// [`sin_cos_slice`]); otherwise each goes through [`atan2_nonneg_y`].
+#[inline]
+pub fn atan2_nonneg_y_slice(y: &[f64], x: &[f64], out: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe { atan2_avx2(y, x, out) };
+    }
+    atan2_lanes(y, x, out);
+}
+
+/// [`atan2_lanes`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn atan2_avx2(y: &[f64], x: &[f64], out: &mut [f64]) {
+    atan2_lanes(y, x, out);
+}
+
+/// [`atan2_nonneg_y_slice`]'s loop, for whichever instructions it is compiled.
+#[inline(always)]
+fn atan2_lanes(y: &[f64], x: &[f64], out: &mut [f64]) {
+    let pairs = y.iter().zip(x).zip(out.iter_mut());
+    if y.iter().zip(x).all(|(&y, &x)| atan2_in_range(y, x)) {
+        for ((&y, &x), out) in pairs {
+            *out = atan2_kernel(y, x);
+        }
+    } else {
+        for ((&y, &x), out) in pairs {
+            *out = atan2_nonneg_y(y, x);
+        }
+    }
+}
+
+/// Whether `max(y, |x|)` is within `(2^-1000, 2^1000)`, where
+/// [`atan2_kernel`] serves.
+#[inline(always)]
+fn atan2_in_range(y: f64, x: f64) -> bool {
+    let d = if y > x.abs() { y } else { x.abs() };
+    d > ATAN2_SMALL && d < ATAN2_LARGE
+}
+
+/// [`atan2_nonneg_y`] where [`atan2_in_range`] holds: branch-free.
+#[inline(always)]
+fn atan2_kernel(y: f64, x: f64) -> f64 {
     let ax = x.abs();
     let swap = y > ax;
     let (n, d) = if swap { (ax, y) } else { (y, ax) };
-    if !(d > ATAN2_SMALL && d < ATAN2_LARGE) {
-        return atan2_edge(y, x);
-    }
     let i = usize::from(n >= 0.4375 * d) + usize::from(n >= 0.6875 * d);
     let [p, q] = REDUCE[i];
     let u = (p * n - q * d) / (p * d + q * n);

@@ -443,6 +443,10 @@ fn length_and_smoothness(abs: &[[f64; 3]], r_min: f64) -> (f64, f64) {
     let mut turns = 0.0;
     let mut previous = sub(abs[1], abs[0]);
     let mut zero = is_zero(previous);
+    // The turns' atan2 arguments, gathered to take the arctangents of
+    // up to TURNS at once (in vector lanes), summed in order.
+    let (mut ys, mut xs) = ([0.0; TURNS], [0.0; TURNS]);
+    let mut gathered = 0;
     for k in 0..=n {
         let segment = if k == 0 {
             previous
@@ -454,7 +458,12 @@ fn length_and_smoothness(abs: &[[f64; 3]], r_min: f64) -> (f64, f64) {
         total += len;
         if k > 0 {
             zero |= is_zero(segment);
-            turns += angle_between(previous, segment);
+            (ys[gathered], xs[gathered]) = turn_arguments(previous, segment);
+            gathered += 1;
+            if gathered == TURNS || k == n {
+                turns = add_turns(turns, &ys[..gathered], &xs[..gathered]);
+                gathered = 0;
+            }
             previous = segment;
         }
     }
@@ -662,12 +671,32 @@ fn is_zero(v: [f64; 3]) -> bool {
 /// miss store forwarding (F4 took 2.4x as long on christmas-4's front).
 #[inline(always)]
 pub fn angle_between(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let (y, x) = turn_arguments(a, b);
+    crate::fastmath::atan2_nonneg_y(y, x)
+}
+
+/// `(|a x b|, a . b)`, the arguments of [`angle_between`]'s atan2.
+#[inline(always)]
+fn turn_arguments(a: [f64; 3], b: [f64; 3]) -> (f64, f64) {
     let c = [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
         a[0] * b[1] - a[1] * b[0],
     ];
-    crate::fastmath::atan2_nonneg_y(norm(c), a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
+    (norm(c), a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
+}
+
+/// Turns gathered by [`length_and_smoothness`] for one batch of arctangents.
+const TURNS: usize = 16;
+
+/// `sum` plus the angles `atan2(ys[k], xs[k])`, added one by one in
+/// order: the same bits as adding [`angle_between`] of each pair in turn.
+#[inline(always)]
+fn add_turns(sum: f64, ys: &[f64], xs: &[f64]) -> f64 {
+    let mut angles = [0.0; TURNS];
+    let angles = &mut angles[..ys.len()];
+    crate::fastmath::atan2_nonneg_y_slice(ys, xs, angles);
+    angles.iter().fold(sum, |sum, a| sum + a)
 }
 
 /// F4, eq. (F4): mean of `|eta| / pi` over the interior points. A zero-length

@@ -3,7 +3,7 @@
 //! uses and beyond, within the bound its documentation states; and the
 //! special values (zeros, infinities, NaN) exactly as std gives them.
 
-use nmopso::fastmath::{atan2_nonneg_y, sin_cos, sin_cos_slice};
+use nmopso::fastmath::{atan2_nonneg_y, atan2_nonneg_y_slice, sin_cos, sin_cos_slice};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// The bounds documented in `src/fastmath.rs`.
@@ -361,6 +361,43 @@ fn sin_cos_slice_is_sin_cos_bit_for_bit() {
                 let (s, c) = sin_cos(x);
                 assert_eq!(sin[k].to_bits(), s.to_bits(), "sin of {x:e} (length {len})");
                 assert_eq!(cos[k].to_bits(), c.to_bits(), "cos of {x:e} (length {len})");
+            }
+        }
+    }
+}
+
+#[test]
+fn atan2_slice_is_atan2_bit_for_bit() {
+    // Pairs of every length up to 40: ordinary ones (the batch), and with
+    // one edge case among them (zero, infinite, or beyond 2^1000; each
+    // through atan2_nonneg_y).
+    let mut rng = Rng(8);
+    let edges = [
+        (0.0, -0.0),
+        (f64::INFINITY, 1.0),
+        (pow2(1010), -3.0),
+        (pow2(-1020), 0.0),
+    ];
+    for len in 0..=40 {
+        for edge in [None, Some(len % edges.len())] {
+            let mut ys: Vec<f64> = (0..len).map(|_| rng.magnitude(-30, 30)).collect();
+            let mut xs: Vec<f64> = (0..len)
+                .map(|_| rng.magnitude(-30, 30) * rng.sign())
+                .collect();
+            if let (Some(e), true) = (edge, len > 0) {
+                (ys[len / 2], xs[len / 2]) = edges[e];
+            }
+            let mut out = vec![f64::NAN; len];
+            atan2_nonneg_y_slice(&ys, &xs, &mut out);
+            for k in 0..len {
+                let expected = atan2_nonneg_y(ys[k], xs[k]);
+                assert_eq!(
+                    out[k].to_bits(),
+                    expected.to_bits(),
+                    "atan2({:e}, {:e}) (length {len})",
+                    ys[k],
+                    xs[k]
+                );
             }
         }
     }

@@ -5,7 +5,9 @@
 //! against the direct nearest-non-zero search, and the terrain check in
 //! its hot-path order against every segment in turn. Random
 //! paths, clamped paths with repeated points, and threats on the edge of the
-//! bounding-box cull.
+//! bounding-box cull. The hot path takes the chain's sines and cosines and
+//! F4's arctangents in batches, the reference one call per angle; a 40-node
+//! problem needs more than one batch.
 
 use nalgebra::{Matrix3, Vector3};
 use nmopso::fastmath::sin_cos;
@@ -132,6 +134,14 @@ fn problems() -> Vec<Problem> {
                 .expect("the DEMs in data/"),
         );
     }
+    // And with 40 nodes: more than one batch of the chain's sines and
+    // cosines and of F4's arctangents.
+    let mut long = Source::load("christmas-4")
+        .expect("built-in")
+        .problem(Some(Path::new(DATA_DIR)), Some(40))
+        .expect("the DEMs in data/");
+    long.name = "christmas-4 with 40 nodes".into();
+    out.push(long);
     // And over a DEM with the band checked along the segments.
     let source = Source::load("christmas-3").expect("built-in");
     let mut segments = source
