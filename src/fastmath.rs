@@ -63,6 +63,22 @@ const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
 const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
 const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
 
+/// `x.clamp(lo, hi)` without its check that `lo <= hi`, for bounds checked
+/// once where they are made: the same value for any `x` when `lo <= hi`
+/// (NaN stays NaN), without a panic branch per call (the chain clamps
+/// three coordinates per node, a move three values per variable).
+#[inline(always)]
+pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    let mut x = x;
+    if x < lo {
+        x = lo;
+    }
+    if x > hi {
+        x = hi;
+    }
+    x
+}
+
 /// From here on, [`sin_cos`] hands over to std; below it `|n| < 2^19`, so
 /// the reduction's `n PIO2_k` are exact.
 const REDUCTION_LIMIT: f64 = pow2(19);

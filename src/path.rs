@@ -5,6 +5,7 @@
 //! navigation-variable chain (eqs. pathN, TranspositionMatrix, CartPosition).
 //! A Cartesian encoding (eq. pathX) slots in beside it for the baselines.
 
+use crate::fastmath::clamp;
 use nalgebra::Vector3;
 
 /// A point `(x, y, h)`: horizontal position and height above ground.
@@ -259,9 +260,9 @@ impl Encoding for NavEncoding {
                     p[2] + rotation[2][0] * r,
                 ];
                 *node = [
-                    p[0].clamp(b.x[0], b.x[1]),
-                    p[1].clamp(b.y[0], b.y[1]),
-                    p[2].clamp(b.h[0], b.h[1]),
+                    clamp(p[0], b.x[0], b.x[1]),
+                    clamp(p[1], b.y[0], b.y[1]),
+                    clamp(p[2], b.h[0], b.h[1]),
                 ];
             }
         }

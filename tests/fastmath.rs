@@ -3,7 +3,7 @@
 //! uses and beyond, within the bound its documentation states; and the
 //! special values (zeros, infinities, NaN) exactly as std gives them.
 
-use nmopso::fastmath::{atan2_nonneg_y, atan2_nonneg_y_slice, sin_cos, sin_cos_slice};
+use nmopso::fastmath::{atan2_nonneg_y, atan2_nonneg_y_slice, clamp, sin_cos, sin_cos_slice};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// The bounds documented in `src/fastmath.rs`.
@@ -399,6 +399,44 @@ fn atan2_slice_is_atan2_bit_for_bit() {
                     xs[k]
                 );
             }
+        }
+    }
+}
+
+#[test]
+fn clamp_is_std_clamp_bit_for_bit() {
+    // Signed zeros at and inside the bounds, the bounds themselves, the
+    // infinities, NaN, and random values around random bounds.
+    let mut rng = Rng(9);
+    let mut values = vec![
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ];
+    let mut bounds = vec![
+        (0.0, 0.0),
+        (-0.0, 0.0),
+        (0.0, -0.0),
+        (-1.0, 1.0),
+        (-0.0, 1.0),
+        (f64::NEG_INFINITY, 0.0),
+    ];
+    for _ in 0..1000 {
+        values.push(rng.uniform(-10.0, 10.0));
+        let (a, b) = (rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0));
+        bounds.push((a.min(b), a.max(b)));
+    }
+    for &(lo, hi) in &bounds {
+        for &x in values.iter().chain([lo, hi].iter()) {
+            let (got, want) = (clamp(x, lo, hi), x.clamp(lo, hi));
+            assert!(
+                got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                "clamp({x:e}, {lo:e}, {hi:e}) = {got:e}, std {want:e}"
+            );
         }
     }
 }

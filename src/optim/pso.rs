@@ -14,6 +14,7 @@ use super::baseline::{
 use super::baseline::{best_path_accessors, update_personal_bests};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
+use crate::fastmath::clamp;
 use crate::path::Encoding;
 use rand::Rng;
 use serde::Serialize;
@@ -71,7 +72,11 @@ pub fn velocity(
     rng: &mut impl Rng,
 ) -> f64 {
     let (r1, r2): (f64, f64) = (rng.random(), rng.random());
-    (w * v + c1 * r1 * (pbest - x) + c2 * r2 * (gbest - x)).clamp(-vmax, vmax)
+    clamp(
+        w * v + c1 * r1 * (pbest - x) + c2 * r2 * (gbest - x),
+        -vmax,
+        vmax,
+    )
 }
 
 /// One position step from velocity `v`: move, clamp into `[lo, hi]`, and
@@ -80,7 +85,7 @@ pub fn velocity(
 #[inline]
 pub fn mirrored_move(x: &mut f64, v: f64, lo: f64, hi: f64) -> f64 {
     let moved = *x + v;
-    *x = moved.clamp(lo, hi);
+    *x = clamp(moved, lo, hi);
     if moved < lo || moved > hi { -v } else { v }
 }
 
