@@ -6,7 +6,7 @@
 //! stream.
 
 use super::baseline::{ARCHIVE_STREAM, evaluate_all, initial_population};
-use super::pso::{mirrored_move, velocity, velocity_limits};
+use super::pso::{mirrored_move, velocity_from, velocity_limits};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::params::{Mutation, Params};
@@ -278,6 +278,10 @@ impl Particle {
 /// pulled towards its personal best and its leader: the velocity is clamped
 /// to `+- vmax`, the position moves and is clamped into its bounds, and a
 /// component that left its range has its velocity negated (mirroring).
+///
+/// By blocks of components: the block's uniforms first (`r1` then `r2` of
+/// each component in turn, the order of [`super::pso::velocity`]), then the
+/// arithmetic in one straight loop, in vector lanes ([`fly_lanes`]).
 fn fly(
     x: &mut [f64],
     v: &mut [f64],
@@ -286,13 +290,83 @@ fn fly(
     shared: &Shared,
     rng: &mut impl Rng,
 ) {
-    let (w, c1, c2) = (shared.w, shared.c1, shared.c2);
+    let mut start = 0;
+    while start < x.len() {
+        let end = (start + FLY_BLOCK).min(x.len());
+        let mut r = [[0.0; 2]; FLY_BLOCK];
+        let r = &mut r[..end - start];
+        for r in r.iter_mut() {
+            *r = [rng.random(), rng.random()];
+        }
+        let block = Block {
+            x: &mut x[start..end],
+            v: &mut v[start..end],
+            best: &best[start..end],
+            leader: &leader[start..end],
+            vmax: &shared.vmax[start..end],
+            lower: &shared.lower[start..end],
+            upper: &shared.upper[start..end],
+            r,
+        };
+        fly_block(block, shared.w, shared.c1, shared.c2);
+        start = end;
+    }
+}
+
+/// Components [`fly`] moves together.
+const FLY_BLOCK: usize = 32;
+
+/// One block of [`fly`]'s components and their uniforms.
+struct Block<'a> {
+    x: &'a mut [f64],
+    v: &'a mut [f64],
+    best: &'a [f64],
+    leader: &'a [f64],
+    vmax: &'a [f64],
+    lower: &'a [f64],
+    upper: &'a [f64],
+    r: &'a [[f64; 2]],
+}
+
+/// [`fly_lanes`], compiled for AVX2 too and chosen at run time where the
+/// CPU has it, as `fastmath`'s batches (the same operations, so the same
+/// bits).
+#[inline]
+fn fly_block(block: Block, w: f64, c1: f64, c2: f64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe { fly_avx2(block, w, c1, c2) };
+    }
+    fly_lanes(block, w, c1, c2);
+}
+
+/// [`fly_lanes`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn fly_avx2(block: Block, w: f64, c1: f64, c2: f64) {
+    fly_lanes(block, w, c1, c2);
+}
+
+/// [`velocity_from`] and [`mirrored_move`] of every component of `block`.
+#[inline(always)]
+fn fly_lanes(block: Block, w: f64, c1: f64, c2: f64) {
+    let Block {
+        x,
+        v,
+        best,
+        leader,
+        vmax,
+        lower,
+        upper,
+        r,
+    } = block;
     // Zipped slices rather than indices: no bounds checks in the loop.
-    let bounds = shared.vmax.iter().zip(shared.lower).zip(shared.upper);
+    let bounds = vmax.iter().zip(lower).zip(upper);
     let state = x.iter_mut().zip(v.iter_mut());
-    let targets = best.iter().zip(leader);
-    for (((x, v), (&best, &lead)), ((&vmax, &lo), &hi)) in state.zip(targets).zip(bounds) {
-        let step = velocity(w, *v, *x, best, lead, c1, c2, vmax, rng);
+    let targets = best.iter().zip(leader).zip(r);
+    for (((x, v), ((&best, &lead), &r)), ((&vmax, &lo), &hi)) in state.zip(targets).zip(bounds) {
+        let step = velocity_from(w, *v, *x, best, lead, c1, c2, vmax, r);
         *v = mirrored_move(x, step, lo, hi);
     }
 }
@@ -534,6 +608,77 @@ mod tests {
         assert_eq!(v, [-0.40625, 0.1875, 0.59375, -1.0]);
         // Two draws per component, no more.
         assert_eq!(rng.0.len(), 0);
+    }
+
+    #[test]
+    fn fly_by_blocks_is_velocity_and_mirrored_move_component_by_component() {
+        // 70 components, three of fly's blocks (the last one short), some
+        // pushed past their bounds: the same bits as the baselines' move,
+        // velocity (drawing r1, r2) then mirrored_move, one component at a
+        // time from a copy of the same stream, and the same draws used.
+        use crate::optim::pso::velocity;
+        let n = 70;
+        let mut setup = stream(3, 0, 0);
+        let mut uniform = |lo: f64, hi: f64| lo + (hi - lo) * setup.random::<f64>();
+        let lower: Vec<f64> = (0..n).map(|_| uniform(-2.0, 0.0)).collect();
+        let upper: Vec<f64> = lower.iter().map(|&lo| lo + uniform(0.5, 2.0)).collect();
+        let vmax: Vec<f64> = lower
+            .iter()
+            .zip(&upper)
+            .map(|(lo, hi)| 0.5 * (hi - lo))
+            .collect();
+        let mut x: Vec<f64> = (0..n).map(|_| uniform(-2.5, 2.5)).collect();
+        let mut v: Vec<f64> = (0..n).map(|_| uniform(-1.0, 1.0)).collect();
+        let best: Vec<f64> = (0..n).map(|_| uniform(-3.0, 3.0)).collect();
+        let leader: Vec<f64> = (0..n).map(|_| uniform(-3.0, 3.0)).collect();
+        let repository = Repository::new(1, 7, 2.0);
+        let shared = Shared {
+            repository: &repository,
+            lower: &lower,
+            upper: &upper,
+            vmax: &vmax,
+            w: 0.7,
+            c1: 1.5,
+            c2: 1.5,
+            mutation: Mutation::Paper,
+            mutation_rate: 0.0,
+            gain: 0.0,
+            variant: Variant::PAPER,
+            theta_scale: &[],
+            centre: &[],
+        };
+        let (mut x2, mut v2) = (x.clone(), v.clone());
+        let mut rng = stream(4, 0, 0);
+        let mut reference = rng.clone();
+        fly(&mut x, &mut v, &best, &leader, &shared, &mut rng);
+        for k in 0..n {
+            let (w, c1, c2) = (shared.w, shared.c1, shared.c2);
+            let step = velocity(
+                w,
+                v2[k],
+                x2[k],
+                best[k],
+                leader[k],
+                c1,
+                c2,
+                vmax[k],
+                &mut reference,
+            );
+            v2[k] = mirrored_move(&mut x2[k], step, lower[k], upper[k]);
+        }
+        assert_eq!(
+            x.iter().map(|a| a.to_bits()).collect::<Vec<_>>(),
+            x2.iter().map(|a| a.to_bits()).collect::<Vec<_>>()
+        );
+        assert_eq!(
+            v.iter().map(|a| a.to_bits()).collect::<Vec<_>>(),
+            v2.iter().map(|a| a.to_bits()).collect::<Vec<_>>()
+        );
+        assert_eq!(
+            rng.random::<u64>(),
+            reference.random::<u64>(),
+            "the same number of draws"
+        );
     }
 
     #[test]

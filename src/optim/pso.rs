@@ -72,6 +72,23 @@ pub fn velocity(
     rng: &mut impl Rng,
 ) -> f64 {
     let (r1, r2): (f64, f64) = (rng.random(), rng.random());
+    velocity_from(w, v, x, pbest, gbest, c1, c2, vmax, [r1, r2])
+}
+
+/// [`velocity`] with its uniforms `[r1, r2]` already drawn.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn velocity_from(
+    w: f64,
+    v: f64,
+    x: f64,
+    pbest: f64,
+    gbest: f64,
+    c1: f64,
+    c2: f64,
+    vmax: f64,
+    [r1, r2]: [f64; 2],
+) -> f64 {
     clamp(
         w * v + c1 * r1 * (pbest - x) + c2 * r2 * (gbest - x),
         -vmax,
@@ -82,7 +99,7 @@ pub fn velocity(
 /// One position step from velocity `v`: move, clamp into `[lo, hi]`, and
 /// negate the velocity of a component that left its range (mirroring, SPEC
 /// section 2). Returns the new velocity.
-#[inline]
+#[inline(always)]
 pub fn mirrored_move(x: &mut f64, v: f64, lo: f64, hi: f64) -> f64 {
     let moved = *x + v;
     *x = clamp(moved, lo, hi);
