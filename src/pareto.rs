@@ -282,14 +282,8 @@ impl Repository {
         let weight: Vec<f64> = (0..=self.members.len())
             .map(|k| (gamma * k as f64).exp())
             .collect();
-        let mut sums = Vec::with_capacity(groups.len());
         while self.members.len() > self.capacity {
-            sums.clear();
-            let mut total = 0.0;
-            for (_, g) in &groups {
-                total += weight[g.len()];
-                sums.push(total);
-            }
+            let sums = cumulative(groups.iter().map(|(_, g)| weight[g.len()]));
             let chosen = roulette(&sums, rng);
             let at = rng.random_range(0..groups[chosen].1.len());
             let victim = groups[chosen].1.remove(at);
