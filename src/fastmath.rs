@@ -106,8 +106,7 @@ const REDUCTION_LIMIT: f64 = pow2(19);
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let ax = x.abs();
     if ax <= FRAC_PI_4 {
-        // The odd polynomial turns -0 into +0; sine has the sign of x here.
-        return (sin_kernel(x).copysign(x), cos_kernel(x, 0.0));
+        return kernel_sin_cos(x);
     }
     if ax < REDUCTION_LIMIT {
         return reduced_sin_cos(x);
@@ -149,14 +148,20 @@ fn sin_cos_lanes(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let lanes = x.iter().zip(sin.iter_mut()).zip(cos.iter_mut());
     if x.iter().all(|a| a.abs() <= FRAC_PI_4) {
         for ((&x, s), c) in lanes {
-            *s = sin_kernel(x).copysign(x);
-            *c = cos_kernel(x, 0.0);
+            (*s, *c) = kernel_sin_cos(x);
         }
     } else {
         for ((&x, s), c) in lanes {
             (*s, *c) = sin_cos(x);
         }
     }
+}
+
+/// [`sin_cos`] for `|x| <= pi/4`: the kernels alone.
+#[inline(always)]
+fn kernel_sin_cos(x: f64) -> (f64, f64) {
+    // The odd polynomial turns -0 into +0; sine has the sign of x here.
+    (sin_kernel(x).copysign(x), cos_kernel(x, 0.0))
 }
 
 /// `|x|` in `(pi/4, 2^19)`: the kernels at [`reduce`]'s remainder, by the
