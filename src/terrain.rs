@@ -9,6 +9,7 @@
 //! in: NoData, NaN and every value below 0 (the sea) become 0.0, so the
 //! optimiser never sees a NaN or a -3.4e38 height.
 
+use std::borrow::Cow;
 use std::io::{BufReader, Cursor, Read, Seek};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
@@ -20,6 +21,9 @@ use tiff::{ColorType, TiffError, TiffFormatError};
 use crate::clearance::{self, BandCheck, Cells, GroundStep, Pyramid, SegmentClearance};
 use crate::{Error, Result};
 
+mod sanitise;
+use sanitise::{Sanitised, sanitise_f32};
+
 /// A single-band elevation raster with its georeferencing.
 ///
 /// Invariant: `heights.len() == columns * rows`, row-major from the first
@@ -30,7 +34,8 @@ use crate::{Error, Result};
 pub struct Dem {
     columns: usize,
     rows: usize,
-    heights: Vec<f32>,
+    /// Borrowed from the binary for a built-in DEM read whole.
+    heights: Cow<'static, [f32]>,
     pixel_scale: [f64; 2],
     tiepoint: [f64; 2],
     epsg: Option<u32>,
@@ -45,14 +50,6 @@ pub struct Dem {
     /// Per-block height ranges for the segment checks, built on first use
     /// (a run checked at the nodes never needs it) and shared by clones.
     pyramid: Arc<OnceLock<Pyramid>>,
-}
-
-/// What sanitising a raster produced.
-struct Sanitised {
-    heights: Vec<f32>,
-    nodata_cells: usize,
-    min_height: f64,
-    max_height: f64,
 }
 
 /// Sanitise `(raw value, is NoData)` pairs. Min and max are over the raw values
@@ -76,46 +73,10 @@ fn sanitise(cells: impl ExactSizeIterator<Item = (f64, bool)>) -> Sanitised {
         (min, max) = (0.0, 0.0);
     }
     Sanitised {
-        heights,
+        heights: Cow::Owned(heights),
         nodata_cells,
         min_height: min,
         max_height: max,
-    }
-}
-
-/// [`sanitise`] of float32 samples, in place: the same heights, NoData count
-/// and range (min and max of float32 values are exact in either type), in one
-/// pass without a second buffer; the common case, and a third of the time
-/// of loading a built-in DEM before it had its own loop.
-fn sanitise_f32(mut heights: Vec<f32>, nodata: Option<f32>) -> Sanitised {
-    let mut nodata_cells = 0;
-    let (mut min, mut max) = (f32::INFINITY, f32::NEG_INFINITY);
-    for h in &mut heights {
-        let value = *h;
-        if value.is_nan() || Some(value) == nodata {
-            nodata_cells += 1;
-            *h = 0.0;
-            continue;
-        }
-        // Not NaN here: plain comparisons, as `min` and `max` would give.
-        if value < min {
-            min = value;
-        }
-        if value > max {
-            max = value;
-        }
-        if value < 0.0 {
-            *h = 0.0;
-        }
-    }
-    if min > max {
-        (min, max) = (0.0, 0.0);
-    }
-    Sanitised {
-        heights,
-        nodata_cells,
-        min_height: f64::from(min),
-        max_height: f64::from(max),
     }
 }
 
@@ -157,24 +118,21 @@ impl Dem {
         // file in a checkout's data/) have their samples decoded already.
         let same = |b: &&[u8]| std::ptr::eq(*b, bytes) || *b == bytes;
         if let Some(i) = BUILT_IN_BYTES.iter().position(same) {
-            let (header, samples) = built_in(i, &path)?;
-            let mut heights = vec![0.0; samples.len() / 4];
-            for (h, s) in heights.iter_mut().zip(f32_samples(samples)) {
-                *h = s;
-            }
-            let image = DecodingResult::F32(heights);
-            return Dem::assemble(header, image, path, name);
+            let (header, _) = built_in(i, &path)?;
+            let sanitised = built_in_sanitised(i, &header, &path)?;
+            return Dem::assemble(header, sanitised, path, name);
         }
         let raw = Raw::decode(bytes, &path)?;
-        Dem::assemble(raw.header, raw.image, path, name)
+        let sanitised =
+            sanitise_image(raw.image, raw.header.nodata).map_err(|reason| Error::Dem {
+                path: path.clone(),
+                reason,
+            })?;
+        Dem::assemble(raw.header, sanitised, path, name)
     }
 
-    /// The DEM of `header`'s tags and its decoded `image`, sanitised.
-    fn assemble(header: Header, image: DecodingResult, path: PathBuf, name: String) -> Result<Dem> {
-        let sanitised = sanitise_image(image, header.nodata).map_err(|reason| Error::Dem {
-            path: path.clone(),
-            reason,
-        })?;
+    /// The DEM of `header`'s tags and its `sanitised` samples.
+    fn assemble(header: Header, sanitised: Sanitised, path: PathBuf, name: String) -> Result<Dem> {
         let (columns, rows) = (header.columns, header.rows);
         if Some(sanitised.heights.len()) != columns.checked_mul(rows) {
             return Err(Error::Dem {
@@ -941,14 +899,92 @@ const BUILT_IN_BYTES: [&[u8]; 3] = [
 ];
 
 /// The samples of each of [`BUILT_IN_DEMS`] as stored (little-endian
-/// float32, row-major), decoded from the TIFF by `build.rs` at build time:
-/// reading a built-in DEM takes its tags from the TIFF and its samples from
-/// here, without inflating them.
+/// float32, row-major, before sanitising), decoded from the TIFF by
+/// `build.rs` at build time: reading a window of a built-in DEM takes its
+/// tags from the TIFF and its samples from here, without inflating them.
 const BUILT_IN_SAMPLES: [&[u8]; 3] = [
     include_bytes!(concat!(env!("OUT_DIR"), "/ChrismasTerrain.f32")),
     include_bytes!(concat!(env!("OUT_DIR"), "/ChrismasTerrain2.f32")),
     include_bytes!(concat!(env!("OUT_DIR"), "/ChristmasGeo.f32")),
 ];
+
+/// `include_bytes!` aligned as float32, so that its samples can be borrowed
+/// in place as `&[f32]`.
+#[repr(C)]
+struct AlignedF32<B: ?Sized> {
+    _align: [f32; 0],
+    bytes: B,
+}
+
+/// The heights of each of [`BUILT_IN_DEMS`], sanitised by `build.rs` at
+/// build time with `sanitise_f32` (little-endian float32, row-major): a
+/// built-in DEM read whole borrows them from the binary, so a run starts
+/// without copying or sanitising 3.7 MB (about 5 ms of a whole `plan`), and
+/// only the pages its paths touch are ever read.
+static BUILT_IN_SANITISED: [&AlignedF32<[u8]>; 3] = [
+    &AlignedF32 {
+        _align: [],
+        bytes: *include_bytes!(concat!(env!("OUT_DIR"), "/ChrismasTerrain.sanitised.f32")),
+    },
+    &AlignedF32 {
+        _align: [],
+        bytes: *include_bytes!(concat!(env!("OUT_DIR"), "/ChrismasTerrain2.sanitised.f32")),
+    },
+    &AlignedF32 {
+        _align: [],
+        bytes: *include_bytes!(concat!(env!("OUT_DIR"), "/ChristmasGeo.sanitised.f32")),
+    },
+];
+
+/// What `build.rs` found sanitising one of [`BUILT_IN_SANITISED`], with the
+/// NoData value it used (the TIFF's GDAL_NODATA tag).
+struct BuiltInSummary {
+    nodata: Option<f64>,
+    nodata_cells: usize,
+    min_height: f64,
+    max_height: f64,
+}
+
+/// The summary of each of [`BUILT_IN_SANITISED`], written by `build.rs`.
+const BUILT_IN_SUMMARIES: [BuiltInSummary; 3] =
+    include!(concat!(env!("OUT_DIR"), "/built_in_summaries.rs"));
+
+/// The sanitised heights of built-in DEM `i`, whose tags are `header`,
+/// borrowed from the binary where the target's byte order and the data's
+/// alignment allow (always on x86_64), else copied.
+fn built_in_sanitised(i: usize, header: &Header, path: &Path) -> Result<Sanitised> {
+    let summary = &BUILT_IN_SUMMARIES[i];
+    let bytes = &BUILT_IN_SANITISED[i].bytes;
+    // Both can only disagree if build.rs and this file went out of step.
+    if summary.nodata.map(f64::to_bits) != header.nodata.map(f64::to_bits)
+        || Some(bytes.len()) != (header.columns * header.rows).checked_mul(4)
+    {
+        return Err(Error::Dem {
+            path: path.to_path_buf(),
+            reason: "its heights were built for other tags; rebuild nmopso".into(),
+        });
+    }
+    let heights =
+        borrow_f32(bytes).map_or_else(|| Cow::Owned(f32_samples(bytes).collect()), Cow::Borrowed);
+    Ok(Sanitised {
+        heights,
+        nodata_cells: summary.nodata_cells,
+        min_height: summary.min_height,
+        max_height: summary.max_height,
+    })
+}
+
+/// Little-endian float32 `bytes` as the samples themselves, in place, where
+/// the target's byte order and the bytes' alignment allow.
+fn borrow_f32(bytes: &'static [u8]) -> Option<&'static [f32]> {
+    if cfg!(target_endian = "big") {
+        return None;
+    }
+    // SAFETY: every bit pattern is a valid f32, and on a little-endian
+    // target the bytes are the samples' own representation.
+    let (head, samples, tail) = unsafe { bytes.align_to::<f32>() };
+    (head.is_empty() && tail.is_empty()).then_some(samples)
+}
 
 /// The GeoTIFF bytes of the DEM built into the binary under file name `name`.
 pub fn built_in_dem(name: &str) -> Option<&'static [u8]> {
@@ -1218,5 +1254,25 @@ mod tests {
             (empty.min_height, empty.max_height, empty.nodata_cells),
             (0.0, 0.0, 2)
         );
+    }
+
+    /// A built-in DEM read whole borrows its heights from the binary (no
+    /// copy), on x86_64 where the alignment is always right. That they
+    /// equal the TIFF's decoded at run time is `tests/data.rs`'s check.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn a_built_in_dem_read_whole_borrows_its_heights() {
+        for name in BUILT_IN_DEMS {
+            let dem = DemSource::BuiltIn(name).read().unwrap();
+            assert!(matches!(dem.heights, Cow::Borrowed(_)), "{name}");
+            let window = Window {
+                col0: 1,
+                row0: 2,
+                columns: 3,
+                rows: 4,
+            };
+            let part = DemSource::BuiltIn(name).read_window(window).unwrap();
+            assert!(matches!(part.heights, Cow::Owned(_)), "{name}");
+        }
     }
 }
