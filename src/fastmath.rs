@@ -114,32 +114,90 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     x.sin_cos()
 }
 
-/// [`sin_cos`] of each of `x`, bit for bit, into `sin` and `cos` (as
-/// long as `x`).
+/// A function (or, with `&self` first, a method) `$name` that calls
+/// `$body` with its arguments, compiled twice: as built, and for AVX2 as
+/// `$twin`, which `$name` calls where the CPU has AVX2 (checked at run
+/// time: once, then a load and a branch). For straight-line arithmetic
+/// LLVM can put in wider lanes. AVX2 brings no fused multiply-add and Rust
+/// contracts nothing, so both copies do the same operations in the same
+/// order: the same bits.
 ///
-/// When every argument is within `[-pi/4, pi/4]` (every turn and climb
-/// of the chain with the default limits), the kernels run in one straight
-/// loop, which the compiler turns into vector instructions; otherwise each
-/// goes through [`sin_cos`].
-///
-/// On x86_64 with AVX2 the loop is compiled for it too (four lanes instead
-/// of SSE2's two) and chosen at run time; the operations are the same
-/// (no fused multiply-add), so are the bits.
+/// Only what is inlined into the twin is compiled for AVX2, so `$body`
+/// must be `#[inline(always)]` (a closure would not do: it is not inlined
+/// across the two copies). [`avx2`] says which copy runs.
+macro_rules! avx2_twin {
+    ($(#[$doc:meta])* $vis:vis fn $name:ident / $twin:ident
+        (&self $(, $arg:ident: $ty:ty)* $(,)?) $(-> $ret:ty)? = $body:ident) => {
+        $(#[$doc])*
+        #[inline]
+        $vis fn $name(&self $(, $arg: $ty)*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            if $crate::fastmath::avx2() {
+                // SAFETY: the CPU has AVX2, checked just above.
+                return unsafe { self.$twin($($arg),*) };
+            }
+            self.$body($($arg),*)
+        }
+
+        #[doc = concat!("`", stringify!($body), "` compiled for AVX2.")]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        fn $twin(&self $(, $arg: $ty)*) $(-> $ret)? {
+            self.$body($($arg),*)
+        }
+    };
+    ($(#[$doc:meta])* $vis:vis fn $name:ident / $twin:ident
+        ($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? = $body:ident) => {
+        $(#[$doc])*
+        #[inline]
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            if $crate::fastmath::avx2() {
+                // SAFETY: the CPU has AVX2, checked just above.
+                return unsafe { $twin($($arg),*) };
+            }
+            $body($($arg),*)
+        }
+
+        #[doc = concat!("[`", stringify!($body), "`] compiled for AVX2.")]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        fn $twin($($arg: $ty),*) $(-> $ret)? {
+            $body($($arg),*)
+        }
+    };
+}
+pub(crate) use avx2_twin;
+
+/// Whether `avx2_twin!`'s AVX2 copies run: the CPU has AVX2 (x86_64 only)
+/// and the environment variable `NMOPSO_NO_AVX2` is not set, both read
+/// once. Setting it runs the copies as built, which give the same bits:
+/// `tests/avx2.rs` plans both ways and compares the fronts.
 #[inline]
-pub fn sin_cos_slice(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2, checked just above.
-        return unsafe { sin_cos_slice_avx2(x, sin, cos) };
-    }
-    sin_cos_lanes(x, sin, cos);
+pub fn avx2() -> bool {
+    static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *AVX2.get_or_init(|| {
+        #[cfg(target_arch = "x86_64")]
+        let has = std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let has = false;
+        has && std::env::var_os("NMOPSO_NO_AVX2").is_none()
+    })
 }
 
-/// [`sin_cos_lanes`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn sin_cos_slice_avx2(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
-    sin_cos_lanes(x, sin, cos);
+avx2_twin! {
+    /// [`sin_cos`] of each of `x`, bit for bit, into `sin` and `cos` (as
+    /// long as `x`).
+    ///
+    /// When every argument is within `[-pi/4, pi/4]` (every turn and climb
+    /// of the chain with the default limits), the kernels run in one straight
+    /// loop, which the compiler turns into vector instructions; otherwise each
+    /// goes through [`sin_cos`].
+    ///
+    /// On x86_64 with AVX2 the loop is compiled for it too (four lanes instead
+    /// of SSE2's two) and chosen at run time; the operations are the same
+    /// (no fused multiply-add), so are the bits.
+    pub fn sin_cos_slice / sin_cos_slice_avx2(x: &[f64], sin: &mut [f64], cos: &mut [f64]) = sin_cos_lanes
 }
 
 /// [`sin_cos_slice`]'s loop, for whichever instructions it is compiled.
@@ -335,27 +393,14 @@ pub fn atan2_nonneg_y(y: f64, x: f64) -> f64 {
     atan2_kernel(y, x)
 }
 
-/// [`atan2_nonneg_y`] of each pair `(y[k], x[k])`, bit for bit, into `out`
-/// (as long as `y` and `x`).
-///
-/// When no pair is an edge case, the kernel runs in one straight loop, in
-/// vector lanes (with AVX2 where the CPU has it, chosen at run time, as
-/// [`sin_cos_slice`]); otherwise each goes through [`atan2_nonneg_y`].
-#[inline]
-pub fn atan2_nonneg_y_slice(y: &[f64], x: &[f64], out: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2, checked just above.
-        return unsafe { atan2_avx2(y, x, out) };
-    }
-    atan2_lanes(y, x, out);
-}
-
-/// [`atan2_lanes`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn atan2_avx2(y: &[f64], x: &[f64], out: &mut [f64]) {
-    atan2_lanes(y, x, out);
+avx2_twin! {
+    /// [`atan2_nonneg_y`] of each pair `(y[k], x[k])`, bit for bit, into `out`
+    /// (as long as `y` and `x`).
+    ///
+    /// When no pair is an edge case, the kernel runs in one straight loop, in
+    /// vector lanes (with AVX2 where the CPU has it, chosen at run time, as
+    /// [`sin_cos_slice`]); otherwise each goes through [`atan2_nonneg_y`].
+    pub fn atan2_nonneg_y_slice / atan2_avx2(y: &[f64], x: &[f64], out: &mut [f64]) = atan2_lanes
 }
 
 /// [`atan2_nonneg_y_slice`]'s loop, for whichever instructions it is compiled.

@@ -235,6 +235,20 @@ impl Encoding for NavEncoding {
     /// translation of `T_j`, clamped. The clamp changes the reported node
     /// only: the chain continues from the unclamped frame.
     fn decode(&self, x: &[f64], out: &mut [Point]) {
+        self.walk_chain(x, out);
+    }
+}
+
+impl NavEncoding {
+    crate::fastmath::avx2_twin! {
+        /// [`Encoding::decode`], with AVX2 where the CPU has it.
+        fn walk_chain / walk_chain_avx2(&self, x: &[f64], out: &mut [Point]) = chain
+    }
+
+    /// [`Encoding::decode`]'s chain, for whichever instructions it is
+    /// compiled.
+    #[inline(always)]
+    fn chain(&self, x: &[f64], out: &mut [Point]) {
         let mut rotation = self.start_rotation;
         let mut p = self.start;
         let b = &self.bounds;

@@ -351,22 +351,28 @@ impl Problem {
         }
     }
 
-    /// F1..F4 of the path through the interior `nodes` (`(x, y, h)`).
-    ///
-    /// The same values, bit for bit, as [`path_length_cost`],
-    /// [`threat_cost`] (or [`threat_and_zone_cost`] when there are zones),
-    /// [`altitude_cost`] and [`smoothness_cost`] one by one
-    /// (a test holds them equal), with F1 and F4 sharing one pass over the
-    /// segments.
-    ///
-    /// With [`TerrainCheck::Segments`], a path that leaves the altitude band
-    /// anywhere along a segment ([`Terrain::path_in_band`]) is infeasible:
-    /// F3 is inf, as for a node outside the band. The ground is walked only
-    /// for a path that is otherwise feasible (F1, F2 and F3 finite): one
-    /// that is not is infeasible whatever the ground says, and keeps the F3
-    /// of its nodes, as in the paper's model. In a run most infeasible paths
-    /// are so by F1 or F2, and the walk is most of an evaluation's time.
-    pub fn evaluate(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) -> Objectives {
+    crate::fastmath::avx2_twin! {
+        /// F1..F4 of the path through the interior `nodes` (`(x, y, h)`).
+        ///
+        /// The same values, bit for bit, as [`path_length_cost`],
+        /// [`threat_cost`] (or [`threat_and_zone_cost`] when there are zones),
+        /// [`altitude_cost`] and [`smoothness_cost`] one by one
+        /// (a test holds them equal), with F1 and F4 sharing one pass over the
+        /// segments.
+        ///
+        /// With [`TerrainCheck::Segments`], a path that leaves the altitude band
+        /// anywhere along a segment ([`Terrain::path_in_band`]) is infeasible:
+        /// F3 is inf, as for a node outside the band. The ground is walked only
+        /// for a path that is otherwise feasible (F1, F2 and F3 finite): one
+        /// that is not is infeasible whatever the ground says, and keeps the F3
+        /// of its nodes, as in the paper's model. In a run most infeasible paths
+        /// are so by F1 or F2, and the walk is most of an evaluation's time.
+        pub fn evaluate / evaluate_avx2(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) -> Objectives = objectives
+    }
+
+    /// [`Problem::evaluate`], for whichever instructions it is compiled.
+    #[inline(always)]
+    fn objectives(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) -> Objectives {
         self.absolute_path(nodes, abs);
         let (f1, f4) = length_and_smoothness(abs, self.r_min);
         let f2 = if self.zones.is_empty() {
@@ -432,7 +438,9 @@ impl Problem {
 /// F1 and F4 in one pass that computes each segment once; equal to
 /// `(path_length_cost(abs, r_min), smoothness_cost(abs))` bit for bit (same
 /// operations in the same order). A zero-length segment, where F4 has to look
-/// past it, falls back to [`smoothness_cost`].
+/// past it, falls back to [`smoothness_cost`]. Always inlined, so that
+/// it is compiled for AVX2 in [`Problem::evaluate`]'s AVX2 copy.
+#[inline(always)]
 fn length_and_smoothness(abs: &[[f64; 3]], r_min: f64) -> (f64, f64) {
     let n = abs.len().saturating_sub(2);
     if n == 0 {

@@ -328,24 +328,10 @@ struct Block<'a> {
     r: &'a [[f64; 2]],
 }
 
-/// [`fly_lanes`], compiled for AVX2 too and chosen at run time where the
-/// CPU has it, as `fastmath`'s batches (the same operations, so the same
-/// bits).
-#[inline]
-fn fly_block(block: Block, w: f64, c1: f64, c2: f64) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2, checked just above.
-        return unsafe { fly_avx2(block, w, c1, c2) };
-    }
-    fly_lanes(block, w, c1, c2);
-}
-
-/// [`fly_lanes`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn fly_avx2(block: Block, w: f64, c1: f64, c2: f64) {
-    fly_lanes(block, w, c1, c2);
+crate::fastmath::avx2_twin! {
+    /// [`fly_lanes`], with AVX2 where the CPU has it, as `fastmath`'s
+    /// batches (the same operations, so the same bits).
+    fn fly_block / fly_avx2(block: Block, w: f64, c1: f64, c2: f64) = fly_lanes
 }
 
 /// [`velocity_from`] and [`mirrored_move`] of every component of `block`.
