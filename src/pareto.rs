@@ -90,7 +90,7 @@ impl Grid {
                 let range = self.max[i] - self.min[i];
                 if range > 0.0 && range.is_finite() {
                     let t = (f[i] - self.min[i]) / range;
-                    c[i] = (m1 * t + 0.5).round().clamp(0.0, m + 1.0) as u64;
+                    c[i] = rounded_coordinate(m1 * t + 0.5, m + 1.0);
                 }
             }
             return c;
@@ -98,8 +98,7 @@ impl Grid {
         for i in 0..4 {
             let span = self.upper[i] - self.lower[i];
             if span > 0.0 {
-                let v = (m * (f[i] - self.lower[i]) / span).round();
-                c[i] = v.clamp(0.0, m + 1.0) as u64;
+                c[i] = rounded_coordinate(m * (f[i] - self.lower[i]) / span, m + 1.0);
             }
         }
         c
@@ -115,16 +114,45 @@ impl Grid {
     }
 }
 
+/// `v.round().clamp(0.0, top) as u64` for every `v` (NaN gives 0), for
+/// `top` a whole number below 2^52, without `f64::round` (a libm call on
+/// baseline x86_64, most of a coordinate's cost). Clamped first, `v` is 0
+/// or positive, where rounding half away from zero takes the whole part
+/// and adds 1 from a fraction of one half: `c - t` is exact below 2^52.
+/// `(c + 0.5) as u64` would not do: `0.49999999999999994 + 0.5` is 1.
+#[inline]
+fn rounded_coordinate(v: f64, top: f64) -> u64 {
+    let c = crate::fastmath::clamp(v, 0.0, top);
+    // Through i64, which converts to and from f64 in one instruction (u64
+    // does not); `c` is within i64's range, NaN goes to 0 as before.
+    let t = c as i64;
+    (t + i64::from(c - t as f64 >= 0.5)) as u64
+}
+
 /// Occupied cells and the members in each, in order of first appearance.
 pub fn group_by_cell(cells: &[Cell]) -> Vec<(Cell, Vec<usize>)> {
-    let mut groups: Vec<(Cell, Vec<usize>)> = Vec::new();
+    let mut groups = Vec::new();
+    regroup(cells, &mut groups, &mut Vec::new());
+    groups
+}
+
+/// [`group_by_cell`] into `groups`, taking the vectors of members from
+/// `spare` (where the groups `groups` held go first) instead of allocating.
+fn regroup(cells: &[Cell], groups: &mut Vec<(Cell, Vec<usize>)>, spare: &mut Vec<Vec<usize>>) {
+    spare.extend(groups.drain(..).map(|(_, mut g)| {
+        g.clear();
+        g
+    }));
     for (i, &c) in cells.iter().enumerate() {
         match groups.iter_mut().find(|(k, _)| *k == c) {
             Some((_, members)) => members.push(i),
-            None => groups.push((c, vec![i])),
+            None => {
+                let mut members = spare.pop().unwrap_or_default();
+                members.push(i);
+                groups.push((c, members));
+            }
         }
     }
-    groups
 }
 
 /// Index drawn with probability proportional to the weights whose running
@@ -202,6 +230,12 @@ pub struct Repository {
     leader_weights: Vec<f64>,
     kappa: f64,
     exact_grid: bool,
+    /// What a rebuild reuses instead of allocating: the members' cells,
+    /// vectors for the groups, and `exp(-kappa k)` of every count `k`
+    /// met so far, computed once (the same bits as each time).
+    cells: Vec<Cell>,
+    spare: Vec<Vec<usize>>,
+    weight_of_count: Vec<f64>,
 }
 
 impl Repository {
@@ -215,6 +249,9 @@ impl Repository {
             leader_weights: Vec::new(),
             kappa,
             exact_grid: false,
+            cells: Vec::new(),
+            spare: Vec::new(),
+            weight_of_count: Vec::new(),
         }
     }
 
@@ -312,18 +349,18 @@ impl Repository {
     fn rebuild(&mut self) {
         self.grid =
             Grid::new(self.members.iter().map(|m| &m.cost), self.divisions).exact(self.exact_grid);
-        let cells: Vec<Cell> = self
-            .members
-            .iter()
-            .map(|m| self.grid.cell(&m.cost))
-            .collect();
-        self.groups = group_by_cell(&cells);
+        let grid = &self.grid;
+        self.cells.clear();
+        self.cells
+            .extend(self.members.iter().map(|m| grid.cell(&m.cost)));
+        regroup(&self.cells, &mut self.groups, &mut self.spare);
         let kappa = self.kappa;
-        self.leader_weights = cumulative(
-            self.groups
-                .iter()
-                .map(|(_, g)| (-kappa * g.len() as f64).exp()),
-        );
+        let largest = self.groups.iter().map(|(_, g)| g.len()).max().unwrap_or(0);
+        for k in self.weight_of_count.len()..=largest {
+            self.weight_of_count.push((-kappa * k as f64).exp());
+        }
+        let weight = &self.weight_of_count;
+        self.leader_weights = cumulative(self.groups.iter().map(|(_, g)| weight[g.len()]));
     }
 
     /// A leader: roulette over occupied cells with weight `exp(-kappa N_m)`,
@@ -386,6 +423,74 @@ mod tests {
             truncate_by_regrouping(&mut slow, 2.0, &mut stream(seed, 1, 0));
             assert_eq!(fast.members.len(), 50);
             assert_eq!(fast.members, slow.members, "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn rounded_coordinate_is_round_then_clamp_for_every_value() {
+        let reference = |v: f64, top: f64| v.round().clamp(0.0, top) as u64;
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            0.49999999999999994,
+            1.5,
+            2.5,
+            1.0 - f64::EPSILON / 4.0,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::MIN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            4503599627370495.5,
+            9.5e18,
+            -9.5e18,
+        ];
+        let mut rng = stream(5, 0, 0);
+        for _ in 0..100_000 {
+            values.push(rng.random_range(-3.0..15.0));
+            // Halves and their neighbours, where the two roundings could part.
+            let half = f64::from(rng.random_range(-4..30)) / 2.0;
+            values.extend([half, half.next_up(), half.next_down()]);
+        }
+        for top in [0.0, 1.0, 8.0, 11.0] {
+            for &v in &values {
+                assert_eq!(rounded_coordinate(v, top), reference(v, top), "{v} {top}");
+            }
+        }
+    }
+
+    /// Rebuilds reuse their buffers: after any sequence of them the groups
+    /// and leader weights are those computed afresh from the members.
+    #[test]
+    fn a_rebuild_after_others_groups_as_afresh() {
+        let mut rng = stream(9, 0, 0);
+        let mut repo = Repository::new(50, 5, 1.5).with_exact_grid(true);
+        for round in 0..200 {
+            let n = rng.random_range(1..90);
+            repo.members = (0..n)
+                .map(|i| {
+                    let f: [f64; 3] =
+                        std::array::from_fn(|_| f64::from(rng.random_range(0..6u8)) / 6.0);
+                    Member {
+                        position: vec![i as f64],
+                        cost: [f[0], f[1], f[2], 3.0 - f[0] - f[1] - f[2]],
+                    }
+                })
+                .collect();
+            repo.rebuild();
+            let cells: Vec<Cell> = repo
+                .members
+                .iter()
+                .map(|m| repo.grid.cell(&m.cost))
+                .collect();
+            let groups = group_by_cell(&cells);
+            assert_eq!(repo.groups, groups, "round {round}");
+            let weights = cumulative(groups.iter().map(|(_, g)| (-1.5 * g.len() as f64).exp()));
+            let bits = |w: &[f64]| w.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&repo.leader_weights), bits(&weights), "round {round}");
         }
     }
 }
