@@ -234,24 +234,32 @@ impl Encoding for NavEncoding {
     /// `T_j = T_{j-1} Rz(psi_j) Ry(-theta_j) Tx(r_j)`; node j is the
     /// translation of `T_j`, clamped. The clamp changes the reported node
     /// only: the chain continues from the unclamped frame.
+    ///
+    /// Where the CPU has AVX2 ([`crate::fastmath::avx2`]), the frame moves
+    /// in its vector registers ([`Avx2Frame`]); the operations are those
+    /// of [`Frame`], in the same order, so the bits are the same.
     fn decode(&self, x: &[f64], out: &mut [Point]) {
-        self.walk_chain(x, out);
+        #[cfg(target_arch = "x86_64")]
+        if crate::fastmath::avx2() {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { self.chain_avx2(x, out) };
+        }
+        self.chain::<Frame>(x, out);
     }
 }
 
 impl NavEncoding {
-    crate::fastmath::avx2_twin! {
-        /// [`Encoding::decode`], with AVX2 where the CPU has it.
-        fn walk_chain / walk_chain_avx2(&self, x: &[f64], out: &mut [Point]) = chain
+    /// [`NavEncoding::chain`] with the frame in AVX2 registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn chain_avx2(&self, x: &[f64], out: &mut [Point]) {
+        self.chain::<Avx2Frame>(x, out);
     }
 
-    /// [`Encoding::decode`]'s chain, for whichever instructions it is
-    /// compiled.
+    /// [`Encoding::decode`]'s chain, its frame an `F`.
     #[inline(always)]
-    fn chain(&self, x: &[f64], out: &mut [Point]) {
-        let mut rotation = self.start_rotation;
-        let mut p = self.start;
-        let b = &self.bounds;
+    fn chain<F: Moving>(&self, x: &[f64], out: &mut [Point]) {
+        let mut frame = F::start(&self.start_rotation, self.start, &self.bounds);
         // By blocks of nodes: the sines and cosines of the block's turns
         // and climbs first (independent of each other, so in vector lanes),
         // then the chain through them.
@@ -266,19 +274,108 @@ impl NavEncoding {
             crate::fastmath::sin_cos_slice(&angles[..2 * n], &mut sin[..2 * n], &mut cos[..2 * n]);
             for (k, (nav, node)) in navs.chunks_exact(3).zip(nodes).enumerate() {
                 let turn = rotation_of(sin[k], cos[k], sin[n + k], cos[n + k]);
-                rotation = product(&rotation, &turn);
-                let r = nav[R];
-                p = [
-                    p[0] + rotation[0][0] * r,
-                    p[1] + rotation[1][0] * r,
-                    p[2] + rotation[2][0] * r,
-                ];
-                *node = [
-                    clamp(p[0], b.x[0], b.x[1]),
-                    clamp(p[1], b.y[0], b.y[1]),
-                    clamp(p[2], b.h[0], b.h[1]),
-                ];
+                *node = frame.advance(&turn, nav[R]);
             }
+        }
+    }
+}
+
+/// The chain's moving frame: its rotation, its unclamped position, and the
+/// bounds its nodes are clamped into.
+trait Moving {
+    /// The frame at the start.
+    fn start(rotation: &[[f64; 3]; 3], position: Point, bounds: &Bounds) -> Self;
+    /// Turn the frame by `turn`, move it `r` along its new first axis, and
+    /// return the node: its position clamped into the bounds.
+    fn advance(&mut self, turn: &[[f64; 3]; 3], r: f64) -> Point;
+}
+
+/// [`Moving`] in plain arithmetic.
+struct Frame {
+    rotation: [[f64; 3]; 3],
+    p: Point,
+    bounds: Bounds,
+}
+
+impl Moving for Frame {
+    #[inline(always)]
+    fn start(rotation: &[[f64; 3]; 3], position: Point, bounds: &Bounds) -> Self {
+        Frame {
+            rotation: *rotation,
+            p: position,
+            bounds: *bounds,
+        }
+    }
+
+    #[inline(always)]
+    fn advance(&mut self, turn: &[[f64; 3]; 3], r: f64) -> Point {
+        let (rotation, p, b) = (&mut self.rotation, &mut self.p, &self.bounds);
+        *rotation = product(rotation, turn);
+        *p = [
+            p[0] + rotation[0][0] * r,
+            p[1] + rotation[1][0] * r,
+            p[2] + rotation[2][0] * r,
+        ];
+        [
+            clamp(p[0], b.x[0], b.x[1]),
+            clamp(p[1], b.y[0], b.y[1]),
+            clamp(p[2], b.h[0], b.h[1]),
+        ]
+    }
+}
+
+/// [`Frame`] in AVX2 registers: the rotation by columns and the position,
+/// each `(x, y, h)` in the low three of four lanes. Entry `(i, j)` of the
+/// product is `a_i0 b_0j + a_i1 b_1j + a_i2 b_2j` left to right, as
+/// [`product`] sums it; the clamp is `max` then `min` with the operands in
+/// the order that keeps NaN, as [`clamp`] does. Built only by
+/// [`NavEncoding::chain_avx2`], which runs only where the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+struct Avx2Frame {
+    column: [std::arch::x86_64::__m256d; 3],
+    p: std::arch::x86_64::__m256d,
+    lower: std::arch::x86_64::__m256d,
+    upper: std::arch::x86_64::__m256d,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Moving for Avx2Frame {
+    #[inline(always)]
+    fn start(rotation: &[[f64; 3]; 3], p: Point, b: &Bounds) -> Self {
+        use std::arch::x86_64::_mm256_set_pd;
+        let r = rotation;
+        // SAFETY: only NavEncoding::chain_avx2 builds one, where the CPU
+        // has AVX2.
+        unsafe {
+            Avx2Frame {
+                column: std::array::from_fn(|j| _mm256_set_pd(0.0, r[2][j], r[1][j], r[0][j])),
+                p: _mm256_set_pd(0.0, p[2], p[1], p[0]),
+                lower: _mm256_set_pd(0.0, b.h[0], b.y[0], b.x[0]),
+                upper: _mm256_set_pd(0.0, b.h[1], b.y[1], b.x[1]),
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn advance(&mut self, t: &[[f64; 3]; 3], r: f64) -> Point {
+        use std::arch::x86_64::*;
+        // SAFETY: an Avx2Frame exists only where the CPU has AVX2 (above).
+        unsafe {
+            let [a0, a1, a2] = self.column;
+            let mut column = [a0; 3];
+            for (j, c) in column.iter_mut().enumerate() {
+                let s0 = _mm256_mul_pd(a0, _mm256_set1_pd(t[0][j]));
+                let s1 = _mm256_mul_pd(a1, _mm256_set1_pd(t[1][j]));
+                let s2 = _mm256_mul_pd(a2, _mm256_set1_pd(t[2][j]));
+                *c = _mm256_add_pd(_mm256_add_pd(s0, s1), s2);
+            }
+            self.column = column;
+            self.p = _mm256_add_pd(self.p, _mm256_mul_pd(column[0], _mm256_set1_pd(r)));
+            // max(lower, p) is p where p is NaN, min(upper, .) likewise.
+            let node = _mm256_min_pd(self.upper, _mm256_max_pd(self.lower, self.p));
+            let mut lanes = [0.0; 4];
+            _mm256_storeu_pd(lanes.as_mut_ptr(), node);
+            [lanes[0], lanes[1], lanes[2]]
         }
     }
 }
