@@ -16,14 +16,13 @@ pub mod pesa2;
 pub mod pso;
 pub mod qpso;
 pub mod theta_pso;
+pub mod xoshiro;
 
 use crate::Result;
 use crate::pareto::Member;
 use crate::path::Encoding;
 use crate::problem::{Objectives, Problem, Scratch};
 use crate::run::{IterationStatus, RunResult};
-use rand::SeedableRng;
-use rand_xoshiro::Xoshiro256PlusPlus;
 use std::time::Instant;
 
 pub use algorithm::{Algorithm, run_algorithm};
@@ -174,13 +173,14 @@ pub fn stream_key(seed: u64, phase: u64, index: u64) -> u64 {
 }
 
 /// The generator of every stream of a run: xoshiro256++ (Blackman and
-/// Vigna), whose state is filled from the key by SplitMix64. A particle
-/// takes a fresh stream every iteration, so seeding and the first draws
-/// must be cheap: ChaCha8 spent about 2,000 instructions per particle step
-/// in its seeding and block refills, xoshiro256++ about 300.
-pub type Stream = Xoshiro256PlusPlus;
+/// Vigna), whose state is filled from the key by SplitMix64
+/// ([`xoshiro::Xoshiro256`], the streams of the `rand_xoshiro` crate). A
+/// particle takes a fresh stream every iteration, so seeding and the first
+/// draws must be cheap: ChaCha8 spent about 2,000 instructions per particle
+/// step in its seeding and block refills, xoshiro256++ about 300.
+pub type Stream = xoshiro::Xoshiro256;
 
 /// The random stream of one (seed, phase, index) ([`stream_key`]).
 pub fn stream(seed: u64, phase: u64, index: u64) -> Stream {
-    Stream::seed_from_u64(stream_key(seed, phase, index))
+    Stream::from_key(stream_key(seed, phase, index))
 }

@@ -7,7 +7,8 @@
 
 use super::baseline::{ARCHIVE_STREAM, evaluate_all, initial_population};
 use super::pso::{mirrored_move, velocity_from, velocity_limits};
-use super::{Evaluator, Optimizer, stream};
+use super::xoshiro::uniforms_in_lanes;
+use super::{Evaluator, Optimizer, Stream, stream};
 use crate::Result;
 use crate::params::{Mutation, Params};
 use crate::pareto::{Member, Repository, dominates, feasible};
@@ -27,6 +28,10 @@ struct Particle {
     /// Buffer for the mutant, so mutation does not allocate.
     mutant: Vec<f64>,
     scratch: Scratch,
+    /// This step's uniforms `(r1, r2)` of each variable, drawn before the
+    /// move: by [`Particle::step`], or four particles' at once by
+    /// [`step_four`].
+    draws: Vec<[f64; 2]>,
     /// Whether the repository the step saw admits the current position
     /// ([`Repository::admits`]), worked out in the parallel step so the
     /// sequential update only looks at these.
@@ -206,23 +211,50 @@ impl<'a> Nmopso<'a> {
 }
 
 impl Particle {
-    /// Move by eq. (MOPSO2), evaluate, mutate, update the personal best,
-    /// and note whether the repository admits the new position. Returns the
-    /// number of evaluations made.
-    fn step(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut impl Rng) -> u64 {
-        let evaluations = self.move_and_mutate(shared, eval, rng);
+    /// Choose a leader, move by eq. (MOPSO2), evaluate, mutate, update the
+    /// personal best, and note whether the repository admits the new
+    /// position, all from stream `rng`. Returns the number of evaluations
+    /// made.
+    fn step(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut Stream) -> u64 {
+        let leader = shared.repository.select_leader(rng);
+        // r1 then r2 of each variable in turn, the order of pso::velocity.
+        for r in &mut self.draws {
+            *r = [rng.random(), rng.random()];
+        }
+        self.finish_step(leader, shared, eval, rng)
+    }
+
+    /// [`Particle::step`] after the leader and the move's uniforms (in
+    /// `draws`) are drawn.
+    fn finish_step(
+        &mut self,
+        leader: Option<&Member>,
+        shared: &Shared,
+        eval: &Evaluator,
+        rng: &mut Stream,
+    ) -> u64 {
+        let evaluations = self.move_and_mutate(leader, shared, eval, rng);
         self.admitted = shared.repository.admits(&self.cost);
         evaluations
     }
 
-    /// [`Particle::step`] but the admission.
-    fn move_and_mutate(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut impl Rng) -> u64 {
-        let leader = shared
-            .repository
-            .select_leader(rng)
-            .map(|m| m.position.as_slice())
-            .unwrap_or(&self.best_x);
-        fly(&mut self.x, &mut self.v, &self.best_x, leader, shared, rng);
+    /// [`Particle::finish_step`] but the admission.
+    fn move_and_mutate(
+        &mut self,
+        leader: Option<&Member>,
+        shared: &Shared,
+        eval: &Evaluator,
+        rng: &mut Stream,
+    ) -> u64 {
+        let leader = leader.map_or(self.best_x.as_slice(), |m| m.position.as_slice());
+        fly(
+            &mut self.x,
+            &mut self.v,
+            &self.best_x,
+            leader,
+            shared,
+            &self.draws,
+        );
         self.cost = eval.cost(&self.x, &mut self.scratch);
         let mut evaluations = 1;
 
@@ -274,49 +306,73 @@ impl Particle {
     }
 }
 
+/// [`Particle::step`] of four particles at once, of streams `first` to
+/// `first + 3` of `phase`: each chooses its leader from its own stream,
+/// then the four streams draw the move's uniforms together in vector lanes
+/// ([`uniforms_in_lanes`]), then each goes on alone. Each stream gives the
+/// same draws as in [`Particle::step`], so the particles move the same.
+fn step_four(
+    mut four: [&mut Particle; 4],
+    first: u64,
+    (seed, phase): (u64, u64),
+    shared: &Shared,
+    eval: &Evaluator,
+) -> u64 {
+    let mut rngs: [Stream; 4] = std::array::from_fn(|k| stream(seed, phase, first + k as u64));
+    let leaders: [Option<&Member>; 4] =
+        std::array::from_fn(|k| shared.repository.select_leader(&mut rngs[k]));
+    let dim = four[0].draws.len();
+    let mut lanes = [[0.0; 4]; DRAW_BLOCK];
+    let mut drawn = 0;
+    while drawn < 2 * dim {
+        let block = &mut lanes[..DRAW_BLOCK.min(2 * dim - drawn)];
+        uniforms_in_lanes(&mut rngs, block);
+        for (i, u) in block.iter().enumerate() {
+            let (j, which) = ((drawn + i) / 2, (drawn + i) % 2);
+            for (p, &u) in four.iter_mut().zip(u) {
+                p.draws[j][which] = u;
+            }
+        }
+        drawn += block.len();
+    }
+    let mut evaluations = 0;
+    for ((p, leader), rng) in four.into_iter().zip(leaders).zip(&mut rngs) {
+        evaluations += p.finish_step(leader, shared, eval, rng);
+    }
+    evaluations
+}
+
+/// Draws [`step_four`] takes in lanes at a time.
+const DRAW_BLOCK: usize = 64;
+
 /// Eq. (MOPSO2) for every component of a particle at `x` with velocity `v`,
-/// pulled towards its personal best and its leader: the velocity is clamped
-/// to `+- vmax`, the position moves and is clamped into its bounds, and a
-/// component that left its range has its velocity negated (mirroring).
-///
-/// By blocks of components: the block's uniforms first (`r1` then `r2` of
-/// each component in turn, the order of [`super::pso::velocity`]), then the
-/// arithmetic in one straight loop, in vector lanes ([`fly_lanes`]).
+/// pulled towards its personal best and its leader with uniforms `draws`
+/// (`(r1, r2)` of each component): the velocity is clamped to `+- vmax`,
+/// the position moves and is clamped into its bounds, and a component that
+/// left its range has its velocity negated (mirroring). One straight loop,
+/// in vector lanes ([`fly_lanes`]).
 fn fly(
     x: &mut [f64],
     v: &mut [f64],
     best: &[f64],
     leader: &[f64],
     shared: &Shared,
-    rng: &mut impl Rng,
+    draws: &[[f64; 2]],
 ) {
-    let mut start = 0;
-    while start < x.len() {
-        let end = (start + FLY_BLOCK).min(x.len());
-        let mut r = [[0.0; 2]; FLY_BLOCK];
-        let r = &mut r[..end - start];
-        for r in r.iter_mut() {
-            *r = [rng.random(), rng.random()];
-        }
-        let block = Block {
-            x: &mut x[start..end],
-            v: &mut v[start..end],
-            best: &best[start..end],
-            leader: &leader[start..end],
-            vmax: &shared.vmax[start..end],
-            lower: &shared.lower[start..end],
-            upper: &shared.upper[start..end],
-            r,
-        };
-        fly_block(block, shared.w, shared.c1, shared.c2);
-        start = end;
-    }
+    let block = Block {
+        x,
+        v,
+        best,
+        leader,
+        vmax: shared.vmax,
+        lower: shared.lower,
+        upper: shared.upper,
+        r: draws,
+    };
+    fly_block(block, shared.w, shared.c1, shared.c2);
 }
 
-/// Components [`fly`] moves together.
-const FLY_BLOCK: usize = 32;
-
-/// One block of [`fly`]'s components and their uniforms.
+/// [`fly`]'s components and their uniforms.
 struct Block<'a> {
     x: &'a mut [f64],
     v: &'a mut [f64],
@@ -442,7 +498,7 @@ impl Optimizer for Nmopso<'_> {
         } else {
             self.level_population()?
         };
-        let nodes = self.eval.encoding.nodes();
+        let (nodes, dim) = (self.eval.encoding.nodes(), self.eval.encoding.dim());
         self.particles = xs
             .into_iter()
             .zip(costs)
@@ -454,6 +510,7 @@ impl Optimizer for Nmopso<'_> {
                 cost,
                 best_cost: cost,
                 scratch: Scratch::new(nodes),
+                draws: vec![[0.0; 2]; dim],
                 admitted: true,
             })
             .collect();
@@ -483,11 +540,21 @@ impl Optimizer for Nmopso<'_> {
             centre: &self.centre,
         };
         let (eval, seed, phase) = (self.eval, self.seed, t as u64 + 1);
+        // By fours, whose move's uniforms are drawn in vector lanes; a
+        // remainder steps alone. Particle i draws from stream i either way.
         let evaluations: u64 = self
             .particles
-            .par_iter_mut()
+            .par_chunks_mut(4)
             .enumerate()
-            .map(|(i, particle)| particle.step(&shared, &eval, &mut stream(seed, phase, i as u64)))
+            .map(|(g, group)| {
+                let first = 4 * g as u64;
+                match group {
+                    [a, b, c, d] => step_four([a, b, c, d], first, (seed, phase), &shared, &eval),
+                    rest => (rest.iter_mut().zip(first..))
+                        .map(|(p, i)| p.step(&shared, &eval, &mut stream(seed, phase, i)))
+                        .sum(),
+                }
+            })
             .sum();
         self.evaluations += evaluations;
         self.update_repository(phase);
@@ -588,20 +655,18 @@ mod tests {
         let mut v = [0.25, 0.0, -1.0, -4.0];
         let best = [1.0, 0.5, -0.75, 0.0];
         let leader = [1.0, 0.25, -1.0, 0.0];
-        let mut rng = Script::uniform(&[0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25]);
-        fly(&mut x, &mut v, &best, &leader, &shared, &mut rng);
+        fly(&mut x, &mut v, &best, &leader, &shared, &[[0.5, 0.25]; 4]);
         assert_eq!(x, [1.0, 0.4375, -1.0, -1.0]);
         assert_eq!(v, [-0.40625, 0.1875, 0.59375, -1.0]);
-        // Two draws per component, no more.
-        assert_eq!(rng.0.len(), 0);
     }
 
     #[test]
-    fn fly_by_blocks_is_velocity_and_mirrored_move_component_by_component() {
-        // 70 components, three of fly's blocks (the last one short), some
-        // pushed past their bounds: the same bits as the baselines' move,
-        // velocity (drawing r1, r2) then mirrored_move, one component at a
-        // time from a copy of the same stream, and the same draws used.
+    fn fly_is_velocity_and_mirrored_move_component_by_component() {
+        // 70 components, some pushed past their bounds, moved with the
+        // uniforms Particle::step draws (r1 then r2 of each in turn): the
+        // same bits as the baselines' move, velocity (drawing r1, r2) then
+        // mirrored_move, one component at a time from a copy of the same
+        // stream, and the same draws used.
         use crate::optim::pso::velocity;
         let n = 70;
         let mut setup = stream(3, 0, 0);
@@ -636,7 +701,8 @@ mod tests {
         let (mut x2, mut v2) = (x.clone(), v.clone());
         let mut rng = stream(4, 0, 0);
         let mut reference = rng.clone();
-        fly(&mut x, &mut v, &best, &leader, &shared, &mut rng);
+        let draws: Vec<[f64; 2]> = (0..n).map(|_| [rng.random(), rng.random()]).collect();
+        fly(&mut x, &mut v, &best, &leader, &shared, &draws);
         for k in 0..n {
             let (w, c1, c2) = (shared.w, shared.c1, shared.c2);
             let step = velocity(
@@ -721,5 +787,64 @@ mod tests {
         assert!((mutation_rate(2, 5, 0.1) - 1.0 / 1024.0).abs() < 1e-15);
         // A run of one iteration mutates at rate 1.
         assert_eq!(mutation_rate(0, 1, 0.5), 1.0);
+    }
+
+    /// Four particles stepped together (their move's uniforms in lanes)
+    /// end as each stepped alone from its own stream: positions,
+    /// velocities, objectives, personal bests and admissions, to the bit,
+    /// early in a run, where mutations and restarts draw after the move.
+    #[test]
+    fn four_particles_step_together_as_each_alone() {
+        let source = crate::scenario::Source::load("christmas-3").unwrap();
+        let problem = source.problem(None, None).unwrap();
+        let params = Params::default();
+        let encoding = crate::path::NavEncoding::for_problem(&problem, &params);
+        let eval = Evaluator {
+            problem: &problem,
+            encoding: &encoding,
+        };
+        let mut opt = Nmopso::with_variant(eval, &params, Variant::IMPROVED, 5);
+        opt.init().unwrap();
+        for t in 0..3 {
+            opt.step(t, 20);
+        }
+        let shared = Shared {
+            repository: &opt.repository,
+            lower: eval.encoding.lower(),
+            upper: eval.encoding.upper(),
+            vmax: &opt.vmax,
+            w: opt.w,
+            c1: params.c1,
+            c2: params.c2,
+            mutation: params.mutation,
+            mutation_rate: mutation_rate(3, 20, params.mu),
+            gain: mutation_gain(params.delta, opt.repository.occupied_cells()),
+            variant: opt.variant,
+            theta_scale: &opt.scale,
+            centre: &opt.centre,
+        };
+        let (seed, phase) = (5, 4);
+        let mut alone = opt.particles.clone();
+        let evaluations: u64 = (alone.iter_mut().zip(0..))
+            .map(|(p, i)| p.step(&shared, &eval, &mut stream(seed, phase, i)))
+            .sum();
+        let mut together = opt.particles.clone();
+        let mut grouped = 0;
+        for (g, group) in together.chunks_mut(4).enumerate() {
+            if let [a, b, c, d] = group {
+                let first = 4 * g as u64;
+                grouped += step_four([a, b, c, d], first, (seed, phase), &shared, &eval);
+            }
+        }
+        assert_eq!(grouped, evaluations);
+        assert!(evaluations > 100, "some particles mutated: {evaluations}");
+        let bits = |v: &[f64]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
+        for (i, (a, b)) in alone.iter().zip(&together).enumerate() {
+            assert_eq!(bits(&a.x), bits(&b.x), "particle {i}");
+            assert_eq!(bits(&a.v), bits(&b.v), "particle {i}");
+            assert_eq!(bits(&a.cost), bits(&b.cost), "particle {i}");
+            assert_eq!(bits(&a.best_x), bits(&b.best_x), "particle {i}");
+            assert_eq!(a.admitted, b.admitted, "particle {i}");
+        }
     }
 }
