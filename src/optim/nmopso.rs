@@ -321,29 +321,15 @@ fn step_four(
     let mut rngs: [Stream; 4] = std::array::from_fn(|k| stream(seed, phase, first + k as u64));
     let leaders: [Option<&Member>; 4] =
         std::array::from_fn(|k| shared.repository.select_leader(&mut rngs[k]));
-    let dim = four[0].draws.len();
-    let mut lanes = [[0.0; 4]; DRAW_BLOCK];
-    let mut drawn = 0;
-    while drawn < 2 * dim {
-        let block = &mut lanes[..DRAW_BLOCK.min(2 * dim - drawn)];
-        uniforms_in_lanes(&mut rngs, block);
-        for (i, u) in block.iter().enumerate() {
-            let (j, which) = ((drawn + i) / 2, (drawn + i) % 2);
-            for (p, &u) in four.iter_mut().zip(u) {
-                p.draws[j][which] = u;
-            }
-        }
-        drawn += block.len();
-    }
+    let [a, b, c, d] = &mut four;
+    let draws = [a, b, c, d].map(|p| p.draws.as_flattened_mut());
+    uniforms_in_lanes(&mut rngs, draws);
     let mut evaluations = 0;
     for ((p, leader), rng) in four.into_iter().zip(leaders).zip(&mut rngs) {
         evaluations += p.finish_step(leader, shared, eval, rng);
     }
     evaluations
 }
-
-/// Draws [`step_four`] takes in lanes at a time.
-const DRAW_BLOCK: usize = 64;
 
 /// Eq. (MOPSO2) for every component of a particle at `x` with velocity `v`,
 /// pulled towards its personal best and its leader with uniforms `draws`

@@ -68,20 +68,20 @@ impl RngCore for Xoshiro256 {
     }
 }
 
-/// `out[i][k]` = the `i`-th `random::<f64>()` of `streams[k]` from where
-/// it stands, and each stream moved past the `out.len()` draws: what
-/// drawing from each stream alone gives, bit for bit. Where the CPU has
-/// AVX2 the four streams advance together, one in each 64-bit lane
+/// `out[k]` filled with `random::<f64>()` of `streams[k]` from where it
+/// stands, each stream moved past its draws: what drawing from each stream
+/// alone gives, bit for bit. Where the CPU has AVX2 and the four are as
+/// long, the streams advance together, one in each 64-bit lane
 /// ([`uniforms_avx2`]).
-pub fn uniforms_in_lanes(streams: &mut [Xoshiro256; 4], out: &mut [[f64; 4]]) {
+pub fn uniforms_in_lanes(streams: &mut [Xoshiro256; 4], out: [&mut [f64]; 4]) {
     #[cfg(target_arch = "x86_64")]
-    if crate::fastmath::avx2() {
+    if crate::fastmath::avx2() && out.iter().all(|o| o.len() == out[0].len()) {
         // SAFETY: the CPU has AVX2, checked just above.
         return unsafe { uniforms_avx2(streams, out) };
     }
-    for (k, stream) in streams.iter_mut().enumerate() {
-        for draws in out.iter_mut() {
-            draws[k] = rand::Rng::random(stream);
+    for (stream, out) in streams.iter_mut().zip(out) {
+        for u in out {
+            *u = rand::Rng::random(stream);
         }
     }
 }
@@ -92,9 +92,12 @@ pub fn uniforms_in_lanes(streams: &mut [Xoshiro256; 4], out: &mut [[f64; 4]]) {
 /// bits, each made exact by the `2^52` exponent trick. Both products are
 /// exact and so is their sum, which is the draw's `k 2^-53`, the value of
 /// `rand`'s uniform.
+///
+/// Four rounds at a time are transposed (each vector then holds four
+/// draws of one stream) and stored whole; the last few go one by one.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn uniforms_avx2(streams: &mut [Xoshiro256; 4], out: &mut [[f64; 4]]) {
+fn uniforms_avx2(streams: &mut [Xoshiro256; 4], out: [&mut [f64]; 4]) {
     use std::arch::x86_64::*;
     let word = |w: usize| {
         let s = |k: usize| streams[k].s[w] as i64;
@@ -108,7 +111,7 @@ fn uniforms_avx2(streams: &mut [Xoshiro256; 4], out: &mut [[f64; 4]]) {
         _mm256_set1_pd(1.0 / (1u64 << 21) as f64),
         _mm256_set1_pd(UNIT),
     );
-    for draws in out.iter_mut() {
+    let mut next = || {
         let sum = _mm256_add_epi64(s0, s3);
         let rotated = _mm256_or_si256(_mm256_slli_epi64::<23>(sum), _mm256_srli_epi64::<41>(sum));
         let result = _mm256_add_epi64(rotated, s0);
@@ -125,9 +128,35 @@ fn uniforms_avx2(streams: &mut [Xoshiro256; 4], out: &mut [[f64; 4]]) {
         };
         let high = exact(_mm256_srli_epi64::<32>(top));
         let low = exact(_mm256_and_si256(top, low_32));
-        let u = _mm256_add_pd(_mm256_mul_pd(high, high_unit), _mm256_mul_pd(low, low_unit));
-        // SAFETY: `draws` is four f64s.
-        unsafe { _mm256_storeu_pd(draws.as_mut_ptr(), u) };
+        _mm256_add_pd(_mm256_mul_pd(high, high_unit), _mm256_mul_pd(low, low_unit))
+    };
+    let [o0, o1, o2, o3] = out;
+    let length = o0.len();
+    let mut i = 0;
+    while i + 4 <= length {
+        let (u0, u1, u2, u3) = (next(), next(), next(), next());
+        // Rounds by lane to streams by lane: a 4 x 4 transpose.
+        let (l01, h01) = (_mm256_unpacklo_pd(u0, u1), _mm256_unpackhi_pd(u0, u1));
+        let (l23, h23) = (_mm256_unpacklo_pd(u2, u3), _mm256_unpackhi_pd(u2, u3));
+        let stream0 = _mm256_permute2f128_pd::<0x20>(l01, l23);
+        let stream1 = _mm256_permute2f128_pd::<0x20>(h01, h23);
+        let stream2 = _mm256_permute2f128_pd::<0x31>(l01, l23);
+        let stream3 = _mm256_permute2f128_pd::<0x31>(h01, h23);
+        for (o, v) in [&mut *o0, &mut *o1, &mut *o2, &mut *o3]
+            .into_iter()
+            .zip([stream0, stream1, stream2, stream3])
+        {
+            // SAFETY: i + 4 <= length, the length of every `o`.
+            unsafe { _mm256_storeu_pd(o.as_mut_ptr().add(i), v) };
+        }
+        i += 4;
+    }
+    while i < length {
+        let mut lanes = [0.0; 4];
+        // SAFETY: `lanes` is four f64s.
+        unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), next()) };
+        (o0[i], o1[i], o2[i], o3[i]) = (lanes[0], lanes[1], lanes[2], lanes[3]);
+        i += 1;
     }
     for (w, word) in [s0, s1, s2, s3].into_iter().enumerate() {
         let mut lanes = [0u64; 4];
@@ -174,16 +203,20 @@ mod tests {
     #[test]
     fn uniforms_in_lanes_are_each_streams_own() {
         for first in (0..400u64).step_by(4) {
-            for length in [0, 1, 2, 7, 60, 61] {
+            // Whole transposed rounds, a remainder, and none.
+            for length in [0, 1, 2, 3, 4, 7, 60, 61] {
                 let mut lanes: [Xoshiro256; 4] =
                     std::array::from_fn(|k| Xoshiro256::from_key(first + k as u64));
                 let mut alone = lanes.clone();
-                let mut out = vec![[0.0; 4]; length];
-                uniforms_in_lanes(&mut lanes, &mut out);
+                let mut out = vec![vec![0.0; length]; 4];
+                let [a, b, c, d] = &mut out[..] else {
+                    unreachable!()
+                };
+                uniforms_in_lanes(&mut lanes, [a, b, c, d]);
                 for (k, stream) in alone.iter_mut().enumerate() {
-                    for (i, draws) in out.iter().enumerate() {
+                    for (i, draw) in out[k].iter().enumerate() {
                         let u: f64 = stream.random();
-                        assert_eq!(draws[k].to_bits(), u.to_bits(), "{first} {k} {i}");
+                        assert_eq!(draw.to_bits(), u.to_bits(), "{first} {k} {i}");
                     }
                     assert_eq!(stream.next_u64(), lanes[k].next_u64(), "{first} {k}");
                 }
