@@ -236,8 +236,8 @@ impl Encoding for NavEncoding {
     /// only: the chain continues from the unclamped frame.
     ///
     /// Where the CPU has AVX2 ([`crate::fastmath::avx2`]), the frame moves
-    /// in its vector registers ([`Avx2Frame`]); the operations are those
-    /// of [`Frame`], in the same order, so the bits are the same.
+    /// in its vector registers (`Avx2Frame`); the operations are those
+    /// of `Frame`, in the same order, so the bits are the same.
     fn decode(&self, x: &[f64], out: &mut [Point]) {
         #[cfg(target_arch = "x86_64")]
         if crate::fastmath::avx2() {

@@ -2,8 +2,8 @@
 //! hypergrid leader selection, a bounded repository and the tanh-gain
 //! region-based mutation, over any [`Encoding`](crate::path::Encoding) (the
 //! paper's is [`crate::path::NavEncoding`]). The swarm moves and is
-//! evaluated in parallel with rayon; each particle draws from its own random
-//! stream.
+//! evaluated in parallel with rayon, by fours; each particle draws from its
+//! own random stream, the four of a group their move's uniforms together.
 
 use super::baseline::{ARCHIVE_STREAM, evaluate_all, initial_population};
 use super::pso::{mirrored_move, velocity_from, velocity_limits};
@@ -321,8 +321,7 @@ fn step_four(
     let mut rngs: [Stream; 4] = std::array::from_fn(|k| stream(seed, phase, first + k as u64));
     let leaders: [Option<&Member>; 4] =
         std::array::from_fn(|k| shared.repository.select_leader(&mut rngs[k]));
-    let [a, b, c, d] = &mut four;
-    let draws = [a, b, c, d].map(|p| p.draws.as_flattened_mut());
+    let draws = four.each_mut().map(|p| p.draws.as_flattened_mut());
     uniforms_in_lanes(&mut rngs, draws);
     let mut evaluations = 0;
     for ((p, leader), rng) in four.into_iter().zip(leaders).zip(&mut rngs) {

@@ -72,7 +72,7 @@ impl RngCore for Xoshiro256 {
 /// stands, each stream moved past its draws: what drawing from each stream
 /// alone gives, bit for bit. Where the CPU has AVX2 and the four are as
 /// long, the streams advance together, one in each 64-bit lane
-/// ([`uniforms_avx2`]).
+/// (`uniforms_avx2`).
 pub fn uniforms_in_lanes(streams: &mut [Xoshiro256; 4], out: [&mut [f64]; 4]) {
     #[cfg(target_arch = "x86_64")]
     if crate::fastmath::avx2() && out.iter().all(|o| o.len() == out[0].len()) {
