@@ -90,14 +90,20 @@ fn sanitise(cells: impl ExactSizeIterator<Item = (f64, bool)>) -> Sanitised {
 /// clamp to 1) and for odd integers at or above 2^52 (both clamp to n).
 ///
 /// The clamp happens in f64 first (`max` and `min` map NaN to the bound), so
-/// the cast sees a value in [1.5, n + 0.5] and its saturating fix-ups are
-/// never taken; the integer `max(1)` only guards n == 0. Same index as
+/// the conversion sees a value in [0.5, n + 0.5], finite and within i64: it
+/// needs none of `as`'s saturating fix-ups, and takes none (`n` goes to f64
+/// through i64 for the same reason, one instruction instead of usize's
+/// five); the integer `max(1)` only guards n == 0. Same index as
 /// `((v + 0.5) as usize).min(n).max(1) - 1` for every v (the argument above,
-/// applied to the clamped value), in fewer instructions.
+/// applied to the clamped value; a unit test holds them equal), in fewer
+/// instructions (two per lookup were 5 % of a plan's before).
 #[inline(always)]
 fn grid_index(v: f64, n: usize) -> usize {
-    let clamped = v.max(1.0).min(n as f64);
-    ((clamped + 0.5) as i64 as usize).max(1) - 1
+    let clamped = v.max(1.0).min(n as i64 as f64);
+    // SAFETY: `clamped + 0.5` is in [0.5, n + 0.5] (see above): not NaN, not
+    // infinite, and its whole part fits in i64.
+    let whole: i64 = unsafe { (clamped + 0.5).to_int_unchecked() };
+    (whole as usize).max(1) - 1
 }
 
 impl Dem {
@@ -1273,6 +1279,42 @@ mod tests {
             };
             let part = DemSource::BuiltIn(name).read_window(window).unwrap();
             assert!(matches!(part.heights, Cow::Owned(_)), "{name}");
+        }
+    }
+
+    /// `grid_index` is the plain formula its doc gives, for every kind of
+    /// coordinate: in range, outside, halves, huge, infinite and NaN.
+    #[test]
+    fn grid_index_is_round_clamp_subtract() {
+        let reference = |v: f64, n: usize| ((v + 0.5) as usize).min(n).max(1) - 1;
+        let mut values = vec![
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            -0.0,
+            0.0,
+            0.49999999999999994,
+            0.5,
+            1.5,
+            2.5,
+            4503599627370497.0,
+            1e300,
+        ];
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..20_000 {
+            // A cheap spread of values over -10..1100, halves included.
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let v = (x >> 11) as f64 / (1u64 << 53) as f64 * 1110.0 - 10.0;
+            values.extend([v, (2.0 * v).round() / 2.0]);
+        }
+        for n in [0, 1, 2, 879, 1045] {
+            for &v in &values {
+                assert_eq!(grid_index(v, n), reference(v, n), "{v} {n}");
+            }
         }
     }
 }
