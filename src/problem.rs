@@ -570,8 +570,12 @@ fn cylinder_terms(abs: &[[f64; 3]], t: &Threat, size: f64, danger: f64, sum: &mu
     let safe = collide + danger;
     let reach = safe * (1.0 + 1e-9) + 1e-6;
     let (x0, x1, y0, y1) = (t.x - reach, t.x + reach, t.y - reach, t.y + reach);
-    for w in abs.windows(2) {
-        let (a, b) = (w[0], w[1]);
+    let Some((&first, rest)) = abs.split_first() else {
+        return true;
+    };
+    let mut previous = first;
+    for &b in rest {
+        let a = std::mem::replace(&mut previous, b);
         if (a[0] < x0 && b[0] < x0)
             || (a[0] > x1 && b[0] > x1)
             || (a[1] < y0 && b[1] < y0)
