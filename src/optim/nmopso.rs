@@ -411,7 +411,7 @@ pub fn draw(
     let bounds = lower.iter().zip(upper);
     for ((x, (&lo, &hi)), (&c, &s)) in x.iter_mut().zip(bounds).zip(centre.iter().zip(scale)) {
         let u: f64 = rng.random();
-        *x = (c + s * (hi - lo) * (u - 0.5)).clamp(lo, hi);
+        *x = crate::fastmath::clamp(c + s * (hi - lo) * (u - 0.5), lo, hi);
     }
 }
 
