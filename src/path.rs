@@ -263,19 +263,29 @@ impl NavEncoding {
         // By blocks of nodes: the sines and cosines of the block's turns
         // and climbs first (independent of each other, so in vector lanes),
         // then the chain through them.
-        for (navs, nodes) in x.chunks(3 * BATCH).zip(out.chunks_mut(BATCH)) {
-            let n = nodes.len().min(navs.len() / 3);
+        let navs = x.as_chunks::<3>().0;
+        let count = navs.len().min(out.len());
+        let mut start = 0;
+        while start < count {
+            let n = (count - start).min(BATCH);
+            let (block, nodes) = (&navs[start..start + n], &mut out[start..start + n]);
             let mut angles = [0.0; 2 * BATCH];
-            for (k, nav) in navs.chunks_exact(3).take(n).enumerate() {
-                angles[k] = nav[PSI];
-                angles[n + k] = nav[THETA];
+            let (psi, theta) = angles.split_at_mut(n);
+            for ((nav, psi), theta) in block.iter().zip(psi).zip(theta) {
+                (*psi, *theta) = (nav[PSI], nav[THETA]);
             }
             let (mut sin, mut cos) = ([0.0; 2 * BATCH], [0.0; 2 * BATCH]);
             crate::fastmath::sin_cos_slice(&angles[..2 * n], &mut sin[..2 * n], &mut cos[..2 * n]);
-            for (k, (nav, node)) in navs.chunks_exact(3).zip(nodes).enumerate() {
-                let turn = rotation_of(sin[k], cos[k], sin[n + k], cos[n + k]);
-                *node = frame.advance(&turn, nav[R]);
+            let ((sin_psi, sin_theta), (cos_psi, cos_theta)) =
+                (sin[..2 * n].split_at(n), cos[..2 * n].split_at(n));
+            let psi = sin_psi.iter().zip(cos_psi);
+            let theta = sin_theta.iter().zip(cos_theta);
+            for ((nav, node), ((&sp, &cp), (&st, &ct))) in
+                block.iter().zip(nodes).zip(psi.zip(theta))
+            {
+                *node = frame.advance(&rotation_of(sp, cp, st, ct), nav[R]);
             }
+            start += n;
         }
     }
 }
