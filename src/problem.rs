@@ -446,34 +446,31 @@ fn length_and_smoothness(abs: &[[f64; 3]], r_min: f64) -> (f64, f64) {
     if n == 0 {
         return (path_length_cost(abs, r_min), smoothness_cost(abs));
     }
-    let mut total = 0.0;
-    let mut short = false;
-    let mut turns = 0.0;
     let mut previous = sub(abs[1], abs[0]);
     let mut zero = is_zero(previous);
-    // The turns' atan2 arguments, gathered to take the arctangents of
-    // up to TURNS at once (in vector lanes), summed in order.
-    let (mut ys, mut xs) = ([0.0; TURNS], [0.0; TURNS]);
-    let mut gathered = 0;
-    for k in 0..=n {
-        let segment = if k == 0 {
-            previous
-        } else {
-            sub(abs[k + 1], abs[k])
-        };
-        let len = norm(segment);
-        short |= len < r_min;
-        total += len;
-        if k > 0 {
+    let mut total = norm(previous);
+    let mut short = total < r_min;
+    let mut turns = 0.0;
+    // Segments 1..=n, each with the turn from the one before, by blocks of
+    // TURNS: a block's atan2 arguments are gathered, then their arctangents
+    // taken at once (in vector lanes) and summed in order.
+    let (heads, tails) = (&abs[1..=n], &abs[2..]);
+    let mut start = 0;
+    while start < n {
+        let m = (n - start).min(TURNS);
+        let (mut ys, mut xs) = ([0.0; TURNS], [0.0; TURNS]);
+        let ends = heads[start..start + m].iter().zip(&tails[start..start + m]);
+        for ((a, b), (y, x)) in ends.zip(ys.iter_mut().zip(&mut xs)) {
+            let segment = sub(*b, *a);
+            let len = norm(segment);
+            short |= len < r_min;
+            total += len;
             zero |= is_zero(segment);
-            (ys[gathered], xs[gathered]) = turn_arguments(previous, segment);
-            gathered += 1;
-            if gathered == TURNS || k == n {
-                turns = add_turns(turns, &ys[..gathered], &xs[..gathered]);
-                gathered = 0;
-            }
+            (*y, *x) = turn_arguments(previous, segment);
             previous = segment;
         }
+        turns = add_turns(turns, &ys[..m], &xs[..m]);
+        start += m;
     }
     let f1 = if short {
         f64::INFINITY
