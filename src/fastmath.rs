@@ -185,6 +185,21 @@ pub fn avx2() -> bool {
     })
 }
 
+/// Ask the CPU to bring `value`'s cache line in, without waiting for it
+/// (no effect but time, and none off x86_64 or for `None`).
+#[inline(always)]
+pub fn prefetch<T>(value: Option<&T>) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(value) = value {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: a prefetch reads nothing architecturally; the address is
+        // that of a live reference.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>((value as *const T).cast()) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = value;
+}
+
 avx2_twin! {
     /// [`sin_cos`] of each of `x`, bit for bit, into `sin` and `cos` (as
     /// long as `x`).

@@ -324,6 +324,18 @@ impl Problem {
         [p[0], p[1], p[2] + self.terrain.height_at(p[0], p[1])]
     }
 
+    /// Start loading the ground under the interior `nodes` into cache, for
+    /// an evaluation of them a little later ([`Terrain::Flat`]: nothing).
+    /// Over a DEM larger than the cache, the lookups of
+    /// [`Problem::absolute_path`] otherwise wait for memory.
+    pub fn prefetch_ground(&self, nodes: &[Point]) {
+        match &self.terrain {
+            Terrain::Flat(_) => {}
+            Terrain::Dem(dem) => nodes.iter().for_each(|p| dem.prefetch(p[0], p[1])),
+            Terrain::Raster(r) => nodes.iter().for_each(|p| r.prefetch(p[0], p[1])),
+        }
+    }
+
     /// Fill `abs` with start, the interior `nodes` and goal in `(x, y, z_abs)`.
     pub fn absolute_path(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) {
         abs.clear();

@@ -199,6 +199,19 @@ impl Raster {
         north + fv * (south - north)
     }
 
+    /// Start loading the samples of [`Raster::height_at`] `(x, y)` into
+    /// cache (the two rows; each pair of columns shares a line but at a
+    /// line's end).
+    #[inline]
+    pub fn prefetch(&self, x: f64, y: f64) {
+        let (u, v) = self.grid(x, y);
+        let i = (u as usize).min(self.columns - 2);
+        let j = (v as usize).min(self.rows - 2);
+        for row in [j, j + 1] {
+            crate::fastmath::prefetch(self.heights.get(row * self.columns + i));
+        }
+    }
+
     fn spans(&self) -> &Spans {
         self.spans.get_or_init(|| Spans::new(self))
     }

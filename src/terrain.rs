@@ -220,6 +220,14 @@ impl Dem {
             .map_or(0.0, |&h| f64::from(h))
     }
 
+    /// Start loading the cell of [`Dem::height_at`] `(x, y)` into cache.
+    #[inline]
+    pub fn prefetch(&self, x: f64, y: f64) {
+        let col = grid_index(x, self.columns);
+        let row = grid_index(y, self.rows);
+        crate::fastmath::prefetch(self.heights.get(row * self.columns + col));
+    }
+
     fn pyramid(&self) -> &Pyramid {
         self.pyramid
             .get_or_init(|| Pyramid::new(&self.heights, self.columns, self.rows))

@@ -304,3 +304,59 @@ fn linear_smoothness_equals_the_nearest_non_zero_search() {
         );
     }
 }
+
+/// `Evaluator::decode` then `cost_decoded` (the swarm's two halves, with the
+/// ground prefetched between) give `Evaluator::cost`'s bits, over a `grid`
+/// DEM, a `geo` raster and flat ground; prefetching off the map or at NaN
+/// is harmless.
+#[test]
+fn a_decoded_then_evaluated_path_costs_the_same() {
+    let mut all = problems();
+    all.push(
+        Source::load("christmas-geo")
+            .and_then(|s| s.problem(Some(Path::new(DATA_DIR)), None))
+            .expect("the geo DEM in data/"),
+    );
+    for problem in all {
+        let enc = NavEncoding::new(
+            problem.start,
+            problem.goal,
+            problem.nodes,
+            problem.bounds,
+            std::f64::consts::FRAC_PI_4,
+            std::f64::consts::FRAC_PI_4,
+        );
+        let eval = nmopso::optim::Evaluator {
+            problem: &problem,
+            encoding: &enc,
+        };
+        let (lo, hi) = (enc.lower(), enc.upper());
+        let mut rng = stream(11, 0, 0);
+        let (mut whole, mut halves) = (
+            nmopso::problem::Scratch::new(problem.nodes),
+            nmopso::problem::Scratch::new(problem.nodes),
+        );
+        for _ in 0..2_000 {
+            let x: Vec<f64> = lo
+                .iter()
+                .zip(hi)
+                .map(|(&a, &b)| a + (b - a) * rng.random::<f64>())
+                .collect();
+            let cost = eval.cost(&x, &mut whole);
+            eval.decode(&x, &mut halves);
+            assert_eq!(
+                bits(eval.cost_decoded(&mut halves)),
+                bits(cost),
+                "{}",
+                problem.name
+            );
+        }
+        let (x, y) = (problem.bounds.x, problem.bounds.y);
+        let odd = [
+            [f64::NAN, f64::NAN, 0.0],
+            [x[0] - 1e9, y[1] + 1e9, 0.0],
+            [f64::INFINITY, f64::NEG_INFINITY, 0.0],
+        ];
+        problem.prefetch_ground(&odd);
+    }
+}

@@ -136,6 +136,22 @@ impl Evaluator<'_> {
         self.problem.evaluate(&scratch.nodes, &mut scratch.abs)
     }
 
+    /// [`Evaluator::cost`] in two halves, for evaluating several positions
+    /// in turn: decode `x` into `scratch` and start loading the ground under
+    /// its nodes ([`Problem::prefetch_ground`]); [`Evaluator::cost_decoded`]
+    /// later gives its objectives, the same as [`Evaluator::cost`]'s.
+    #[inline]
+    pub fn decode(&self, x: &[f64], scratch: &mut Scratch) {
+        self.encoding.decode(x, &mut scratch.nodes);
+        self.problem.prefetch_ground(&scratch.nodes);
+    }
+
+    /// The objectives of the path [`Evaluator::decode`] left in `scratch`.
+    #[inline]
+    pub fn cost_decoded(&self, scratch: &mut Scratch) -> Objectives {
+        self.problem.evaluate(&scratch.nodes, &mut scratch.abs)
+    }
+
     /// [`Evaluator::cost`] of `x` and its degree of constraint violation
     /// ([`crate::violation::violation`], from the path `cost` left in
     /// `scratch`: nothing decoded twice, nothing computed for a feasible one).

@@ -221,31 +221,14 @@ impl Particle {
         for r in &mut self.draws {
             *r = [rng.random(), rng.random()];
         }
-        self.finish_step(leader, shared, eval, rng)
+        self.move_and_decode(leader, shared, eval);
+        self.evaluate_and_mutate(shared, eval, rng)
     }
 
-    /// [`Particle::step`] after the leader and the move's uniforms (in
-    /// `draws`) are drawn.
-    fn finish_step(
-        &mut self,
-        leader: Option<&Member>,
-        shared: &Shared,
-        eval: &Evaluator,
-        rng: &mut Stream,
-    ) -> u64 {
-        let evaluations = self.move_and_mutate(leader, shared, eval, rng);
-        self.admitted = shared.repository.admits(&self.cost);
-        evaluations
-    }
-
-    /// [`Particle::finish_step`] but the admission.
-    fn move_and_mutate(
-        &mut self,
-        leader: Option<&Member>,
-        shared: &Shared,
-        eval: &Evaluator,
-        rng: &mut Stream,
-    ) -> u64 {
+    /// Move by eq. (MOPSO2) towards `leader` (the personal best if none)
+    /// and decode the new position ([`Evaluator::decode`]: its ground is
+    /// on its way into cache).
+    fn move_and_decode(&mut self, leader: Option<&Member>, shared: &Shared, eval: &Evaluator) {
         let leader = leader.map_or(self.best_x.as_slice(), |m| m.position.as_slice());
         fly(
             &mut self.x,
@@ -255,7 +238,20 @@ impl Particle {
             shared,
             &self.draws,
         );
-        self.cost = eval.cost(&self.x, &mut self.scratch);
+        eval.decode(&self.x, &mut self.scratch);
+    }
+
+    /// The rest of [`Particle::step`] after [`Particle::move_and_decode`]:
+    /// evaluate, mutate, update the personal best and note the admission.
+    fn evaluate_and_mutate(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut Stream) -> u64 {
+        let evaluations = self.evaluate_mutate_keep(shared, eval, rng);
+        self.admitted = shared.repository.admits(&self.cost);
+        evaluations
+    }
+
+    /// [`Particle::evaluate_and_mutate`] but the admission.
+    fn evaluate_mutate_keep(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut Stream) -> u64 {
+        self.cost = eval.cost_decoded(&mut self.scratch);
         let mut evaluations = 1;
 
         if rng.random::<f64>() < shared.mutation_rate {
@@ -309,8 +305,10 @@ impl Particle {
 /// [`Particle::step`] of four particles at once, of streams `first` to
 /// `first + 3` of `phase`: each chooses its leader from its own stream,
 /// then the four streams draw the move's uniforms together in vector lanes
-/// ([`uniforms_in_lanes`]), then each goes on alone. Each stream gives the
-/// same draws as in [`Particle::step`], so the particles move the same.
+/// ([`uniforms_in_lanes`]), then all four move and decode, then each is
+/// evaluated and goes on alone. Each stream gives the same draws as in
+/// [`Particle::step`] (moving and decoding draw nothing), so the particles
+/// move the same.
 fn step_four(
     mut four: [&mut Particle; 4],
     first: u64,
@@ -323,9 +321,14 @@ fn step_four(
         std::array::from_fn(|k| shared.repository.select_leader(&mut rngs[k]));
     let draws = four.each_mut().map(|p| p.draws.as_flattened_mut());
     uniforms_in_lanes(&mut rngs, draws);
+    // All four move and decode first, so that each one's ground loads
+    // while those before it are evaluated.
+    for (p, leader) in four.iter_mut().zip(leaders) {
+        p.move_and_decode(leader, shared, eval);
+    }
     let mut evaluations = 0;
-    for ((p, leader), rng) in four.into_iter().zip(leaders).zip(&mut rngs) {
-        evaluations += p.finish_step(leader, shared, eval, rng);
+    for (p, rng) in four.into_iter().zip(&mut rngs) {
+        evaluations += p.evaluate_and_mutate(shared, eval, rng);
     }
     evaluations
 }
