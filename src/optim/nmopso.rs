@@ -242,42 +242,39 @@ impl Particle {
     }
 
     /// The rest of [`Particle::step`] after [`Particle::move_and_decode`]:
-    /// evaluate, mutate, update the personal best and note the admission.
+    /// [`Particle::evaluate_and_propose`], then [`Particle::settle`].
+    /// Returns the number of evaluations made.
     fn evaluate_and_mutate(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut Stream) -> u64 {
-        let evaluations = self.evaluate_mutate_keep(shared, eval, rng);
-        self.admitted = shared.repository.admits(&self.cost);
-        evaluations
+        let proposal = self.evaluate_and_propose(shared, eval, rng);
+        self.settle(proposal, shared, eval, rng)
     }
 
-    /// [`Particle::evaluate_and_mutate`] but the admission.
-    fn evaluate_mutate_keep(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut Stream) -> u64 {
+    /// Evaluate the decoded position, then draw whether to mutate and, if
+    /// so, the mutant (eq. (Mutation), or a restart's draw for an
+    /// infeasible particle of the improved variant), decoded in turn
+    /// ([`Evaluator::decode`]) for [`Particle::settle`] to evaluate.
+    fn evaluate_and_propose(
+        &mut self,
+        shared: &Shared,
+        eval: &Evaluator,
+        rng: &mut Stream,
+    ) -> Proposal {
         self.cost = eval.cost_decoded(&mut self.scratch);
-        let mut evaluations = 1;
-
-        if rng.random::<f64>() < shared.mutation_rate {
-            if shared.variant.restart && !feasible(&self.cost) {
-                let bounds = (shared.lower, shared.upper);
-                draw(
-                    &mut self.mutant,
-                    bounds,
-                    shared.centre,
-                    shared.theta_scale,
-                    rng,
-                );
-                eval.encoding.arrange(&mut self.mutant);
-                let cost = eval.cost(&self.mutant, &mut self.scratch);
-                evaluations += 1;
-                if feasible(&cost) || keep_new(&cost, &self.cost, rng) {
-                    std::mem::swap(&mut self.x, &mut self.mutant);
-                    self.v.fill(0.0);
-                    self.cost = cost;
-                }
-                if keep_new(&self.cost, &self.best_cost, rng) {
-                    self.best_x.copy_from_slice(&self.x);
-                    self.best_cost = self.cost;
-                }
-                return evaluations;
-            }
+        if rng.random::<f64>() >= shared.mutation_rate {
+            return Proposal::Keep;
+        }
+        let proposal = if shared.variant.restart && !feasible(&self.cost) {
+            let bounds = (shared.lower, shared.upper);
+            draw(
+                &mut self.mutant,
+                bounds,
+                shared.centre,
+                shared.theta_scale,
+                rng,
+            );
+            eval.encoding.arrange(&mut self.mutant);
+            Proposal::Restart
+        } else {
             match shared.mutation {
                 Mutation::Authors => self.mutant.copy_from_slice(shared.lower),
                 _ => {
@@ -286,20 +283,58 @@ impl Particle {
                     mutate(&mut self.mutant, &self.best_x, lo, hi, shared.gain, rng);
                 }
             }
-            let cost = eval.cost(&self.mutant, &mut self.scratch);
-            evaluations += 1;
-            if keep_new(&cost, &self.cost, rng) {
+            Proposal::Mutant
+        };
+        eval.decode(&self.mutant, &mut self.scratch);
+        proposal
+    }
+
+    /// Evaluate the mutant [`Particle::evaluate_and_propose`] decoded, if
+    /// any, and keep it or not; update the personal best; note whether the
+    /// repository admits the position. Returns the number of evaluations
+    /// made in the step.
+    fn settle(
+        &mut self,
+        proposal: Proposal,
+        shared: &Shared,
+        eval: &Evaluator,
+        rng: &mut Stream,
+    ) -> u64 {
+        let evaluations = if proposal == Proposal::Keep { 1 } else { 2 };
+        if proposal != Proposal::Keep {
+            let cost = eval.cost_decoded(&mut self.scratch);
+            let take = match proposal {
+                Proposal::Restart => feasible(&cost) || keep_new(&cost, &self.cost, rng),
+                _ => keep_new(&cost, &self.cost, rng),
+            };
+            if take {
                 std::mem::swap(&mut self.x, &mut self.mutant);
+                if proposal == Proposal::Restart {
+                    self.v.fill(0.0);
+                }
                 self.cost = cost;
             }
         }
-
         if keep_new(&self.cost, &self.best_cost, rng) {
             self.best_x.copy_from_slice(&self.x);
             self.best_cost = self.cost;
         }
+        self.admitted = shared.repository.admits(&self.cost);
         evaluations
     }
+}
+
+/// What a particle's step does after its first evaluation
+/// ([`Particle::evaluate_and_propose`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Proposal {
+    /// No mutation this step.
+    Keep,
+    /// A mutant by eq. (Mutation), kept by the fair-coin rule.
+    Mutant,
+    /// A restart's draw, kept if feasible (else by the fair-coin rule),
+    /// velocity zero.
+    Restart,
 }
 
 /// [`Particle::step`] of four particles at once, of streams `first` to
@@ -326,9 +361,14 @@ fn step_four(
     for (p, leader) in four.iter_mut().zip(leaders) {
         p.move_and_decode(leader, shared, eval);
     }
+    // Then each is evaluated and proposes its mutant, decoded; then the
+    // mutants are evaluated: each one's ground, again, loads meanwhile.
+    // Each stream's draws are in the order of Particle::step.
+    let proposals: [Proposal; 4] =
+        std::array::from_fn(|k| four[k].evaluate_and_propose(shared, eval, &mut rngs[k]));
     let mut evaluations = 0;
-    for (p, rng) in four.into_iter().zip(&mut rngs) {
-        evaluations += p.evaluate_and_mutate(shared, eval, rng);
+    for ((p, proposal), rng) in four.into_iter().zip(proposals).zip(&mut rngs) {
+        evaluations += p.settle(proposal, shared, eval, rng);
     }
     evaluations
 }
