@@ -83,25 +83,25 @@ impl Grid {
     /// a dimension with `G_U == G_L` (max equal to min) gets 0.
     pub fn coordinates(&self, f: &Objectives) -> [u64; 4] {
         let m = self.divisions as f64;
-        let mut c = [0u64; 4];
+        // Each objective's coordinate is computed whatever its extent and
+        // then zeroed where it has none: no branch per objective.
         if self.exact {
             let m1 = self.divisions.saturating_sub(1).max(1) as f64;
-            for i in 0..4 {
+            return std::array::from_fn(|i| {
                 let range = self.max[i] - self.min[i];
-                if range > 0.0 && range.is_finite() {
-                    let t = (f[i] - self.min[i]) / range;
-                    c[i] = rounded_coordinate(m1 * t + 0.5, m + 1.0);
+                let c = rounded_coordinate(m1 * ((f[i] - self.min[i]) / range) + 0.5, m + 1.0);
+                if (range > 0.0) & range.is_finite() {
+                    c
+                } else {
+                    0
                 }
-            }
-            return c;
+            });
         }
-        for i in 0..4 {
+        std::array::from_fn(|i| {
             let span = self.upper[i] - self.lower[i];
-            if span > 0.0 {
-                c[i] = rounded_coordinate(m * (f[i] - self.lower[i]) / span, m + 1.0);
-            }
-        }
-        c
+            let c = rounded_coordinate(m * (f[i] - self.lower[i]) / span, m + 1.0);
+            if span > 0.0 { c } else { 0 }
+        })
     }
 
     /// The cell holding `f`.
