@@ -204,9 +204,7 @@ impl Raster {
     /// line's end).
     #[inline]
     pub fn prefetch(&self, x: f64, y: f64) {
-        let (u, v) = self.grid(x, y);
-        let i = (u as usize).min(self.columns - 2);
-        let j = (v as usize).min(self.rows - 2);
+        let (i, j) = self.span_of(x, y);
         for row in [j, j + 1] {
             crate::fastmath::prefetch(self.heights.get(row * self.columns + i));
         }

@@ -211,21 +211,23 @@ impl Dem {
     /// indices clamped into the raster (NaN clamps to 1).
     #[inline]
     pub fn height_at(&self, x: f64, y: f64) -> f64 {
-        let col = grid_index(x, self.columns);
-        let row = grid_index(y, self.rows);
         // `get` rather than indexing: the invariant makes it always Some, and
         // this keeps a panic off the optimiser's hot path regardless.
         self.heights
-            .get(row * self.columns + col)
+            .get(self.cell_index(x, y))
             .map_or(0.0, |&h| f64::from(h))
     }
 
     /// Start loading the cell of [`Dem::height_at`] `(x, y)` into cache.
     #[inline]
     pub fn prefetch(&self, x: f64, y: f64) {
-        let col = grid_index(x, self.columns);
-        let row = grid_index(y, self.rows);
-        crate::fastmath::prefetch(self.heights.get(row * self.columns + col));
+        crate::fastmath::prefetch(self.heights.get(self.cell_index(x, y)));
+    }
+
+    /// The row-major index of [`Dem::height_at`]'s cell.
+    #[inline(always)]
+    fn cell_index(&self, x: f64, y: f64) -> usize {
+        grid_index(y, self.rows) * self.columns + grid_index(x, self.columns)
     }
 
     fn pyramid(&self) -> &Pyramid {
