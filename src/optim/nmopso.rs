@@ -222,7 +222,8 @@ impl Particle {
             *r = [rng.random(), rng.random()];
         }
         self.move_and_decode(leader, shared, eval);
-        self.evaluate_and_mutate(shared, eval, rng)
+        let proposal = self.evaluate_and_propose(shared, eval, rng);
+        self.settle(proposal, shared, eval, rng)
     }
 
     /// Move by eq. (MOPSO2) towards `leader` (the personal best if none)
@@ -239,14 +240,6 @@ impl Particle {
             &self.draws,
         );
         eval.decode(&self.x, &mut self.scratch);
-    }
-
-    /// The rest of [`Particle::step`] after [`Particle::move_and_decode`]:
-    /// [`Particle::evaluate_and_propose`], then [`Particle::settle`].
-    /// Returns the number of evaluations made.
-    fn evaluate_and_mutate(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut Stream) -> u64 {
-        let proposal = self.evaluate_and_propose(shared, eval, rng);
-        self.settle(proposal, shared, eval, rng)
     }
 
     /// Evaluate the decoded position, then draw whether to mutate and, if
@@ -300,16 +293,13 @@ impl Particle {
         eval: &Evaluator,
         rng: &mut Stream,
     ) -> u64 {
-        let evaluations = if proposal == Proposal::Keep { 1 } else { 2 };
-        if proposal != Proposal::Keep {
+        let mutated = proposal != Proposal::Keep;
+        if mutated {
             let cost = eval.cost_decoded(&mut self.scratch);
-            let take = match proposal {
-                Proposal::Restart => feasible(&cost) || keep_new(&cost, &self.cost, rng),
-                _ => keep_new(&cost, &self.cost, rng),
-            };
-            if take {
+            let restart = proposal == Proposal::Restart;
+            if (restart && feasible(&cost)) || keep_new(&cost, &self.cost, rng) {
                 std::mem::swap(&mut self.x, &mut self.mutant);
-                if proposal == Proposal::Restart {
+                if restart {
                     self.v.fill(0.0);
                 }
                 self.cost = cost;
@@ -320,7 +310,7 @@ impl Particle {
             self.best_cost = self.cost;
         }
         self.admitted = shared.repository.admits(&self.cost);
-        evaluations
+        1 + u64::from(mutated)
     }
 }
 
