@@ -174,8 +174,12 @@ impl Evaluator<'_> {
     }
 }
 
+/// SplitMix64's increment, the golden ratio's 64-bit fraction.
+const PHI: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// One step of SplitMix64 from state `z`: its output.
 fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = z.wrapping_add(PHI);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)

@@ -14,9 +14,6 @@ pub struct Xoshiro256 {
     s: [u64; 4],
 }
 
-/// SplitMix64's increment, the golden ratio's 64-bit fraction.
-const PHI: u64 = 0x9E37_79B9_7F4A_7C15;
-
 /// `rand`'s `f64` uniform (`StandardUniform`): the top 53 bits of a draw
 /// times 2^-53.
 const UNIT: f64 = 1.0 / (1u64 << 53) as f64;
@@ -27,13 +24,9 @@ impl Xoshiro256 {
     /// all-zero state, which xoshiro cannot leave, is replaced by key 0's
     /// there too).
     pub fn from_key(key: u64) -> Xoshiro256 {
-        let mut x = key;
-        let s = std::array::from_fn(|_| {
-            x = x.wrapping_add(PHI);
-            let mut z = x;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
+        // SplitMix64's k-th output from `key` is its step from key + k PHI.
+        let s = std::array::from_fn(|k| {
+            super::splitmix64(key.wrapping_add(super::PHI.wrapping_mul(k as u64)))
         });
         if s == [0; 4] {
             return Xoshiro256::from_key(0);
