@@ -397,6 +397,23 @@ mod tests {
         }
     }
 
+    /// `n` mutually non-dominated members (objectives summing to 3), their
+    /// first three objectives multiples of `1 / levels` in [0, 1), so that
+    /// several share a cell; member i's position is `[i]`.
+    fn on_a_lattice(n: usize, levels: u8, rng: &mut impl Rng) -> Vec<Member> {
+        (0..n)
+            .map(|i| {
+                let f: [f64; 3] = std::array::from_fn(|_| {
+                    f64::from(rng.random_range(0..levels)) / f64::from(levels)
+                });
+                Member {
+                    position: vec![i as f64],
+                    cost: [f[0], f[1], f[2], 3.0 - f[0] - f[1] - f[2]],
+                }
+            })
+            .collect()
+    }
+
     #[test]
     fn truncation_deletes_the_members_that_regrouping_would() {
         for seed in 0..300 {
@@ -405,16 +422,7 @@ mod tests {
             // put several members in one cell, and the cell of a deleted
             // group's first member moves in the order.
             let n = rng.random_range(51..140);
-            let members = (0..n)
-                .map(|i| {
-                    let f: [f64; 3] =
-                        std::array::from_fn(|_| f64::from(rng.random_range(0..8u8)) / 8.0);
-                    Member {
-                        position: vec![i as f64],
-                        cost: [f[0], f[1], f[2], 3.0 - f[0] - f[1] - f[2]],
-                    }
-                })
-                .collect();
+            let members = on_a_lattice(n, 8, &mut rng);
             let mut fast = Repository::new(50, 7, 2.0).with_exact_grid(seed % 2 == 0);
             fast.members = members;
             fast.rebuild();
@@ -470,16 +478,7 @@ mod tests {
         let mut repo = Repository::new(50, 5, 1.5).with_exact_grid(true);
         for round in 0..200 {
             let n = rng.random_range(1..90);
-            repo.members = (0..n)
-                .map(|i| {
-                    let f: [f64; 3] =
-                        std::array::from_fn(|_| f64::from(rng.random_range(0..6u8)) / 6.0);
-                    Member {
-                        position: vec![i as f64],
-                        cost: [f[0], f[1], f[2], 3.0 - f[0] - f[1] - f[2]],
-                    }
-                })
-                .collect();
+            repo.members = on_a_lattice(n, 6, &mut rng);
             repo.rebuild();
             let cells: Vec<Cell> = repo
                 .members

@@ -153,17 +153,23 @@ fn problems() -> Vec<Problem> {
     out
 }
 
+/// The navigation encoding of `problem` with the default climb and turn
+/// limits (pi / 4).
+fn encoding(problem: &Problem) -> NavEncoding {
+    NavEncoding::new(
+        problem.start,
+        problem.goal,
+        problem.nodes,
+        problem.bounds,
+        std::f64::consts::FRAC_PI_4,
+        std::f64::consts::FRAC_PI_4,
+    )
+}
+
 #[test]
 fn evaluate_and_decode_match_the_reference_bit_for_bit() {
     for problem in problems() {
-        let enc = NavEncoding::new(
-            problem.start,
-            problem.goal,
-            problem.nodes,
-            problem.bounds,
-            std::f64::consts::FRAC_PI_4,
-            std::f64::consts::FRAC_PI_4,
-        );
+        let enc = encoding(&problem);
         // Steered vectors (as the planner starts a segments run) climb to
         // the middle of the band: among uniform ones a feasible path along
         // the segments is rare.
@@ -318,14 +324,7 @@ fn a_decoded_then_evaluated_path_costs_the_same() {
             .expect("the geo DEM in data/"),
     );
     for problem in all {
-        let enc = NavEncoding::new(
-            problem.start,
-            problem.goal,
-            problem.nodes,
-            problem.bounds,
-            std::f64::consts::FRAC_PI_4,
-            std::f64::consts::FRAC_PI_4,
-        );
+        let enc = encoding(&problem);
         let eval = nmopso::optim::Evaluator {
             problem: &problem,
             encoding: &enc,
