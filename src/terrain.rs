@@ -1312,13 +1312,10 @@ mod tests {
             4503599627370497.0,
             1e300,
         ];
-        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut rng = crate::optim::stream(7, 0, 0);
         for _ in 0..20_000 {
-            // A cheap spread of values over -10..1100, halves included.
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            let v = (x >> 11) as f64 / (1u64 << 53) as f64 * 1110.0 - 10.0;
+            // Values over -10..1100, halves included.
+            let v: f64 = rand::Rng::random_range(&mut rng, -10.0..1100.0);
             values.extend([v, (2.0 * v).round() / 2.0]);
         }
         for n in [0, 1, 2, 879, 1045] {
