@@ -10,6 +10,7 @@ pub mod cartesian;
 pub mod clearance;
 pub mod cli;
 pub mod compare;
+pub mod corridor;
 pub mod error;
 pub mod export;
 pub mod fastmath;

@@ -177,6 +177,44 @@ impl NavEncoding {
     }
 }
 
+impl NavEncoding {
+    /// The inverse of the chain: the navigation variables whose decoded
+    /// nodes are `nodes` (`(x, y, h)`, as many as the encoding has), each
+    /// variable clamped into its bounds. Where no clamp binds, decoding the
+    /// result gives back `nodes` (to rounding); where one binds, the chain
+    /// goes on from where the clamped step took it, so later nodes are
+    /// aimed at from there. Segment k's direction `d` in the frame of the
+    /// step before it, `u = R^T d / |d|`, gives `theta = asin(u_z)` and
+    /// `psi = atan2(u_y, u_x)` (the first column of `Rz(psi) Ry(-theta)`).
+    pub fn encode(&self, nodes: &[Point]) -> Vec<f64> {
+        let mut x = Vec::with_capacity(self.lower.len());
+        let mut rotation = self.start_rotation;
+        let mut p = self.start;
+        for (k, q) in nodes.iter().take(self.nodes()).enumerate() {
+            let d = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+            let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            let (theta, psi) = if r > 0.0 {
+                let local: [f64; 3] = std::array::from_fn(|j| {
+                    (rotation[0][j] * d[0] + rotation[1][j] * d[1] + rotation[2][j] * d[2]) / r
+                });
+                (local[2].clamp(-1.0, 1.0).asin(), local[1].atan2(local[0]))
+            } else {
+                (0.0, 0.0)
+            };
+            let bound = |v: f64, j: usize| v.clamp(self.lower[3 * k + j], self.upper[3 * k + j]);
+            let nav = [bound(r, R), bound(theta, THETA), bound(psi, PSI)];
+            rotation = product(&rotation, &turn_then_climb(nav[PSI], nav[THETA]));
+            p = [
+                p[0] + rotation[0][0] * nav[R],
+                p[1] + rotation[1][0] * nav[R],
+                p[2] + rotation[2][0] * nav[R],
+            ];
+            x.extend_from_slice(&nav);
+        }
+        x
+    }
+}
+
 impl Encoding for NavEncoding {
     fn name(&self) -> &'static str {
         "nav"

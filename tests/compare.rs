@@ -158,6 +158,7 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
         "abc",
         "de",
         "ga",
+        "lattice",
     ];
     for scenario in ["field", "christmas-3"] {
         let p = problem(scenario);
@@ -181,8 +182,14 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
                 assert_eq!(front.algorithm, name);
                 assert_eq!(front.seed, seed);
                 assert_feasible(&front, &p);
-                let nav =
-                    ["nmopso", "nmopso-paper", "nmopso-no-mutation", "mopso-nav"].contains(&name);
+                let nav = [
+                    "nmopso",
+                    "nmopso-paper",
+                    "nmopso-no-mutation",
+                    "mopso-nav",
+                    "lattice",
+                ]
+                .contains(&name);
                 assert_eq!(front.params.encoding, if nav { "nav" } else { "cartesian" });
                 for s in &front.solutions {
                     assert_eq!(s.nav.is_some(), nav);
@@ -197,7 +204,13 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
                 // seed 1: 29 draws of 12 Cartesian paths before one is
                 // feasible) leaves no iteration to run.
                 let e = front.evaluations;
-                if name.starts_with("nmopso") && name != "nmopso-no-mutation" {
+                if name == "lattice" {
+                    // One search, priced at its segment checks over the
+                    // path's segments plus the fits it evaluates: far
+                    // below the swarms' budget here; one shortest path.
+                    assert!((1..254).contains(&e), "{name} {e}");
+                    assert_eq!(front.solutions.len(), 1);
+                } else if name.starts_with("nmopso") && name != "nmopso-no-mutation" {
                     assert!((12 + 12 * 15..=12 + 2 * 12 * 15).contains(&e), "{name} {e}");
                 } else {
                     let init = initial_evaluations(&p, name, seed);

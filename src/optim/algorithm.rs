@@ -6,6 +6,7 @@
 use super::abc::{Abc, AbcParams};
 use super::de::{De, DeParams};
 use super::ga::{Ga, GaParams};
+use super::lattice::Lattice;
 use super::mopso::{self, Mopso, MopsoParams};
 use super::nmopso::Variant;
 use super::nsga2::{Nsga2, Nsga2Params};
@@ -39,10 +40,11 @@ pub enum Algorithm {
     Abc,
     De,
     Ga,
+    Lattice,
 }
 
 impl Algorithm {
-    pub const ALL: [Algorithm; 13] = [
+    pub const ALL: [Algorithm; 14] = [
         Algorithm::Nmopso,
         Algorithm::NmopsoPaper,
         Algorithm::NmopsoNoMutation,
@@ -56,6 +58,7 @@ impl Algorithm {
         Algorithm::Abc,
         Algorithm::De,
         Algorithm::Ga,
+        Algorithm::Lattice,
     ];
 
     /// The name on the command line, in front files and tables.
@@ -74,6 +77,7 @@ impl Algorithm {
             Algorithm::Abc => "abc",
             Algorithm::De => "de",
             Algorithm::Ga => "ga",
+            Algorithm::Lattice => "lattice",
         }
     }
 
@@ -93,6 +97,7 @@ impl Algorithm {
             Algorithm::Abc => "ABC",
             Algorithm::De => "DE",
             Algorithm::Ga => "GA",
+            Algorithm::Lattice => "Lattice A*",
         }
     }
 
@@ -118,6 +123,7 @@ impl Algorithm {
                 | Algorithm::NmopsoPaper
                 | Algorithm::NmopsoNoMutation
                 | Algorithm::MopsoNav
+                | Algorithm::Lattice
         )
     }
 
@@ -138,6 +144,9 @@ impl Algorithm {
         const PSO: [&str; 5] = ["w", "w_damp", "c1", "c2", "velocity_limit"];
         const ARCHIVE: [&str; 2] = ["repository", "grid_divisions"];
         const CHAIN: [&str; 2] = ["theta_max", "psi_max"];
+        if self == Algorithm::Lattice {
+            return name == "nodes" || CHAIN.contains(&name);
+        }
         if COMMON.contains(&name) {
             return true;
         }
@@ -152,9 +161,12 @@ impl Algorithm {
             Algorithm::MopsoNav => ARCHIVE.contains(&name) || CHAIN.contains(&name),
             Algorithm::Mopso | Algorithm::Pesa2 => ARCHIVE.contains(&name),
             Algorithm::Pso | Algorithm::ThetaPso => PSO.contains(&name),
-            Algorithm::Nsga2 | Algorithm::Qpso | Algorithm::Abc | Algorithm::De | Algorithm::Ga => {
-                false
-            }
+            Algorithm::Nsga2
+            | Algorithm::Qpso
+            | Algorithm::Abc
+            | Algorithm::De
+            | Algorithm::Ga
+            | Algorithm::Lattice => false,
         }
     }
 
@@ -378,6 +390,7 @@ impl Settings {
             Algorithm::Abc => serde_json::to_value(&self.abc),
             Algorithm::De => serde_json::to_value(&self.de),
             Algorithm::Ga => serde_json::to_value(&self.ga),
+            Algorithm::Lattice => serde_json::to_value(Map::new()),
         };
         let mut map = match value {
             Ok(Value::Object(map)) => map,
@@ -424,6 +437,12 @@ impl Settings {
         let (per_iteration, init) = self.calls(a, p);
         let target = nmopso_evaluations(p);
         match (budget, a) {
+            // One search, no iterations; its cost is what it reports.
+            (_, Algorithm::Lattice) => Plan {
+                iterations: 0,
+                max_evaluations: u64::MAX,
+                expected_evaluations: 0,
+            },
             (Budget::Iterations, _)
             | (Budget::Evaluations, Algorithm::Nmopso | Algorithm::NmopsoPaper) => Plan {
                 iterations: p.iterations,
@@ -473,6 +492,7 @@ impl Settings {
             Algorithm::Abc => Box::new(Abc::new(eval, self.abc.clone(), seed)),
             Algorithm::De => Box::new(De::new(eval, self.de.clone(), seed)),
             Algorithm::Ga => Box::new(Ga::new(eval, self.ga.clone(), seed)),
+            Algorithm::Lattice => Box::new(Lattice::new(eval, p)),
         }
     }
 }
@@ -526,7 +546,7 @@ mod tests {
 
     #[test]
     fn algorithm_lists_parse_and_unknown_names_list_the_valid_ones() {
-        assert_eq!(Algorithm::parse_list("all").unwrap().len(), 13);
+        assert_eq!(Algorithm::parse_list("all").unwrap().len(), 14);
         assert_eq!(
             Algorithm::parse_list("pso,nmopso,pso").unwrap(),
             vec![Algorithm::Nmopso, Algorithm::Pso]

@@ -9,6 +9,7 @@ pub mod algorithm;
 pub mod baseline;
 pub mod de;
 pub mod ga;
+pub mod lattice;
 pub mod mopso;
 pub mod nmopso;
 pub mod nsga2;

@@ -1,0 +1,73 @@
+//! The corridor search as a comparator (`--algorithm lattice`): the
+//! sampling / graph-search row of the field's comparisons. It runs
+//! [`crate::corridor::search`] once and keeps the shortest feasible fitted
+//! path (least F1), a single-objective answer; it has no iterations.
+
+use super::{Evaluator, Optimizer};
+use crate::corridor;
+use crate::params::Params;
+use crate::pareto::{Member, feasible};
+use crate::{Error, Result};
+
+/// The lattice planner over one evaluator.
+pub struct Lattice<'a> {
+    eval: Evaluator<'a>,
+    params: Params,
+    best: Vec<Member>,
+    evaluations: u64,
+}
+
+impl<'a> Lattice<'a> {
+    pub fn new(eval: Evaluator<'a>, params: &Params) -> Self {
+        Lattice {
+            eval,
+            params: params.clone(),
+            best: Vec::new(),
+            evaluations: 0,
+        }
+    }
+}
+
+impl Optimizer for Lattice<'_> {
+    fn name(&self) -> &'static str {
+        "lattice"
+    }
+
+    fn init(&mut self) -> Result<()> {
+        let report = corridor::search(self.eval.problem, &self.params);
+        self.evaluations = report.evaluations(self.eval.problem.nodes);
+        let best = report
+            .seeds
+            .iter()
+            .filter(|s| feasible(&s.cost))
+            .min_by(|a, b| a.cost[0].total_cmp(&b.cost[0]));
+        match best {
+            Some(s) => {
+                self.best = vec![Member {
+                    position: s.nav.clone(),
+                    cost: s.cost,
+                }];
+                Ok(())
+            }
+            None => Err(Error::Infeasible(format!(
+                "scenario `{}`: the corridor search found no feasible path: {}",
+                self.eval.problem.name,
+                report.describe()
+            ))),
+        }
+    }
+
+    fn step(&mut self, _t: usize, _iterations: usize) {}
+
+    fn archive(&self) -> &[Member] {
+        &self.best
+    }
+
+    fn occupied_cells(&self) -> usize {
+        self.best.len()
+    }
+
+    fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+}
