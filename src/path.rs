@@ -39,6 +39,12 @@ pub trait Encoding: Sync {
     /// Turn a vector drawn uniformly within the bounds into an initial
     /// position; the default keeps it as drawn.
     fn arrange(&self, _x: &mut [f64]) {}
+    /// [`Encoding::arrange`] steering the path into the middle of the
+    /// altitude band where the encoding can, whatever it was built for
+    /// ([`NavEncoding::steered`]); the default is `arrange`.
+    fn arrange_in_band(&self, x: &mut [f64]) {
+        self.arrange(x);
+    }
 }
 
 /// Navigation variables: `n` triples `(r, theta, psi)` laid out as
@@ -235,9 +241,13 @@ impl Encoding for NavEncoding {
     /// node (as near as the climb limit allows), so the initial nodes lie in
     /// the middle half of the band. Lengths and turns stay as drawn.
     fn arrange(&self, x: &mut [f64]) {
-        if !self.steer {
-            return;
+        if self.steer {
+            self.arrange_in_band(x);
         }
+    }
+
+    /// The steering of [`NavEncoding::steered`], steered or not.
+    fn arrange_in_band(&self, x: &mut [f64]) {
         let [lo, hi] = self.bounds.h;
         let mut rotation = self.start_rotation;
         let mut p = self.start;

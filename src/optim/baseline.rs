@@ -92,15 +92,21 @@ pub fn initial_population(
          in {attempts} attempts was feasible; in the last swarm: {}",
         eval.problem.name,
         eval.encoding.name(),
-        diagnose(&costs)
+        diagnose(&costs, !eval.problem.zones.is_empty())
     )))
 }
 
-/// Why no random path was feasible: how often each objective was infinite.
-fn diagnose(costs: &[Objectives]) -> String {
+/// Why no random path was feasible: how often each objective was infinite
+/// (F2 names no-fly zones too when the problem has some).
+fn diagnose(costs: &[Objectives], zones: bool) -> String {
+    let f2 = if zones {
+        "F2 (inside a threat's or a no-fly zone's collision zone)"
+    } else {
+        "F2 (inside a threat's collision zone)"
+    };
     let names = [
         "F1 (a segment shorter than r_min)",
-        "F2 (inside a threat's collision zone)",
+        f2,
         "F3 (outside the altitude band)",
         "F4",
     ];

@@ -43,6 +43,11 @@ pub trait Optimizer {
     fn occupied_cells(&self) -> usize;
     /// Cost-function calls made so far.
     fn evaluations(&self) -> u64;
+    /// Called after the last step: fails when the run found nothing
+    /// feasible (an optimiser whose start needs no feasible member).
+    fn finish(&self) -> Result<()> {
+        Ok(())
+    }
 }
 
 fn status(opt: &dyn Optimizer, iteration: usize) -> IterationStatus {
@@ -104,6 +109,7 @@ pub fn run_with(
         }
         history.push(s);
     }
+    opt.finish()?;
     let mut members = opt.archive().to_vec();
     members.sort_by(|a, b| {
         a.cost

@@ -5,15 +5,16 @@
 //! evaluated in parallel with rayon, by fours; each particle draws from its
 //! own random stream, the four of a group their move's uniforms together.
 
-use super::baseline::{ARCHIVE_STREAM, evaluate_all, initial_population};
+use super::baseline::{ARCHIVE_STREAM, evaluate_all, initial_population, violations};
 use super::pso::{mirrored_move, velocity_from, velocity_limits};
 use super::xoshiro::uniforms_in_lanes;
 use super::{Evaluator, Optimizer, Stream, stream};
-use crate::Result;
+use crate::corridor;
 use crate::params::{Mutation, Params};
 use crate::pareto::{Member, Repository, dominates, feasible};
-use crate::path::THETA;
+use crate::path::{Encoding, THETA};
 use crate::problem::{Objectives, Scratch};
+use crate::{Error, Result};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
@@ -23,8 +24,13 @@ struct Particle {
     x: Vec<f64>,
     v: Vec<f64>,
     cost: Objectives,
+    /// Degree of constraint violation of `cost` ([`crate::violation`]),
+    /// worked out only while Deb's rule is in force ([`Variant::deb`];
+    /// else 0).
+    violation: f64,
     best_x: Vec<f64>,
     best_cost: Objectives,
+    best_violation: f64,
     /// Buffer for the mutant, so mutation does not allocate.
     mutant: Vec<f64>,
     scratch: Scratch,
@@ -60,6 +66,27 @@ pub struct Variant {
     /// the start's height above ground instead of climbing towards the
     /// goal's: the last segment climbs instead.
     pub level_start: bool,
+    /// Steer the initial climbs (and those of restarts) at the band's
+    /// middle ([`crate::path::NavEncoding::steered`]) whatever the terrain
+    /// check, instead of holding the start's height: a start low or high in
+    /// the band no longer drags the swarm to the band's edge.
+    pub steer: bool,
+    /// Deb's rule while the repository is empty (nothing feasible found
+    /// yet): a feasible position beats an infeasible one and two infeasible
+    /// ones compare by their degree of violation ([`crate::violation`]), in
+    /// the personal best and in the keep rule of mutants; the leaders are
+    /// the least-violating personal bests; and a swarm that starts with
+    /// nothing feasible goes on instead of failing, when the corridor
+    /// search found a path.
+    pub deb: bool,
+    /// Run the corridor search ([`crate::corridor::search`]) first, its cost
+    /// counted in the evaluations, and put its fitted paths into the
+    /// initial swarm when no random path of its first draw is feasible.
+    /// Where some are (the paper's scenarios), the shortest lattice paths
+    /// would dominate the repository at once and its leaders crowd round
+    /// them: seeded whenever fewer than 10 % were feasible, christmas-2's
+    /// median HV fell from 0.941 to 0.921 (seeds 1..10).
+    pub corridor: bool,
 }
 
 impl Variant {
@@ -69,13 +96,19 @@ impl Variant {
         level: 1.0,
         restart: false,
         level_start: false,
+        steer: false,
+        deb: false,
+        corridor: false,
     };
     /// The improved default.
     pub const IMPROVED: Variant = Variant {
         exact_grid: true,
         level: 0.0,
         restart: true,
-        level_start: true,
+        level_start: false,
+        steer: true,
+        deb: true,
+        corridor: true,
     };
 
     fn is_paper(&self) -> bool {
@@ -99,7 +132,16 @@ pub struct Nmopso<'a> {
     centre: Vec<f64>,
     w: f64,
     evaluations: u64,
+    /// While the repository is empty ([`Variant::deb`]): the least-violating
+    /// personal bests, the leaders of the swarm.
+    fallback: Vec<Member>,
+    /// What the corridor search said, for the message of a run that ends
+    /// with nothing feasible.
+    corridor: Option<String>,
 }
+
+/// Most members of [`Nmopso`]'s fallback leaders.
+const FALLBACK: usize = 10;
 
 /// What one step of one particle needs to know of the swarm.
 struct Shared<'r> {
@@ -118,6 +160,51 @@ struct Shared<'r> {
     /// the centre of that draw.
     theta_scale: &'r [f64],
     centre: &'r [f64],
+    /// Leaders while the repository is empty (empty but for
+    /// [`Variant::deb`]).
+    fallback: &'r [Member],
+}
+
+impl Shared<'_> {
+    /// A leader from the repository ([`Repository::select_leader`]), else
+    /// a uniform one of the fallback leaders, else none (no draw made).
+    fn leader(&self, rng: &mut Stream) -> Option<&Member> {
+        self.repository.select_leader(rng).or_else(|| {
+            (!self.fallback.is_empty())
+                .then(|| &self.fallback[rng.random_range(0..self.fallback.len())])
+        })
+    }
+
+    /// Whether Deb's rule is in force: [`Variant::deb`], and nothing
+    /// feasible found yet.
+    fn deb(&self) -> bool {
+        self.variant.deb && self.repository.members().is_empty()
+    }
+
+    /// The keep rule: [`keep_new`], or while [`Shared::deb`] Deb's.
+    fn keep(&self, new: (&Objectives, f64), old: (&Objectives, f64), rng: &mut Stream) -> bool {
+        if !self.deb() {
+            return keep_new(new.0, old.0, rng);
+        }
+        match (feasible(new.0), feasible(old.0)) {
+            (true, true) => keep_new(new.0, old.0, rng),
+            (true, false) => true,
+            (false, true) => false,
+            (false, false) if new.1 != old.1 => new.1 < old.1,
+            (false, false) => rng.random_bool(0.5),
+        }
+    }
+
+    /// The violation of the path `scratch` holds, evaluated to `cost`
+    /// ([`Evaluator::cost_decoded`] left its nodes and absolute points
+    /// there), while [`Shared::deb`]; else 0.
+    fn violation(&self, eval: &Evaluator, scratch: &Scratch, cost: &Objectives) -> f64 {
+        if self.deb() {
+            crate::violation::violation(eval.problem, &scratch.nodes, &scratch.abs, cost)
+        } else {
+            0.0
+        }
+    }
 }
 
 impl<'a> Nmopso<'a> {
@@ -164,37 +251,62 @@ impl<'a> Nmopso<'a> {
             vmax,
             w: params.w,
             evaluations: 0,
+            fallback: Vec::new(),
+            corridor: None,
         }
     }
 
     /// [`initial_population`]'s redraw rule (the draw of particle `i` at
     /// attempt `a` from stream `(seed, 0, a n + i)`) over [`draw`]'s
-    /// distribution.
-    fn level_population(&mut self) -> Result<(Vec<Vec<f64>>, Vec<Objectives>)> {
+    /// distribution; in a draw with no feasible particle, the first
+    /// particles are replaced by the corridor's `seeds`. With [`Variant::deb`], a swarm with nothing
+    /// feasible after every attempt is kept when the corridor search found
+    /// a path (`lattice_path`): Deb's rule guides it.
+    fn level_population(
+        &mut self,
+        seeds: &[corridor::Seed],
+        lattice_path: bool,
+    ) -> Result<(Vec<Vec<f64>>, Vec<Objectives>)> {
         let n = self.params.particles;
         let attempts = self.params.init_attempts.max(1);
         let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
+        let mut last = None;
         for attempt in 0..attempts {
-            let xs: Vec<Vec<f64>> = (0..n)
+            let mut xs: Vec<Vec<f64>> = (0..n)
                 .map(|i| {
                     let mut rng = stream(self.seed, 0, (attempt * n + i) as u64);
                     let mut x = vec![0.0; lower.len()];
                     draw(&mut x, (lower, upper), &self.centre, &self.scale, &mut rng);
-                    self.eval.encoding.arrange(&mut x);
+                    arrange(self.variant, self.eval.encoding, &mut x);
                     x
                 })
                 .collect();
-            let costs = evaluate_all(&self.eval, &xs);
+            let mut costs = evaluate_all(&self.eval, &xs);
             self.evaluations += n as u64;
+            if !costs.iter().any(feasible) {
+                for ((x, cost), seed) in xs.iter_mut().zip(&mut costs).zip(seeds) {
+                    x.clone_from(&seed.nav);
+                    *cost = seed.cost;
+                }
+            }
             if costs.iter().any(feasible) {
                 return Ok((xs, costs));
             }
+            last = Some((xs, costs));
+        }
+        if let (true, true, Some(last)) = (self.variant.deb, lattice_path, last) {
+            return Ok(last);
         }
         // The paper's draw says why nothing was feasible.
         let mut spent = 0;
-        let result = initial_population(&self.eval, n, 1, self.seed, &mut spent);
+        let result = initial_population(&self.eval, n, attempts, self.seed, &mut spent);
         self.evaluations += spent;
-        result
+        result.map_err(|e| match (e, &self.corridor) {
+            (Error::Infeasible(why), Some(lattice)) => {
+                Error::Infeasible(format!("{why}; corridor search: {lattice}"))
+            }
+            (e, _) => e,
+        })
     }
 
     /// Merge the swarm's current positions into the repository.
@@ -207,6 +319,20 @@ impl<'a> Nmopso<'a> {
             .map(|p| (p.x.as_slice(), &p.cost));
         self.repository
             .update(candidates, self.params.gamma, &mut rng);
+        self.fallback.clear();
+        if self.variant.deb && self.repository.members().is_empty() {
+            // The least-violating personal bests, ties by particle order.
+            let mut order: Vec<usize> = (0..self.particles.len()).collect();
+            order.sort_by(|&a, &b| {
+                let (pa, pb) = (&self.particles[a], &self.particles[b]);
+                pa.best_violation.total_cmp(&pb.best_violation)
+            });
+            self.fallback
+                .extend(order.iter().take(FALLBACK).map(|&i| Member {
+                    position: self.particles[i].best_x.clone(),
+                    cost: self.particles[i].best_cost,
+                }));
+        }
     }
 }
 
@@ -216,7 +342,7 @@ impl Particle {
     /// position, all from stream `rng`. Returns the number of evaluations
     /// made.
     fn step(&mut self, shared: &Shared, eval: &Evaluator, rng: &mut Stream) -> u64 {
-        let leader = shared.repository.select_leader(rng);
+        let leader = shared.leader(rng);
         // r1 then r2 of each variable in turn, the order of pso::velocity.
         for r in &mut self.draws {
             *r = [rng.random(), rng.random()];
@@ -253,6 +379,7 @@ impl Particle {
         rng: &mut Stream,
     ) -> Proposal {
         self.cost = eval.cost_decoded(&mut self.scratch);
+        self.violation = shared.violation(eval, &self.scratch, &self.cost);
         if rng.random::<f64>() >= shared.mutation_rate {
             return Proposal::Keep;
         }
@@ -265,7 +392,7 @@ impl Particle {
                 shared.theta_scale,
                 rng,
             );
-            eval.encoding.arrange(&mut self.mutant);
+            arrange(shared.variant, eval.encoding, &mut self.mutant);
             Proposal::Restart
         } else {
             match shared.mutation {
@@ -296,18 +423,23 @@ impl Particle {
         let mutated = proposal != Proposal::Keep;
         if mutated {
             let cost = eval.cost_decoded(&mut self.scratch);
+            let violation = shared.violation(eval, &self.scratch, &cost);
             let restart = proposal == Proposal::Restart;
-            if (restart && feasible(&cost)) || keep_new(&cost, &self.cost, rng) {
+            let current = (&self.cost, self.violation);
+            if (restart && feasible(&cost)) || shared.keep((&cost, violation), current, rng) {
                 std::mem::swap(&mut self.x, &mut self.mutant);
                 if restart {
                     self.v.fill(0.0);
                 }
                 self.cost = cost;
+                self.violation = violation;
             }
         }
-        if keep_new(&self.cost, &self.best_cost, rng) {
+        let best = (&self.best_cost, self.best_violation);
+        if shared.keep((&self.cost, self.violation), best, rng) {
             self.best_x.copy_from_slice(&self.x);
             self.best_cost = self.cost;
+            self.best_violation = self.violation;
         }
         self.admitted = shared.repository.admits(&self.cost);
         1 + u64::from(mutated)
@@ -342,8 +474,7 @@ fn step_four(
     eval: &Evaluator,
 ) -> u64 {
     let mut rngs: [Stream; 4] = std::array::from_fn(|k| stream(seed, phase, first + k as u64));
-    let leaders: [Option<&Member>; 4] =
-        std::array::from_fn(|k| shared.repository.select_leader(&mut rngs[k]));
+    let leaders: [Option<&Member>; 4] = std::array::from_fn(|k| shared.leader(&mut rngs[k]));
     let draws = four.each_mut().map(|p| p.draws.as_flattened_mut());
     uniforms_in_lanes(&mut rngs, draws);
     // All four move and decode first, so that each one's ground loads
@@ -448,6 +579,16 @@ pub fn draw(
     }
 }
 
+/// [`Encoding::arrange`] of a drawn `x`, or with [`Variant::steer`]
+/// [`Encoding::arrange_in_band`].
+fn arrange(variant: Variant, encoding: &dyn Encoding, x: &mut [f64]) {
+    if variant.steer {
+        encoding.arrange_in_band(x);
+    } else {
+        encoding.arrange(x);
+    }
+}
+
 /// The mutation rate `(1 - t / (T - 1))^(1 / mu)` at iteration `t`
 /// (0-based) of `T = iterations`, eq. (Mutation) (MOPSO's schedule too): 1
 /// at the first iteration, 0 at the last, and 1 throughout a run of one.
@@ -505,7 +646,16 @@ impl Optimizer for Nmopso<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let (xs, costs) = if self.variant.level == 1.0 {
+        let mut seeds = Vec::new();
+        let mut lattice_path = false;
+        if self.variant.corridor {
+            let report = corridor::search(self.eval.problem, &self.params);
+            self.evaluations += report.evaluations(self.eval.problem.nodes);
+            self.corridor = Some(report.describe());
+            lattice_path = report.found();
+            seeds = report.seeds;
+        }
+        let (xs, costs) = if self.variant.level == 1.0 && !self.variant.corridor {
             initial_population(
                 &self.eval,
                 self.params.particles,
@@ -514,19 +664,28 @@ impl Optimizer for Nmopso<'_> {
                 &mut self.evaluations,
             )?
         } else {
-            self.level_population()?
+            self.level_population(&seeds, lattice_path)?
+        };
+        // Deb's rule is in force from the start only when nothing is feasible.
+        let violations = if self.variant.deb && !costs.iter().any(feasible) {
+            violations(&self.eval, &xs, &costs)
+        } else {
+            vec![0.0; xs.len()]
         };
         let (nodes, dim) = (self.eval.encoding.nodes(), self.eval.encoding.dim());
         self.particles = xs
             .into_iter()
             .zip(costs)
-            .map(|(x, cost)| Particle {
+            .zip(violations)
+            .map(|((x, cost), violation)| Particle {
                 v: vec![0.0; x.len()],
                 best_x: x.clone(),
                 mutant: x.clone(),
                 x,
                 cost,
+                violation,
                 best_cost: cost,
+                best_violation: violation,
                 scratch: Scratch::new(nodes),
                 draws: vec![[0.0; 2]; dim],
                 admitted: true,
@@ -556,6 +715,7 @@ impl Optimizer for Nmopso<'_> {
             variant: self.variant,
             theta_scale: &self.scale,
             centre: &self.centre,
+            fallback: &self.fallback,
         };
         let (eval, seed, phase) = (self.eval, self.seed, t as u64 + 1);
         // By fours, whose move's uniforms are drawn in vector lanes; a
@@ -589,6 +749,24 @@ impl Optimizer for Nmopso<'_> {
 
     fn evaluations(&self) -> u64 {
         self.evaluations
+    }
+
+    fn finish(&self) -> Result<()> {
+        if !self.repository.members().is_empty() {
+            return Ok(());
+        }
+        let least = self
+            .particles
+            .iter()
+            .map(|p| p.best_violation)
+            .fold(f64::INFINITY, f64::min);
+        Err(Error::Infeasible(format!(
+            "scenario `{}`: no feasible path after {} evaluations (least violation {least:.4}, \
+             frame units); corridor search: {}",
+            self.eval.problem.name,
+            self.evaluations,
+            self.corridor.as_deref().unwrap_or("not run")
+        )))
     }
 }
 
@@ -668,6 +846,7 @@ mod tests {
             variant: Variant::PAPER,
             theta_scale: &[1.0; 4],
             centre: &[0.5, 0.5, 0.0, 0.0],
+            fallback: &[],
         };
         let mut x = [0.75, 0.25, -0.75, 0.0];
         let mut v = [0.25, 0.0, -1.0, -4.0];
@@ -715,6 +894,7 @@ mod tests {
             variant: Variant::PAPER,
             theta_scale: &[],
             centre: &[],
+            fallback: &[],
         };
         let (mut x2, mut v2) = (x.clone(), v.clone());
         let mut rng = stream(4, 0, 0);
@@ -840,6 +1020,7 @@ mod tests {
             variant: opt.variant,
             theta_scale: &opt.scale,
             centre: &opt.centre,
+            fallback: &opt.fallback,
         };
         let (seed, phase) = (5, 4);
         let mut alone = opt.particles.clone();
