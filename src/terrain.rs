@@ -22,6 +22,7 @@ use crate::clearance::{self, BandCheck, Cells, GroundStep, Pyramid, SegmentClear
 use crate::{Error, Result};
 
 mod sanitise;
+pub mod write;
 use sanitise::{Sanitised, sanitise_f32};
 
 /// A single-band elevation raster with its georeferencing.
