@@ -5,6 +5,7 @@
 //! them ([`report`], [`plot`]). The algorithms and their equal budgets are
 //! [`crate::optim::algorithm`]'s.
 
+pub mod fractal;
 pub mod generate;
 pub mod overlay;
 pub mod plot;
