@@ -5,8 +5,10 @@
 //! them ([`report`], [`plot`]). The algorithms and their equal budgets are
 //! [`crate::optim::algorithm`]'s.
 
+pub mod classes;
 pub mod fractal;
 pub mod generate;
+pub mod nofly;
 pub mod overlay;
 pub mod plot;
 pub mod ranksum;
