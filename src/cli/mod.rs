@@ -46,7 +46,7 @@ pub enum Command {
     /// Plan a scenario and write its Pareto front.
     Plan(Box<PlanArgs>),
     /// List the built-in scenarios, or write a generated one
-    /// (`scenarios generate --seed K [--out FILE]`).
+    /// (`scenarios generate --seed K [--class christmas|rugged] [--out FILE]`).
     Scenarios(scenarios::ScenariosArgs),
     /// Check a scenario and its DEM and print what was found.
     Validate(ValidateArgs),

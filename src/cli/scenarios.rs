@@ -1,12 +1,16 @@
 //! `nmopso scenarios`: list the built-in scenarios, or with `generate`
 //! write one of the generated scenarios of [`crate::compare::generate`]
-//! (the out-of-sample set of docs/RESULTS.md) as a scenario file.
+//! (the out-of-sample set of docs/RESULTS.md) or of a harder class of
+//! [`crate::compare::classes`] as a scenario file, with the DEM and zone
+//! files it names beside it.
 
+use crate::compare::classes::{self, Class, ClassFrame, Heights, Options};
 use crate::compare::generate::generate;
-use crate::front::write_atomic;
+use crate::front::{write_all_atomic, write_atomic};
+use crate::problem::TerrainCheck;
 use crate::{Error, Result};
 use clap::{Args, Subcommand};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
 #[command(args_conflicts_with_subcommands = true)]
@@ -17,20 +21,124 @@ pub struct ScenariosArgs {
 
 #[derive(Debug, Subcommand)]
 pub enum ScenariosCommand {
-    /// Write generated scenario K (`generated-K`: seeded threats on a
-    /// Christmas Island DEM, start and goal near opposite corners) as a
-    /// scenario file that `plan`, `validate` and `evaluate` read.
+    /// Write generated scenario K as a scenario file that `plan`,
+    /// `validate` and `evaluate` read: class christmas (the default,
+    /// `generated-K`: seeded threats on a Christmas Island DEM, start and
+    /// goal near opposite corners) or rugged (`generated-rugged-K`: a
+    /// 900 x 900 fractal terrain of its own, written beside the file).
     Generate(GenerateArgs),
 }
 
 #[derive(Debug, Args)]
 pub struct GenerateArgs {
-    /// The scenario's seed K: the same K gives the same file.
+    /// The scenario's seed K: the same K and options give the same files.
     #[arg(long)]
     pub seed: u64,
-    /// Write the scenario here instead of stdout.
+    /// christmas: 6 to 9 threats of radius 40..80 on a Christmas Island
+    /// DEM, grid frame. rugged: threats of radius 60..90 cells over a
+    /// 900 x 900 fractal terrain (30 m cells, WGS 84 / UTM 33N) written as
+    /// `generated-rugged-K.tif` beside the scenario; needs --out.
+    #[arg(long, default_value = "christmas", value_parser = parse_class)]
+    pub class: Class,
+    /// Threat count [default: drawn 6 to 9 for christmas, 15 for rugged].
+    #[arg(long, value_name = "N")]
+    pub threats: Option<usize>,
+    /// Start and goal heights above ground, metres, or `random` (each
+    /// uniform in the band, 5 % of its width in from either edge)
+    /// [default: the band's middle].
+    #[arg(long, value_name = "A,B|random", value_parser = parse_heights)]
+    pub heights: Option<Heights>,
+    /// The altitude band, metres above ground (operators fly 30,120).
+    #[arg(long, value_name = "LO,HI", value_parser = parse_band, default_value = "100,200")]
+    pub band: [f64; 2],
+    /// No-fly zones (rugged only): circles and polygons in a GeoJSON file
+    /// beside the scenario, clear of start and goal; puts the scenario in
+    /// the map frame.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub zones: usize,
+    /// The rugged terrain's relief, highest minus lowest cell, metres.
+    #[arg(long, value_name = "M")]
+    pub relief: Option<f64>,
+    /// The rugged scenario's frame: grid (pixels, the paper's) or map
+    /// (metres in the terrain's UTM zone; every length 30 times the grid
+    /// one's) [default: map with --zones, else grid].
+    #[arg(long, value_parser = parse_frame)]
+    pub frame: Option<ClassFrame>,
+    /// Where the altitude band is checked: nodes (the paper's model) or
+    /// segments (every point the aircraft flies).
+    #[arg(long, default_value = "nodes", value_parser = parse_check)]
+    pub check: TerrainCheck,
+    /// Write the scenario here instead of stdout (required for rugged); its
+    /// DEM and zones go in the same directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+fn parse_class(s: &str) -> std::result::Result<Class, String> {
+    s.parse()
+}
+
+fn parse_frame(s: &str) -> std::result::Result<ClassFrame, String> {
+    match s {
+        "grid" => Ok(ClassFrame::Grid),
+        "map" => Ok(ClassFrame::Map),
+        _ => Err(format!("`{s}`: unknown frame; valid: grid, map")),
+    }
+}
+
+fn parse_check(s: &str) -> std::result::Result<TerrainCheck, String> {
+    match s {
+        "nodes" => Ok(TerrainCheck::Nodes),
+        "segments" => Ok(TerrainCheck::Segments),
+        _ => Err(format!(
+            "`{s}`: unknown terrain check; valid: nodes, segments"
+        )),
+    }
+}
+
+/// `A,B`: two finite numbers.
+fn parse_pair(s: &str) -> std::result::Result<[f64; 2], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [a, b] = parts[..] else {
+        return Err(format!("`{s}`: need two numbers, A,B"));
+    };
+    let number = |t: &str| match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!("`{t}` in `{s}` is not a finite number")),
+    };
+    Ok([number(a)?, number(b)?])
+}
+
+fn parse_band(s: &str) -> std::result::Result<[f64; 2], String> {
+    let [lo, hi] = parse_pair(s)?;
+    if !(lo >= 0.0 && lo < hi) {
+        return Err(format!("`{s}`: need 0 <= LO < HI, metres above ground"));
+    }
+    Ok([lo, hi])
+}
+
+fn parse_heights(s: &str) -> std::result::Result<Heights, String> {
+    if s == "random" {
+        return Ok(Heights::Random);
+    }
+    parse_pair(s)
+        .map(Heights::At)
+        .map_err(|e| format!("{e}, or `random`"))
+}
+
+impl GenerateArgs {
+    fn options(&self) -> Options {
+        Options {
+            class: self.class,
+            threats: self.threats,
+            heights: self.heights.unwrap_or(Heights::Middle),
+            band: self.band,
+            zones: self.zones,
+            relief: self.relief,
+            frame: self.frame,
+            check: self.check,
+        }
+    }
 }
 
 pub fn run(args: &ScenariosArgs) -> Result<()> {
@@ -44,20 +152,100 @@ pub fn run(args: &ScenariosArgs) -> Result<()> {
 /// Its DEM is named as the built-in scenarios name theirs (one of
 /// [`crate::terrain::BUILT_IN_DEMS`]), so it loads from any directory.
 pub fn text(seed: u64) -> Result<String> {
-    let scenario = generate(seed);
+    scenario_text(&generate(seed), seed)
+}
+
+fn scenario_text(scenario: &crate::scenario::Scenario, seed: u64) -> Result<String> {
     let origin = format!("generated scenario {seed}");
-    serde_json::to_string_pretty(&scenario)
+    serde_json::to_string_pretty(scenario)
         .map(|t| t + "\n")
         .map_err(|e| Error::json(&origin, &e))
 }
 
+/// The directory `out` is in (`.` for a bare file name).
+fn directory(out: &Path) -> PathBuf {
+    match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
 fn write(args: &GenerateArgs) -> Result<()> {
-    let text = text(args.seed)?;
-    match &args.out {
-        Some(path) => write_atomic(path, text.as_bytes()),
-        None => {
-            crate::say!("{}", text.trim_end());
-            Ok(())
+    let options = args.options();
+    options.check()?;
+    let writes_files = options.class == Class::Rugged;
+    let out = match &args.out {
+        Some(out) => Some(out),
+        None if writes_files => {
+            return Err(Error::field(
+                "command line",
+                "--out",
+                "(none)",
+                format!(
+                    "class {} writes its DEM{} beside the scenario file; give --out FILE",
+                    options.class.name(),
+                    if options.zones > 0 { " and zones" } else { "" }
+                ),
+            ));
         }
+        None => None,
+    };
+    let generated = classes::generate(args.seed, &options)?;
+    let text = scenario_text(&generated.scenario, args.seed)?;
+    let Some(out) = out else {
+        crate::say!("{}", text.trim_end());
+        return Ok(());
+    };
+    if generated.files.is_empty() {
+        return write_atomic(out, text.as_bytes());
+    }
+    let dir = directory(out);
+    if let Some((name, _)) = generated
+        .files
+        .iter()
+        .find(|(name, _)| out.file_name() == Some(name.as_ref()))
+    {
+        return Err(Error::field(
+            "command line",
+            "--out",
+            out.display(),
+            format!(
+                "is the name of the scenario's own {name}, written beside it; name the scenario file otherwise"
+            ),
+        ));
+    }
+    let paths: Vec<PathBuf> = generated.files.iter().map(|(n, _)| dir.join(n)).collect();
+    let mut outputs: Vec<(&Path, &[u8])> = vec![(out.as_path(), text.as_bytes())];
+    outputs.extend(
+        paths
+            .iter()
+            .zip(&generated.files)
+            .map(|(p, (_, bytes))| (p.as_path(), bytes.as_slice())),
+    );
+    write_all_atomic(&outputs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_and_heights_parse_or_say_why() {
+        assert_eq!(parse_pair("30,120"), Ok([30.0, 120.0]));
+        assert_eq!(parse_pair(" 30 , 120.5 "), Ok([30.0, 120.5]));
+        assert!(parse_pair("30").unwrap_err().contains("need two numbers"));
+        assert!(parse_pair("30,1,2").is_err());
+        assert!(parse_pair("30,nan").unwrap_err().contains("`nan`"));
+        assert!(parse_band("120,30").unwrap_err().contains("LO < HI"));
+        assert!(parse_band("-5,30").is_err());
+        assert_eq!(parse_heights("random"), Ok(Heights::Random));
+        assert_eq!(parse_heights("40,60"), Ok(Heights::At([40.0, 60.0])));
+        assert!(parse_heights("high").unwrap_err().contains("or `random`"));
+    }
+
+    #[test]
+    fn a_bare_file_name_is_in_the_current_directory() {
+        assert_eq!(directory(Path::new("a.json")), PathBuf::from("."));
+        assert_eq!(directory(Path::new("d/a.json")), PathBuf::from("d"));
     }
 }
