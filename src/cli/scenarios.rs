@@ -41,23 +41,35 @@ pub struct GenerateArgs {
     #[arg(long, default_value = "christmas", value_parser = parse_class)]
     pub class: Class,
     /// Threat count [default: drawn 6 to 9 for christmas, 15 for rugged].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub threats: Option<usize>,
     /// Start and goal heights above ground, metres, or `random` (each
     /// uniform in the band, 5 % of its width in from either edge)
     /// [default: the band's middle].
-    #[arg(long, value_name = "A,B|random", value_parser = parse_heights)]
+    #[arg(long, value_name = "A,B|random", value_parser = parse_heights, allow_hyphen_values = true)]
     pub heights: Option<Heights>,
     /// The altitude band, metres above ground (operators fly 30,120).
-    #[arg(long, value_name = "LO,HI", value_parser = parse_band, default_value = "100,200")]
+    #[arg(
+        long,
+        value_name = "LO,HI",
+        value_parser = parse_band,
+        default_value = "100,200",
+        allow_hyphen_values = true
+    )]
     pub band: [f64; 2],
     /// No-fly zones (rugged only): circles and polygons in a GeoJSON file
     /// beside the scenario, clear of start and goal; puts the scenario in
     /// the map frame.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 0,
+        allow_hyphen_values = true
+    )]
     pub zones: usize,
-    /// The rugged terrain's relief, highest minus lowest cell, metres.
-    #[arg(long, value_name = "M")]
+    /// The rugged terrain's relief, highest minus lowest cell, metres
+    /// [default: 1200].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     pub relief: Option<f64>,
     /// The rugged scenario's frame: grid (pixels, the paper's) or map
     /// (metres in the terrain's UTM zone; every length 30 times the grid
