@@ -6,8 +6,11 @@
 
 use crate::compare::classes::{self, Class, ClassFrame, Heights, Options};
 use crate::compare::generate::generate;
+use crate::corridor;
 use crate::front::{write_all_atomic, write_atomic};
+use crate::params::Params;
 use crate::problem::TerrainCheck;
+use crate::scenario::Source;
 use crate::{Error, Result};
 use clap::{Args, Subcommand};
 use std::path::{Path, PathBuf};
@@ -84,6 +87,12 @@ pub struct GenerateArgs {
     /// DEM and zones go in the same directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// After writing, load the scenario as `plan` would and run the
+    /// corridor search (a lattice A*, default parameters) on it; print one
+    /// line on stdout, `solvable: ...` or `not found: ...` (with the
+    /// constraint that binds). Exit 0 either way. Needs --out.
+    #[arg(long)]
+    pub certify: bool,
 }
 
 fn parse_class(s: &str) -> std::result::Result<Class, String> {
@@ -188,6 +197,14 @@ fn write(args: &GenerateArgs) -> Result<()> {
     let writes_files = options.class == Class::Rugged;
     let out = match &args.out {
         Some(out) => Some(out),
+        None if args.certify => {
+            return Err(Error::field(
+                "command line",
+                "--out",
+                "(none)",
+                "--certify searches the written scenario; give --out FILE",
+            ));
+        }
         None if writes_files => {
             return Err(Error::field(
                 "command line",
@@ -209,11 +226,34 @@ fn write(args: &GenerateArgs) -> Result<()> {
         return Ok(());
     };
     if generated.files.is_empty() {
-        return write_atomic(out, text.as_bytes());
+        write_atomic(out, text.as_bytes())?;
+    } else {
+        write_with_files(out, &text, &generated.files)?;
     }
+    if args.certify {
+        certify(out, generated.scenario)?;
+    }
+    Ok(())
+}
+
+/// The scenario at `out`, as written, through the corridor search: one
+/// line on stdout.
+fn certify(out: &Path, scenario: crate::scenario::Scenario) -> Result<()> {
+    let source = Source {
+        scenario,
+        origin: out.display().to_string(),
+        dir: Some(directory(out)),
+    };
+    let problem = source.problem(None, None)?;
+    let report = corridor::search(&problem, &Params::default());
+    crate::say!("{}", report.describe());
+    Ok(())
+}
+
+/// The scenario text at `out` and `files` in its directory, all or none.
+fn write_with_files(out: &Path, text: &str, files: &[(String, Vec<u8>)]) -> Result<()> {
     let dir = directory(out);
-    if let Some((name, _)) = generated
-        .files
+    if let Some((name, _)) = files
         .iter()
         .find(|(name, _)| out.file_name() == Some(name.as_ref()))
     {
@@ -226,12 +266,12 @@ fn write(args: &GenerateArgs) -> Result<()> {
             ),
         ));
     }
-    let paths: Vec<PathBuf> = generated.files.iter().map(|(n, _)| dir.join(n)).collect();
-    let mut outputs: Vec<(&Path, &[u8])> = vec![(out.as_path(), text.as_bytes())];
+    let paths: Vec<PathBuf> = files.iter().map(|(n, _)| dir.join(n)).collect();
+    let mut outputs: Vec<(&Path, &[u8])> = vec![(out, text.as_bytes())];
     outputs.extend(
         paths
             .iter()
-            .zip(&generated.files)
+            .zip(files)
             .map(|(p, (_, bytes))| (p.as_path(), bytes.as_slice())),
     );
     write_all_atomic(&outputs)
