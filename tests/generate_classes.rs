@@ -5,8 +5,9 @@
 //! check as asked, checked from the written files' own numbers; the same
 //! seed and options giving the same bytes; bad options as one line and exit
 //! 2 with nothing written; the files validating; and the no-fly zones read
-//! by shapely and GDAL, clear of start and goal. The default output of
-//! `--seed K` is pinned to the bytes it had before the classes existed.
+//! by shapely and GDAL, clear of start and goal; `--certify`'s one line.
+//! The default output of `--seed K` is pinned to the bytes it had before
+//! the classes existed.
 //!
 //! GDAL and shapely come from PyPI (`pip install rasterio shapely`, which
 //! the tests try when they are missing); without them the tests that need
@@ -592,4 +593,62 @@ fn the_zones_are_valid_geojson_clear_of_start_and_goal_by_gdal_and_shapely() {
         ["Point", "Polygon"],
         "{kinds:?}"
     );
+}
+
+#[test]
+fn certify_prints_one_line_solvable_or_not_found_and_exits_0() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // generated-7 plans (tests/generate.rs): the search finds its corridor,
+    // and certifying does not change the file.
+    let text = generate(d, &["--seed", "7", "--out", "c.json", "--certify"]);
+    assert_eq!(text.lines().count(), 1, "{text}");
+    assert!(text.starts_with("solvable: "), "{text}");
+    let certified = std::fs::read(d.join("c.json")).unwrap();
+    generate(d, &["--seed", "7", "--out", "plain.json"]);
+    assert_eq!(certified, std::fs::read(d.join("plain.json")).unwrap());
+
+    // A 1 m band checked along the segments over terrain whose adjacent
+    // cells differ by more than that, in the median: no straight segment
+    // of the lattice can follow the ground so closely.
+    let text = generate(
+        d,
+        &[
+            "--seed",
+            "1",
+            "--class",
+            "rugged",
+            "--band",
+            "0,1",
+            "--check",
+            "segments",
+            "--out",
+            "flat.json",
+            "--certify",
+        ],
+    );
+    let dem = nmopso::terrain::DemSource::File(d.join("generated-rugged-1.tif"))
+        .read()
+        .unwrap();
+    let h = dem.heights();
+    let mut steps: Vec<f32> = (0..899 * 900)
+        .filter(|i| i % 900 != 899)
+        .map(|i| (h[i + 1] - h[i]).abs())
+        .collect();
+    steps.sort_by(f32::total_cmp);
+    assert!(
+        steps[steps.len() / 2] > 1.0,
+        "median step {}",
+        steps[steps.len() / 2]
+    );
+    assert_eq!(text.lines().count(), 1, "{text}");
+    assert!(text.starts_with("not found: "), "{text}");
+    assert!(text.contains("altitude band"), "{text}");
+
+    let (code, err) = fails(&nmopso(
+        d,
+        &["scenarios", "generate", "--seed", "2", "--certify"],
+    ));
+    assert_eq!(code, 2);
+    assert!(err.contains("`--out` = (none): --certify"), "{err}");
 }
