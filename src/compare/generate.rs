@@ -3,7 +3,7 @@
 //! the two Christmas Island DEMs, start and goal far apart. Scenario `k`
 //! is a pure function of `k`. The harder classes of
 //! [`crate::compare::classes`] place start, goal and threats with the same
-//! two steps, [`endpoints`] and [`place_threats`].
+//! two steps, `endpoints` and `place_threats`.
 
 use crate::optim::stream_key;
 use crate::problem::{TerrainCheck, Threat};

@@ -90,7 +90,7 @@ fn draw(rng: &mut impl Rng, geo: &Geo, i: usize) -> Result<Drawn> {
 
 /// The zone file of `count` zones for scenario `k` whose start and goal
 /// (map frame, metres) are `ends`: each zone's boundary more than the
-/// danger zone's reach (`D + S`) plus [`CLEARANCE`] cells from both, the
+/// danger zone's reach (`D + S`) plus 20 cells (`CLEARANCE`) from both, the
 /// draws from the stream of part `ZONES` of `k`. JSON, one feature a
 /// line, a final newline.
 ///
