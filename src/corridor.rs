@@ -125,7 +125,8 @@ pub struct Report {
     /// Fitted paths, best first (feasible before infeasible, then by the
     /// weighted sum, then by violation).
     pub seeds: Vec<Seed>,
-    /// Lattice paths found (before fitting), `(x, y, h)` from start to goal.
+    /// Lattice paths found (before pulling and fitting), `(x, y, h)` from
+    /// start to goal.
     pub corridors: Vec<Vec<Point>>,
     /// Segment checks made (each is the work of one segment of an
     /// evaluation) and lattice states expanded.
@@ -167,8 +168,13 @@ impl Report {
         );
         if self.found() {
             let feasible = self.seeds.iter().filter(|s| s.violation == 0.0).count();
+            let verdict = if feasible > 0 {
+                "solvable"
+            } else {
+                "corridor only (no fit to the nodes is feasible)"
+            };
             return format!(
-                "solvable: {} corridor path(s) on a {lattice}; {feasible} of {} fitted to the \
+                "{verdict}: {} corridor path(s) on a {lattice}; {feasible} of {} fitted to the \
                  nodes feasible ({} states expanded, {} segment checks)",
                 self.corridors.len(),
                 self.seeds.len(),
@@ -202,7 +208,7 @@ pub fn search(problem: &Problem, params: &Params) -> Report {
         lattice.margin = margin;
         for weights in PRICES {
             if let Some(path) = lattice.astar(weights) {
-                corridors.push(lattice.pull(&path));
+                corridors.push(path);
             }
         }
         if !corridors.is_empty() {
@@ -228,7 +234,7 @@ pub fn search(problem: &Problem, params: &Params) -> Report {
     let mut seeds: Vec<Seed> = Vec::new();
     let mut scratch = Scratch::new(problem.nodes);
     for corridor in &corridors {
-        for nodes in lattice.fits(corridor) {
+        for nodes in lattice.fits(corridor, (params.theta_max, params.psi_max)) {
             let nav = encoding.encode(&nodes);
             let (cost, violation) = eval.cost_and_violation(&nav, &mut scratch);
             seeds.push(Seed {
@@ -575,14 +581,18 @@ impl<'a> Lattice<'a> {
         out
     }
 
-    /// The problem's `n` interior nodes placed on `corridor` (a polyline of
-    /// `(x, y, h)` from start to goal) in two ways: at equal arc lengths,
+    /// The problem's `n` interior nodes placed on the lattice path `path`
+    /// (`(x, y, h)` from start to goal) in three ways: on its own points
+    /// by [`Lattice::hops`]; and on the path pulled straight, at equal arc
+    /// lengths,
     /// and with every corner a node and the segments shared among the
     /// pieces by length (when there are no more pieces than segments).
     /// Along a piece, `h` is linear at the nodes check, and `z_abs` at the
     /// segments check (so a node lies on the segment that was checked).
-    fn fits(&self, corridor: &[Point]) -> Vec<Vec<Point>> {
+    fn fits(&mut self, path: &[Point], limits: (f64, f64)) -> Vec<Vec<Point>> {
         let n = self.problem.nodes;
+        let mut out: Vec<Vec<Point>> = self.hops(path, limits).into_iter().collect();
+        let corridor = &self.pull(path);
         let lengths: Vec<f64> = corridor
             .windows(2)
             .map(|w| {
@@ -592,7 +602,6 @@ impl<'a> Lattice<'a> {
             })
             .collect();
         let total: f64 = lengths.iter().sum();
-        let mut out = Vec::new();
         // Equal arc lengths.
         let mut nodes = Vec::with_capacity(n);
         let (mut piece, mut before) = (0, 0.0);
@@ -643,6 +652,112 @@ impl<'a> Lattice<'a> {
             }
         }
         out
+    }
+
+    /// `n` of `path`'s own points, in order, such that the `n + 1`
+    /// straight segments from start through them to goal are all edges
+    /// ([`Lattice::clear`]: obstacles, band, climb), each between `r_min`
+    /// and `r_max` long in the chain's space and at least `r_min` in
+    /// absolute space (F1), and each turning from the one before (the
+    /// first from the start frame's heading, which looks at the goal) by at
+    /// most `psi_max` across and `theta_max` in pitch: the choice of least
+    /// absolute length, by dynamic programming over (segments so far,
+    /// point, point before). A segment spans at most the points that
+    /// `r_max` can, so the segment checks are at most the path's points
+    /// times that span. `None` when no choice exists.
+    fn hops(&mut self, path: &[Point], (theta_max, psi_max): (f64, f64)) -> Option<Vec<Point>> {
+        let p = self.problem;
+        let (n, m) = (p.nodes, path.len().checked_sub(1)?);
+        let [r_min, r_max] = crate::path::segment_limits(p.start, p.goal, n);
+        let abs: Vec<[f64; 3]> = path.iter().map(|&q| p.absolute(q)).collect();
+        let norm = |a: [f64; 3], b: [f64; 3]| {
+            ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
+        };
+        let heading = |a: Point, b: Point| {
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            (dy.atan2(dx), (b[2] - a[2]).atan2(dx.hypot(dy)))
+        };
+        let bends = |before: (f64, f64), after: (f64, f64)| {
+            let turn = (after.0 - before.0 + std::f64::consts::PI)
+                .rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            turn.abs() <= psi_max + 1e-9 && (after.1 - before.1).abs() <= theta_max + 1e-9
+        };
+        // Consecutive lattice points are at least one cell apart
+        // horizontally, so a segment spans at most this many.
+        let span = ((r_max / self.cell).ceil() as usize + 1).min(m).max(1);
+        let mut valid: Vec<Option<bool>> = vec![None; (m + 1) * span];
+        // cost[(h, j, i)]: least length reaching point j in h segments, the
+        // last from point j - 1 - i (span slots a point).
+        let at = |h: usize, j: usize, i: usize| (h * (m + 1) + j) * span + i;
+        let mut cost = vec![f64::INFINITY; (n + 2) * (m + 1) * span];
+        let mut from = vec![usize::MAX; cost.len()];
+        let start_heading = heading(p.start, p.goal);
+        for h in 1..=n + 1 {
+            for j in 1..=m {
+                if (h == n + 1) != (j == m) {
+                    continue;
+                }
+                for i in j.saturating_sub(span)..j {
+                    // Where the segment into i came from: its slot and
+                    // cost, or the start frame for the first segment.
+                    let chain = norm(path[i], path[j]);
+                    if chain < r_min || chain > r_max || norm(abs[i], abs[j]) < p.r_min {
+                        continue;
+                    }
+                    let after = heading(path[i], path[j]);
+                    let mut best = (f64::INFINITY, usize::MAX);
+                    if h == 1 {
+                        if i == 0 && bends(start_heading, after) {
+                            best = (0.0, usize::MAX);
+                        }
+                    } else {
+                        for k in i.saturating_sub(span)..i {
+                            let c = cost[at(h - 1, i, i - 1 - k)];
+                            if c < best.0 && bends(heading(path[k], path[i]), after) {
+                                best = (c, i - 1 - k);
+                            }
+                        }
+                    }
+                    if !best.0.is_finite() {
+                        continue;
+                    }
+                    let slot = j * span + (j - 1 - i);
+                    let ok = match valid[slot] {
+                        Some(ok) => ok,
+                        None => {
+                            let ok = self.clear(path[i], path[j], None);
+                            valid[slot] = Some(ok);
+                            ok
+                        }
+                    };
+                    if ok {
+                        let here = at(h, j, j - 1 - i);
+                        cost[here] = best.0 + norm(abs[i], abs[j]);
+                        from[here] = best.1;
+                    }
+                }
+            }
+        }
+        // The cheapest last segment, then back through the slots.
+        let (mut slot, total) = (0..span)
+            .map(|i| (i, cost[at(n + 1, m, i)]))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        if !total.is_finite() {
+            return None;
+        }
+        let mut nodes = Vec::with_capacity(n);
+        let mut j = m;
+        for h in (1..=n + 1).rev() {
+            let i = j - 1 - slot;
+            if h > 1 {
+                nodes.push(path[i]);
+            }
+            slot = from[at(h, j, slot)];
+            j = i;
+        }
+        nodes.reverse();
+        Some(nodes)
     }
 
     /// The point at fraction `t` of the piece `a`-`b`, as [`Lattice::fits`]

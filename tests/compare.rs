@@ -206,12 +206,23 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
                 let e = front.evaluations;
                 if name == "lattice" {
                     // One search, priced at its segment checks over the
-                    // path's segments plus the fits it evaluates: far
-                    // below the swarms' budget here; one shortest path.
-                    assert!((1..254).contains(&e), "{name} {e}");
+                    // path's segments plus the fits it evaluates: under
+                    // 3 % of the paper budget (66,700); one shortest path.
+                    assert!((1..2_000).contains(&e), "{name} {e}");
                     assert_eq!(front.solutions.len(), 1);
                 } else if name.starts_with("nmopso") && name != "nmopso-no-mutation" {
-                    assert!((12 + 12 * 15..=12 + 2 * 12 * 15).contains(&e), "{name} {e}");
+                    // nmopso runs the corridor search first and counts its
+                    // cost: the lattice front's evaluations, the same search.
+                    let corridor = if name == "nmopso" {
+                        let lattice = out
+                            .join(scenario)
+                            .join(format!("lattice.seed{seed}.front.json"));
+                        read_front(&lattice).evaluations
+                    } else {
+                        0
+                    };
+                    let swarm = e - corridor;
+                    assert!((12 + 12 * 15..=12 + 2 * 12 * 15).contains(&swarm), "{name} {e}");
                 } else {
                     let init = initial_evaluations(&p, name, seed);
                     let budget = 254.max(init);
