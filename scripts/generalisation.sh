@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The generalisation study of docs/RESULTS.md ("Generalisation"): 20 rugged
+# instances in four classes, each certified by the corridor search, and
+# every algorithm of the study on seeds 1..5 at the paper budget, then
+# the off-centre start and goal heights on christmas-1 and christmas-3.
+# Usage: scripts/generalisation.sh [OUT]   (default: generalisation/)
+# Takes about 10 minutes on 2 cores. Needs python3 (for the summary).
+set -euo pipefail
+out=${1:-generalisation}
+nmopso=${NMOPSO:-nmopso}
+mkdir -p "$out/hard" "$out/heights"
+for k in $(seq 1 20); do
+  case $((k % 4)) in
+    0) opts="--threats 15 --check segments --relief 300" ;;
+    1) opts="--threats 30" ;;
+    2) opts="--threats 15 --band 30,120 --heights random --check segments --relief 600" ;;
+    3) opts="--threats 30 --band 30,120 --heights random --zones 4 --check segments" ;;
+  esac
+  # shellcheck disable=SC2086
+  echo "rugged-$k: $("$nmopso" scenarios generate --seed "$k" --class rugged $opts \
+    --out "$out/hard/rugged-$k.json" --certify)"
+done
+"$nmopso" compare "$out"/hard/rugged-*.json --seeds 1..5 --quiet \
+  --algorithms nmopso,nmopso-paper,ga,de,abc,nsga2,lattice --out "$out/hard-runs"
+# Start and goal off the band's centre (100..200 m), the paper's model.
+python3 - "$out/heights" <<'PY'
+import json, subprocess, sys
+out = sys.argv[1]
+for base in ["christmas-1", "christmas-3"]:
+    s = json.loads(subprocess.run(["cat", f"scenarios/{base}.json"], capture_output=True, text=True).stdout)
+    for hs, hg in [(110, 110), (120, 180), (190, 160)]:
+        t = dict(s, name=f"{base}-{hs}-{hg}")
+        t["start"] = s["start"][:2] + [hs]
+        t["goal"] = s["goal"][:2] + [hg]
+        t["terrain"] = {"dem": s["terrain"]["dem"]}
+        json.dump(t, open(f"{out}/{t['name']}.json", "w"), indent=1)
+PY
+"$nmopso" compare "$out"/heights/*.json christmas-1 christmas-2 christmas-3 christmas-4 \
+  --seeds 1..10 --quiet --algorithms nmopso,nmopso-paper --out "$out/heights-runs"
+echo "tables: $out/hard-runs/compare.md, $out/heights-runs/compare.md"
