@@ -1,6 +1,6 @@
 //! NMOPSO (paper Algorithm 1, SPEC section 2): multi-objective PSO with
 //! hypergrid leader selection, a bounded repository and the tanh-gain
-//! region-based mutation, over any [`Encoding`](crate::path::Encoding) (the
+//! region-based mutation, over any [`Encoding`] (the
 //! paper's is [`crate::path::NavEncoding`]). The swarm moves and is
 //! evaluated in parallel with rayon, by fours; each particle draws from its
 //! own random stream, the four of a group their move's uniforms together.
