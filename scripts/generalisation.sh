@@ -9,16 +9,35 @@ set -euo pipefail
 out=${1:-generalisation}
 nmopso=${NMOPSO:-nmopso}
 mkdir -p "$out/hard" "$out/heights"
-for k in $(seq 1 20); do
-  case $((k % 4)) in
+# Four classes by k mod 4; each keeps its first five instances (k = c,
+# c + 4, ...) that the corridor search certifies solvable with the
+# scenario's own 10 nodes; the others are listed as skipped.
+: > "$out/hard/skipped.txt"
+for c in 0 1 2 3; do
+  case $c in
     0) opts="--threats 15 --check segments --relief 300" ;;
     1) opts="--threats 30" ;;
-    2) opts="--threats 15 --band 30,120 --heights random --check segments --relief 600" ;;
-    3) opts="--threats 30 --band 30,120 --heights random --zones 4 --check segments" ;;
+    2) opts="--threats 15 --band 30,120 --heights random --check segments --relief 300" ;;
+    3) opts="--threats 30 --band 30,120 --heights random --zones 4 --check segments --relief 300" ;;
   esac
-  # shellcheck disable=SC2086
-  echo "rugged-$k: $("$nmopso" scenarios generate --seed "$k" --class rugged $opts \
-    --out "$out/hard/rugged-$k.json" --certify)"
+  kept=0
+  k=$c
+  [ "$k" = 0 ] && k=4
+  while [ "$kept" -lt 5 ]; do
+    mkdir -p "$out/try"
+    # shellcheck disable=SC2086
+    verdict=$("$nmopso" scenarios generate --seed "$k" --class rugged $opts \
+      --out "$out/try/rugged-$k.json" --certify)
+    echo "rugged-$k: $verdict"
+    if [ "${verdict%%:*}" = solvable ]; then
+      mv "$out"/try/* "$out/hard/"
+      kept=$((kept + 1))
+    else
+      echo "rugged-$k: $verdict" >> "$out/hard/skipped.txt"
+      rm -f "$out"/try/*
+    fi
+    k=$((k + 4))
+  done
 done
 "$nmopso" compare "$out"/hard/rugged-*.json --seeds 1..5 --quiet \
   --algorithms nmopso,nmopso-paper,ga,de,abc,nsga2,lattice --out "$out/hard-runs"

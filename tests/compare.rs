@@ -211,8 +211,9 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
                     assert!((1..2_000).contains(&e), "{name} {e}");
                     assert_eq!(front.solutions.len(), 1);
                 } else if name.starts_with("nmopso") && name != "nmopso-no-mutation" {
-                    // nmopso runs the corridor search first and counts its
-                    // cost: the lattice front's evaluations, the same search.
+                    // nmopso runs the corridor search when its first draw
+                    // holds nothing feasible, and counts its cost: the
+                    // lattice front's evaluations, the same search.
                     let corridor = if name == "nmopso" {
                         let lattice = out
                             .join(scenario)
@@ -221,8 +222,12 @@ fn every_front_is_feasible_and_the_reports_cover_every_algorithm() {
                     } else {
                         0
                     };
-                    let swarm = e - corridor;
-                    assert!((12 + 12 * 15..=12 + 2 * 12 * 15).contains(&swarm), "{name} {e}");
+                    let swarm = 12 + 12 * 15..=12 + 2 * 12 * 15;
+                    let seeded = e.checked_sub(corridor);
+                    assert!(
+                        swarm.contains(&e) || seeded.is_some_and(|s| swarm.contains(&s)),
+                        "{name} {e} {corridor}"
+                    );
                 } else {
                     let init = initial_evaluations(&p, name, seed);
                     let budget = 254.max(init);

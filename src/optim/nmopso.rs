@@ -79,9 +79,9 @@ pub struct Variant {
     /// nothing feasible goes on instead of failing, when the corridor
     /// search found a path.
     pub deb: bool,
-    /// Run the corridor search ([`crate::corridor::search`]) first, its cost
-    /// counted in the evaluations, and put its fitted paths into the
-    /// initial swarm when no random path of its first draw is feasible.
+    /// When no random path of a draw of the initial swarm is feasible, run
+    /// the corridor search ([`crate::corridor::search`], once, its cost
+    /// counted in the evaluations) and put its fitted paths into the swarm.
     /// Where some are (the paper's scenarios), the shortest lattice paths
     /// would dominate the repository at once and its leaders crowd round
     /// them: seeded whenever fewer than 10 % were feasible, christmas-2's
@@ -135,9 +135,9 @@ pub struct Nmopso<'a> {
     /// While the repository is empty ([`Variant::deb`]): the least-violating
     /// personal bests, the leaders of the swarm.
     fallback: Vec<Member>,
-    /// What the corridor search said, for the message of a run that ends
-    /// with nothing feasible.
-    corridor: Option<String>,
+    /// The corridor search, once run ([`Nmopso::seeds`]): for the seeds
+    /// and for the message of a run that ends with nothing feasible.
+    lattice: Option<corridor::Report>,
 }
 
 /// Most members of [`Nmopso`]'s fallback leaders.
@@ -252,21 +252,18 @@ impl<'a> Nmopso<'a> {
             w: params.w,
             evaluations: 0,
             fallback: Vec::new(),
-            corridor: None,
+            lattice: None,
         }
     }
 
     /// [`initial_population`]'s redraw rule (the draw of particle `i` at
     /// attempt `a` from stream `(seed, 0, a n + i)`) over [`draw`]'s
     /// distribution; in a draw with no feasible particle, the first
-    /// particles are replaced by the corridor's `seeds`. With [`Variant::deb`], a swarm with nothing
-    /// feasible after every attempt is kept when the corridor search found
-    /// a path (`lattice_path`): Deb's rule guides it.
-    fn level_population(
-        &mut self,
-        seeds: &[corridor::Seed],
-        lattice_path: bool,
-    ) -> Result<(Vec<Vec<f64>>, Vec<Objectives>)> {
+    /// particles are replaced by the corridor's seeds ([`Nmopso::seeds`],
+    /// with [`Variant::corridor`]). With [`Variant::deb`], a swarm with
+    /// nothing feasible after every attempt is kept when the corridor
+    /// search found a lattice path: Deb's rule guides it.
+    fn level_population(&mut self) -> Result<(Vec<Vec<f64>>, Vec<Objectives>)> {
         let n = self.params.particles;
         let attempts = self.params.init_attempts.max(1);
         let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
@@ -283,8 +280,8 @@ impl<'a> Nmopso<'a> {
                 .collect();
             let mut costs = evaluate_all(&self.eval, &xs);
             self.evaluations += n as u64;
-            if !costs.iter().any(feasible) {
-                for ((x, cost), seed) in xs.iter_mut().zip(&mut costs).zip(seeds) {
+            if !costs.iter().any(feasible) && self.variant.corridor {
+                for ((x, cost), seed) in xs.iter_mut().zip(&mut costs).zip(self.seeds()) {
                     x.clone_from(&seed.nav);
                     *cost = seed.cost;
                 }
@@ -294,6 +291,7 @@ impl<'a> Nmopso<'a> {
             }
             last = Some((xs, costs));
         }
+        let lattice_path = self.lattice.as_ref().is_some_and(corridor::Report::found);
         if let (true, true, Some(last)) = (self.variant.deb, lattice_path, last) {
             return Ok(last);
         }
@@ -301,12 +299,23 @@ impl<'a> Nmopso<'a> {
         let mut spent = 0;
         let result = initial_population(&self.eval, n, attempts, self.seed, &mut spent);
         self.evaluations += spent;
-        result.map_err(|e| match (e, &self.corridor) {
+        result.map_err(|e| match (e, &self.lattice) {
             (Error::Infeasible(why), Some(lattice)) => {
-                Error::Infeasible(format!("{why}; corridor search: {lattice}"))
+                Error::Infeasible(format!("{why}; corridor search: {}", lattice.describe()))
             }
             (e, _) => e,
         })
+    }
+
+    /// The corridor search's fitted paths, the search run (and its cost
+    /// counted) the first time they are asked for.
+    fn seeds(&mut self) -> &[corridor::Seed] {
+        if self.lattice.is_none() {
+            let report = corridor::search(self.eval.problem, &self.params);
+            self.evaluations += report.evaluations(self.eval.problem.nodes);
+            self.lattice = Some(report);
+        }
+        self.lattice.as_ref().map_or(&[], |r| &r.seeds)
     }
 
     /// Merge the swarm's current positions into the repository.
@@ -646,15 +655,6 @@ impl Optimizer for Nmopso<'_> {
     }
 
     fn init(&mut self) -> Result<()> {
-        let mut seeds = Vec::new();
-        let mut lattice_path = false;
-        if self.variant.corridor {
-            let report = corridor::search(self.eval.problem, &self.params);
-            self.evaluations += report.evaluations(self.eval.problem.nodes);
-            self.corridor = Some(report.describe());
-            lattice_path = report.found();
-            seeds = report.seeds;
-        }
         let (xs, costs) = if self.variant.level == 1.0 && !self.variant.corridor {
             initial_population(
                 &self.eval,
@@ -664,7 +664,7 @@ impl Optimizer for Nmopso<'_> {
                 &mut self.evaluations,
             )?
         } else {
-            self.level_population(&seeds, lattice_path)?
+            self.level_population()?
         };
         // Deb's rule is in force from the start only when nothing is feasible.
         let violations = if self.variant.deb && !costs.iter().any(feasible) {
@@ -765,7 +765,9 @@ impl Optimizer for Nmopso<'_> {
              frame units); corridor search: {}",
             self.eval.problem.name,
             self.evaluations,
-            self.corridor.as_deref().unwrap_or("not run")
+            self.lattice
+                .as_ref()
+                .map_or("not run".into(), corridor::Report::describe)
         )))
     }
 }
