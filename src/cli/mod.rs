@@ -168,6 +168,17 @@ fn plan(args: &PlanArgs) -> Result<()> {
     drop(bar);
     let done = done?;
     if let Some(why) = &done.infeasible {
+        // Every exit 3 carries the corridor search's verdict (nmopso and
+        // the lattice give it already): a baseline that finds nothing says
+        // whether a path exists all the same.
+        let mut why = why.clone();
+        if !why.contains("corridor search:") {
+            let report = crate::corridor::search(&problem, &params);
+            why.push_str(&format!("; corridor search: {}", report.describe()));
+            if report.feasible() {
+                why.push_str(" (`--algorithm nmopso` or `lattice` plans it)");
+            }
+        }
         return Err(Error::Infeasible(format!("{}: {why}", source.origin)));
     }
 
