@@ -109,6 +109,24 @@ fn a_certified_rugged_instance_is_planned_by_nmopso_where_the_papers_algorithm_e
         );
         assert!(lo >= 100.0 - 1e-9 && hi <= 200.0 + 1e-9, "{lo} .. {hi}");
     }
+    // Seeded from the corridor and guided by Deb's rule, the front is the
+    // same on one thread as on two.
+    let one = Command::new(env!("CARGO_BIN_EXE_nmopso"))
+        .args([
+            "plan",
+            "r.json",
+            "--quiet",
+            "--iterations",
+            "30",
+            "--out",
+            "one.json",
+        ])
+        .env("RAYON_NUM_THREADS", "1")
+        .current_dir(d)
+        .output()
+        .unwrap();
+    assert!(one.status.success());
+    assert_eq!(json(&d.join("one.json"))["solutions"], front["solutions"]);
     let o = nmopso(
         &[
             "plan",

@@ -348,6 +348,28 @@ pub fn tournament(n: usize, better: impl Fn(usize, usize) -> bool, rng: &mut imp
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_diagnosis_names_no_fly_zones_only_when_the_problem_has_some() {
+        // Half the paths collide (F2 infinite), every one is outside the band.
+        let inf = f64::INFINITY;
+        let costs = [[0.1, inf, inf, 0.1], [0.1, 0.2, inf, 0.1]];
+        let with = diagnose(&costs, true);
+        assert!(
+            with.contains("a threat's or a no-fly zone's collision zone) in 50%"),
+            "{with}"
+        );
+        assert!(
+            with.contains("F3 (outside the altitude band) in 100%"),
+            "{with}"
+        );
+        let without = diagnose(&costs, false);
+        assert!(
+            without.contains("F2 (inside a threat's collision zone) in 50%"),
+            "{without}"
+        );
+        assert!(!without.contains("no-fly"), "{without}");
+    }
     use crate::optim::stream;
 
     #[test]
