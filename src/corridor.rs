@@ -23,9 +23,9 @@
 //! relaxed in turn (threats, zones, band, climb) to name the one that
 //! binds ([`Report::describe`]).
 
-use crate::optim::Evaluator;
 use crate::params::Params;
-use crate::path::{NavEncoding, Point};
+use crate::pareto::feasible;
+use crate::path::{Encoding, NavEncoding, Point};
 use crate::problem::{Objectives, Problem, Scratch, TerrainCheck, distance_to_segment};
 use crate::zones::Zone;
 use std::cmp::Reverse;
@@ -227,16 +227,15 @@ pub fn search(problem: &Problem, params: &Params) -> Report {
         lattice.relaxed = None;
     }
     let encoding = NavEncoding::for_problem(problem, params);
-    let eval = Evaluator {
-        problem,
-        encoding: &encoding,
-    };
     let mut seeds: Vec<Seed> = Vec::new();
     let mut scratch = Scratch::new(problem.nodes);
     for corridor in &corridors {
         for nodes in lattice.fits(corridor, (params.theta_max, params.psi_max)) {
             let nav = encoding.encode(&nodes);
-            let (cost, violation) = eval.cost_and_violation(&nav, &mut scratch);
+            encoding.decode(&nav, &mut scratch.nodes);
+            let cost = problem.evaluate(&scratch.nodes, &mut scratch.abs);
+            let violation =
+                crate::violation::violation(problem, &scratch.nodes, &scratch.abs, &cost);
             seeds.push(Seed {
                 nav,
                 cost,
@@ -245,7 +244,14 @@ pub fn search(problem: &Problem, params: &Params) -> Report {
         }
     }
     seeds.sort_by(|a, b| {
-        let sum = |s: &Seed| crate::optim::baseline::weighted_sum(&s.cost);
+        // F1 + F2 + F3 + F4, as the single-objective baselines rank.
+        let sum = |s: &Seed| {
+            if feasible(&s.cost) {
+                s.cost.iter().sum()
+            } else {
+                f64::INFINITY
+            }
+        };
         (a.violation, sum(a))
             .partial_cmp(&(b.violation, sum(b)))
             .unwrap_or(std::cmp::Ordering::Equal)
