@@ -34,6 +34,9 @@ pub struct RunResult {
     pub evaluations: u64,
     pub elapsed_seconds: f64,
     pub history: Vec<IterationStatus>,
+    /// What the optimiser has to say of the run beyond its front (the
+    /// corridor search it ran, say), a line each.
+    pub notes: Vec<String>,
 }
 
 /// How the budgets of the algorithms are made equal.

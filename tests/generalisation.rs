@@ -110,22 +110,20 @@ fn a_certified_rugged_instance_is_planned_by_nmopso_where_the_papers_algorithm_e
         assert!(lo >= 100.0 - 1e-9 && hi <= 200.0 + 1e-9, "{lo} .. {hi}");
     }
     // Seeded from the corridor and guided by Deb's rule, the front is the
-    // same on one thread as on two.
+    // same on one thread as on two, and the summary says the search ran.
     let one = Command::new(env!("CARGO_BIN_EXE_nmopso"))
-        .args([
-            "plan",
-            "r.json",
-            "--quiet",
-            "--iterations",
-            "30",
-            "--out",
-            "one.json",
-        ])
+        .args(["plan", "r.json", "--iterations", "30", "--out", "one.json"])
         .env("RAYON_NUM_THREADS", "1")
         .current_dir(d)
         .output()
         .unwrap();
     assert!(one.status.success());
+    // The summary reports the search and its cost.
+    let summary = String::from_utf8_lossy(&one.stdout);
+    assert!(
+        summary.contains("corridor search (no random path of the first draw was feasible): "),
+        "{summary}"
+    );
     assert_eq!(json(&d.join("one.json"))["solutions"], front["solutions"]);
     let o = nmopso(
         &[

@@ -205,6 +205,9 @@ fn plan(args: &PlanArgs) -> Result<()> {
                 done.run.elapsed_seconds
             )
         );
+        for note in &done.run.notes {
+            crate::say!("{note}");
+        }
         crate::say!("wrote {}", out.display());
     }
     Ok(())

@@ -267,6 +267,7 @@ pub fn run_algorithm(
                     evaluations: opt.evaluations(),
                     elapsed_seconds: clock.elapsed().as_secs_f64(),
                     history: Vec::new(),
+                    notes: opt.notes(),
                 },
                 Some(why),
             ),

@@ -15,6 +15,8 @@ pub struct Lattice<'a> {
     params: Params,
     best: Vec<Member>,
     evaluations: u64,
+    /// The search's one-line report, once run.
+    report: Option<String>,
 }
 
 impl<'a> Lattice<'a> {
@@ -24,6 +26,7 @@ impl<'a> Lattice<'a> {
             params: params.clone(),
             best: Vec::new(),
             evaluations: 0,
+            report: None,
         }
     }
 }
@@ -36,6 +39,7 @@ impl Optimizer for Lattice<'_> {
     fn init(&mut self) -> Result<()> {
         let report = corridor::search(self.eval.problem, &self.params);
         self.evaluations = report.evaluations(self.eval.problem.nodes);
+        self.report = Some(format!("corridor search: {}", report.describe()));
         let best = report
             .seeds
             .iter()
@@ -58,6 +62,10 @@ impl Optimizer for Lattice<'_> {
     }
 
     fn step(&mut self, _t: usize, _iterations: usize) {}
+
+    fn notes(&self) -> Vec<String> {
+        self.report.iter().cloned().collect()
+    }
 
     fn archive(&self) -> &[Member] {
         &self.best

@@ -43,6 +43,11 @@ pub trait Optimizer {
     fn occupied_cells(&self) -> usize;
     /// Cost-function calls made so far.
     fn evaluations(&self) -> u64;
+    /// Lines on the run for its summary ([`RunResult::notes`]); none by
+    /// default.
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Called after the last step: fails when the run found nothing
     /// feasible (an optimiser whose start needs no feasible member).
     fn finish(&self) -> Result<()> {
@@ -125,6 +130,7 @@ pub fn run_with(
         evaluations: opt.evaluations(),
         elapsed_seconds: clock.elapsed().as_secs_f64(),
         history,
+        notes: opt.notes(),
     })
 }
 

@@ -751,6 +751,18 @@ impl Optimizer for Nmopso<'_> {
         self.evaluations
     }
 
+    fn notes(&self) -> Vec<String> {
+        let Some(lattice) = &self.lattice else {
+            return Vec::new();
+        };
+        vec![format!(
+            "corridor search (no random path of the first draw was feasible): {} evaluations' \
+             worth; {}",
+            lattice.evaluations(self.eval.problem.nodes),
+            lattice.describe()
+        )]
+    }
+
     fn finish(&self) -> Result<()> {
         if !self.repository.members().is_empty() {
             return Ok(());
