@@ -14,10 +14,13 @@
 //! `z_abs`) stays in the band over the ground; with [`TerrainCheck::Nodes`]
 //! the band holds by construction, as every lattice point is in it. A* over
 //! the absolute 3D length (the length F1 measures), optionally weighted by
-//! threat danger and distance from the band's middle, finds a path; the
-//! path is shortened by pulling it straight wherever the straight segment
-//! is also an edge, then fitted to the problem's `n` nodes and turned into
-//! navigation variables ([`NavEncoding::encode`]).
+//! threat danger and distance from the band's middle, finds a path. It is
+//! fitted to the problem's `n` nodes three ways: `n` of its own points
+//! chosen by dynamic programming so that every chord is an edge and every
+//! bend keeps the chain's turn and climb limits; and, on the path pulled
+//! straight wherever the straight segment is also an edge, at equal arc
+//! lengths or with its corners as nodes. Each fit is turned into
+//! navigation variables ([`NavEncoding::encode`]) and evaluated.
 //!
 //! When no path exists, the search is run again with each constraint
 //! relaxed in turn (threats, zones, band, climb) to name the one that
@@ -163,8 +166,8 @@ impl Report {
     /// One line: what was found, or which constraint binds.
     pub fn describe(&self) -> String {
         let lattice = format!(
-            "{} columns {:.3} {} apart, {} height levels in {}..{} m",
-            "lattice of", self.cell, self.unit, self.levels, self.band[0], self.band[1]
+            "lattice of columns {:.3} {} apart, {} height levels in {}..{} m",
+            self.cell, self.unit, self.levels, self.band[0], self.band[1]
         );
         if self.found() {
             let feasible = self.seeds.iter().filter(|s| s.violation == 0.0).count();
