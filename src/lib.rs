@@ -8,7 +8,6 @@
 
 pub mod cartesian;
 pub mod clearance;
-pub mod cli;
 pub mod compare;
 pub mod corridor;
 pub mod error;

@@ -2,6 +2,8 @@
 //! codes (0 success, 2 bad input, 3 no feasible path, 1 any other failure).
 //! Every failure is one line on stderr.
 
+mod cli;
+
 use clap::Parser;
 use nmopso::{Error, note};
 
@@ -20,7 +22,7 @@ fn one_line(text: &str) -> String {
 }
 
 fn main() {
-    let cli = match nmopso::cli::Cli::try_parse() {
+    let cli = match cli::Cli::try_parse() {
         Ok(cli) => cli,
         // --help and --version go to stdout, whole.
         Err(e) if !e.use_stderr() => {
@@ -43,7 +45,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let result = nmopso::cli::run(cli).and_then(|()| {
+    let result = cli::run(cli).and_then(|()| {
         use std::io::Write as _;
         std::io::stdout().flush().map_err(Error::Stdout)
     });

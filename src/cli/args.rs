@@ -1,11 +1,11 @@
 //! Flags several commands share: the optimiser parameters, `--pick`, and
 //! the parser that turns a library enum's names into a clap value.
 
-use crate::params::Params;
-use crate::pick::Pick;
-use crate::{Error, Result};
 use clap::Args;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
+use nmopso::params::Params;
+use nmopso::pick::Pick;
+use nmopso::{Error, Result};
 use std::path::PathBuf;
 use std::str::FromStr;
 
@@ -89,8 +89,8 @@ pub struct ParamArgs {
     pub mu: Option<f64>,
     /// Mutation operator: the paper's, the authors' MATLAB behaviour (to
     /// reproduce their numbers), or none [default: paper].
-    #[arg(long, value_parser = names::<crate::params::Mutation>(&crate::params::Mutation::NAMES))]
-    pub mutation: Option<crate::params::Mutation>,
+    #[arg(long, value_parser = names::<nmopso::params::Mutation>(&nmopso::params::Mutation::NAMES))]
+    pub mutation: Option<nmopso::params::Mutation>,
     /// Velocity limit as a fraction of each variable's range [default: 0.5].
     #[arg(long)]
     pub velocity_limit: Option<f64>,

@@ -3,16 +3,16 @@
 
 use super::args::{ParamArgs, names};
 use super::progress::Bar;
-use crate::compare::report::{self, Header};
-use crate::compare::{Comparison, Outcome, overlay, plot};
-use crate::front::write_atomic;
-use crate::geo;
-use crate::optim::Algorithm;
-use crate::optim::algorithm::{nmopso_evaluations, population};
-use crate::run::{Budget, Progress};
-use crate::scenario::Source;
-use crate::{Error, Result};
 use clap::Args;
+use nmopso::compare::report::{self, Header};
+use nmopso::compare::{Comparison, Outcome, overlay, plot};
+use nmopso::front::write_atomic;
+use nmopso::geo;
+use nmopso::optim::Algorithm;
+use nmopso::optim::algorithm::{nmopso_evaluations, population};
+use nmopso::run::{Budget, Progress};
+use nmopso::scenario::Source;
+use nmopso::{Error, Result};
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -47,27 +47,27 @@ pub struct CompareArgs {
 pub fn run(args: &CompareArgs) -> Result<()> {
     let params = args.params.resolve()?;
     let algorithms = Algorithm::parse_list(&args.algorithms)?;
-    let seeds = crate::seeds::parse("command line", "--seeds", &args.seeds)?;
+    let seeds = nmopso::seeds::parse("command line", "--seeds", &args.seeds)?;
     let mut problems = Vec::with_capacity(args.scenarios.len());
     let mut geos = Vec::with_capacity(args.scenarios.len());
     for name in &args.scenarios {
         let source = Source::load(name)?;
         let problem = source.problem(args.data_dir.as_deref(), params.nodes)?;
-        crate::params::check_swarm(params.particles, problem.nodes, "command line")?;
+        nmopso::params::check_swarm(params.particles, problem.nodes, "command line")?;
         if let Some(n) = params.population {
-            crate::params::check_swarm(n, problem.nodes, "command line")?;
+            nmopso::params::check_swarm(n, problem.nodes, "command line")?;
         }
         geos.push(
             geo::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
                 if !args.quiet {
-                    crate::note!("warning: {}: {warning}", problem.name);
+                    nmopso::note!("warning: {}: {warning}", problem.name);
                 }
                 None
             }),
         );
         if problems
             .iter()
-            .any(|p: &crate::problem::Problem| p.name == problem.name)
+            .any(|p: &nmopso::problem::Problem| p.name == problem.name)
         {
             return Err(Error::field(
                 "command line",
@@ -90,8 +90,8 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     comparison.prepare()?;
     let names: Vec<String> = problems.iter().map(|p| p.name.clone()).collect();
     for name in &names {
-        crate::front::check_writable(&args.out.join(format!("convergence-{name}.svg")))?;
-        crate::front::check_writable(&args.out.join(format!("top-view-{name}.svg")))?;
+        nmopso::front::check_writable(&args.out.join(format!("convergence-{name}.svg")))?;
+        nmopso::front::check_writable(&args.out.join(format!("top-view-{name}.svg")))?;
     }
 
     let bar = Bar::new("runs", args.quiet);
@@ -152,7 +152,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         )?;
     }
     if !args.quiet {
-        crate::say!(
+        nmopso::say!(
             "{} runs ({} scenarios x {} algorithms x {} seeds) in {seconds:.1} s",
             outcomes.len(),
             names.len(),
@@ -168,16 +168,16 @@ pub fn run(args: &CompareArgs) -> Result<()> {
                     format!("{} {:.3}", x.algorithm.name(), report::quantile(&hv, 0.5))
                 })
                 .collect();
-            crate::say!("{name} median hypervolume: {}", line.join(", "));
+            nmopso::say!("{name} median hypervolume: {}", line.join(", "));
         }
-        crate::say!("wrote {}", out.join("compare.md").display());
+        nmopso::say!("wrote {}", out.join("compare.md").display());
     }
     Ok(())
 }
 
 /// The header's populations line: each distinct population and the
 /// algorithms that ran with it, e.g. "100 (nmopso, ga, ...), 50 (nsga2)".
-fn populations_text(algorithms: &[Algorithm], params: &crate::params::Params) -> String {
+fn populations_text(algorithms: &[Algorithm], params: &nmopso::params::Params) -> String {
     let mut groups: Vec<(usize, Vec<&str>)> = Vec::new();
     for &a in algorithms {
         let n = population(a, params);

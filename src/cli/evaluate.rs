@@ -16,20 +16,20 @@
 //! through it (scripts/peers/) is scored on the same terms.
 //!
 //! With `--violation` each entry also has `"violation"`, how far the path
-//! is from feasible ([`crate::violation`], the measure the baselines rank
+//! is from feasible ([`nmopso::violation`], the measure the baselines rank
 //! infeasible paths by): 0 exactly when `feasible` is true, positive
 //! otherwise, for a constrained optimiser to rank infeasible paths by.
 
-use crate::cartesian::CartesianEncoding;
-use crate::front::write_atomic;
-use crate::optim::Evaluator;
-use crate::params::Params;
-use crate::path::{Encoding, NavEncoding, Point};
-use crate::problem::Scratch;
-use crate::scenario::Source;
-use crate::violation::violation;
-use crate::{Error, Result};
 use clap::Args;
+use nmopso::cartesian::CartesianEncoding;
+use nmopso::front::write_atomic;
+use nmopso::optim::Evaluator;
+use nmopso::params::Params;
+use nmopso::path::{Encoding, NavEncoding, Point};
+use nmopso::problem::Scratch;
+use nmopso::scenario::Source;
+use nmopso::violation::violation;
+use nmopso::{Error, Result};
 use serde::Deserialize;
 use serde_json::{Value, json};
 use std::path::PathBuf;

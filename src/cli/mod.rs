@@ -10,18 +10,18 @@ pub mod progress;
 pub mod scenarios;
 pub mod sweep;
 
-use crate::front::{FrontFile, check_writable};
-use crate::geo::{self, georeference};
-use crate::metrics::FrontMetrics;
-use crate::optim::{Algorithm, Evaluator, run_algorithm};
-use crate::outputs::{self as out, Format};
-use crate::params::Params;
-use crate::problem::{Frame, Terrain};
-use crate::run::{Budget, Progress};
-use crate::scenario::{BUILTIN_NAMES, Source, builtin};
-use crate::{Error, Result};
 use args::{ParamArgs, PickArg, names};
 use clap::{Args, Parser, Subcommand};
+use nmopso::front::{FrontFile, check_writable};
+use nmopso::geo::{self, georeference};
+use nmopso::metrics::FrontMetrics;
+use nmopso::optim::{Algorithm, Evaluator, run_algorithm};
+use nmopso::outputs::{self as out, Format};
+use nmopso::params::Params;
+use nmopso::problem::{Frame, Terrain};
+use nmopso::run::{Budget, Progress};
+use nmopso::scenario::{BUILTIN_NAMES, Source, builtin};
+use nmopso::{Error, Result};
 use progress::Bar;
 use std::path::PathBuf;
 
@@ -133,7 +133,7 @@ fn plan(args: &PlanArgs) -> Result<()> {
     let params = args.params.resolve()?;
     let source = Source::load(&args.scenario)?;
     let problem = source.problem(args.data_dir.as_deref(), params.nodes)?;
-    crate::params::check_swarm(params.particles, problem.nodes, "command line")?;
+    nmopso::params::check_swarm(params.particles, problem.nodes, "command line")?;
     let format = Format::resolve(args.format, args.out.as_deref());
     let out = args
         .out
@@ -141,11 +141,11 @@ fn plan(args: &PlanArgs) -> Result<()> {
         .unwrap_or_else(|| format.default_out(&problem.name));
     check_writable(&out)?;
     if let (Some(warning), false) = (grid_warning(&problem), args.quiet) {
-        crate::note!("warning: {warning}");
+        nmopso::note!("warning: {warning}");
     }
     let geo = geo::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
         if !args.quiet {
-            crate::note!("warning: {warning}");
+            nmopso::note!("warning: {warning}");
         }
         None
     });
@@ -173,7 +173,7 @@ fn plan(args: &PlanArgs) -> Result<()> {
         // whether a path exists all the same.
         let mut why = why.clone();
         if !why.contains("corridor search:") {
-            let report = crate::corridor::search(&problem, &params);
+            let report = nmopso::corridor::search(&problem, &params);
             why.push_str(&format!("; corridor search: {}", report.describe()));
             if report.feasible() {
                 why.push_str(" (`--algorithm nmopso` or `lattice` plans it)");
@@ -193,7 +193,7 @@ fn plan(args: &PlanArgs) -> Result<()> {
         front.write(&out)?;
     }
     if !args.quiet {
-        crate::say!(
+        nmopso::say!(
             "{}",
             summary(
                 &front.scenario,
@@ -206,15 +206,15 @@ fn plan(args: &PlanArgs) -> Result<()> {
             )
         );
         for note in &done.run.notes {
-            crate::say!("{note}");
+            nmopso::say!("{note}");
         }
-        crate::say!("wrote {}", out.display());
+        nmopso::say!("wrote {}", out.display());
     }
     Ok(())
 }
 
 /// Why a `grid` plan over this DEM is not in metres, if it is not.
-fn grid_warning(problem: &crate::problem::Problem) -> Option<String> {
+fn grid_warning(problem: &nmopso::problem::Problem) -> Option<String> {
     match &problem.terrain {
         Terrain::Dem(dem) if dem.geographic() => Some(format!(
             "{}: the DEM's CRS is geographic (EPSG:{}): in the grid frame its pixels are \
@@ -261,17 +261,17 @@ fn scenarios() -> Result<()> {
     for name in BUILTIN_NAMES {
         if let Some(s) = builtin(name) {
             let terrain = match &s.terrain {
-                crate::scenario::TerrainSpec::Flat { width, length, .. } => {
+                nmopso::scenario::TerrainSpec::Flat { width, length, .. } => {
                     format!("flat {width} x {length} m")
                 }
-                crate::scenario::TerrainSpec::Dem(file) => format!("DEM {file}"),
+                nmopso::scenario::TerrainSpec::Dem(file) => format!("DEM {file}"),
             };
             let default = if name == BUILTIN_NAMES[0] {
                 "  (default)"
             } else {
                 ""
             };
-            crate::say!(
+            nmopso::say!(
                 "{name:<12} {:<6} {terrain:<26} {} threats, start {} goal {}{default}",
                 format!("{:?}", s.frame).to_lowercase(),
                 s.threats.len(),
@@ -284,20 +284,20 @@ fn scenarios() -> Result<()> {
 }
 
 /// What the problem's frame is, for `validate`.
-fn frame_description(problem: &crate::problem::Problem) -> String {
-    use crate::geo::Georef;
+fn frame_description(problem: &nmopso::problem::Problem) -> String {
+    use nmopso::geo::Georef;
     match (problem.frame, problem.georef) {
         (Frame::Grid, _) => "grid (1-based raster column / row; lengths in pixels)".into(),
         (Frame::Local, _) => "local (metres east / north of the origin over flat ground)".into(),
         (Frame::Map, Some(Georef::Map { epsg })) => format!(
             "map (easting / northing in metres, EPSG:{epsg} {})",
-            crate::geo::crs_name(epsg).unwrap_or_default()
+            nmopso::geo::crs_name(epsg).unwrap_or_default()
         ),
         (Frame::Geo, Some(Georef::Geo { origin, .. })) => format!(
             "geo (planned in metres east / north of lat {}, lon {}: {})",
             origin.lat,
             origin.lon,
-            crate::geo::tmerc(origin)
+            nmopso::geo::tmerc(origin)
         ),
         (frame, _) => format!("{frame:?}").to_lowercase(),
     }
@@ -307,21 +307,21 @@ fn validate(args: &ValidateArgs) -> Result<()> {
     let source = Source::load(&args.scenario)?;
     let problem = source.problem(args.data_dir.as_deref(), None)?;
     let b = problem.bounds;
-    crate::say!("scenario {} ({}): valid", problem.name, source.origin);
-    crate::say!("frame: {}", frame_description(&problem));
+    nmopso::say!("scenario {} ({}): valid", problem.name, source.origin);
+    nmopso::say!("frame: {}", frame_description(&problem));
     match &problem.terrain {
         Terrain::Raster(r) => {
-            if let crate::scenario::TerrainSpec::Dem(name) = &source.scenario.terrain {
+            if let nmopso::scenario::TerrainSpec::Dem(name) = &source.scenario.terrain {
                 let dem =
-                    crate::terrain::locate(name, args.data_dir.as_deref(), source.dir.as_deref())?;
+                    nmopso::terrain::locate(name, args.data_dir.as_deref(), source.dir.as_deref())?;
                 let h = dem.header()?;
                 let crs = h.epsg.map_or("unknown".to_string(), |e| {
                     format!(
                         "EPSG:{e} ({})",
-                        crate::geo::crs_name(e).unwrap_or_else(|| "name unknown".into())
+                        nmopso::geo::crs_name(e).unwrap_or_else(|| "name unknown".into())
                     )
                 });
-                crate::say!(
+                nmopso::say!(
                     "terrain: {}, {} x {} cells, CRS {crs}",
                     dem.path().display(),
                     h.columns,
@@ -329,7 +329,7 @@ fn validate(args: &ValidateArgs) -> Result<()> {
                 );
             }
             let [dx, dy] = r.spacing();
-            crate::say!(
+            nmopso::say!(
                 "  pixel {dx:.3} x {dy:.3} m{}",
                 if problem.frame == Frame::Geo {
                     " (the DEM resampled into the local frame)"
@@ -337,7 +337,7 @@ fn validate(args: &ValidateArgs) -> Result<()> {
                     ""
                 }
             );
-            crate::say!(
+            nmopso::say!(
                 "  planning area x [{:.2}, {:.2}], y [{:.2}, {:.2}] m: {:.0} x {:.0} m, {} x {} samples",
                 b.x[0],
                 b.x[1],
@@ -348,19 +348,19 @@ fn validate(args: &ValidateArgs) -> Result<()> {
                 r.columns(),
                 r.rows()
             );
-            crate::say!(
+            nmopso::say!(
                 "  ground {:.1} .. {:.1} m in the area (NoData and heights below 0 read as 0)",
                 r.min_height(),
                 r.max_height()
             );
         }
-        Terrain::Flat(h) => crate::say!(
+        Terrain::Flat(h) => nmopso::say!(
             "terrain: flat at {h} m, map {} x {} m",
             b.x[1] - b.x[0],
             b.y[1] - b.y[0]
         ),
         Terrain::Dem(dem) => {
-            crate::say!("terrain: {}", dem.path().display());
+            nmopso::say!("terrain: {}", dem.path().display());
             let (unit, kind) = if dem.geographic() {
                 ("degrees", " (geographic)")
             } else {
@@ -374,7 +374,7 @@ fn validate(args: &ValidateArgs) -> Result<()> {
                     v.to_string()
                 }
             };
-            crate::say!(
+            nmopso::say!(
                 "  size {} x {} cells, pixel {} x {} {unit}, CRS {}{kind}",
                 dem.columns(),
                 dem.rows(),
@@ -384,7 +384,7 @@ fn validate(args: &ValidateArgs) -> Result<()> {
                     .map_or("unknown".to_string(), |e| format!("EPSG:{e}"))
             );
             if let Some(warning) = grid_warning(&problem) {
-                crate::say!("  warning: {warning}");
+                nmopso::say!("  warning: {warning}");
             }
             let (low, high) = dem
                 .heights()
@@ -392,10 +392,10 @@ fn validate(args: &ValidateArgs) -> Result<()> {
                 .fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), &v| {
                     (l.min(v), h.max(v))
                 });
-            crate::say!(
+            nmopso::say!(
                 "  ground {low:.1} .. {high:.1} m as planned (NoData and heights below 0 read as 0)"
             );
-            crate::say!(
+            nmopso::say!(
                 "  raw heights {:.1} .. {:.1} m, {} NoData cells",
                 dem.min_height(),
                 dem.max_height(),
@@ -403,7 +403,7 @@ fn validate(args: &ValidateArgs) -> Result<()> {
             );
         }
     }
-    crate::say!(
+    nmopso::say!(
         "bounds: x [{}, {}], y [{}, {}], altitude {}..{} m above ground",
         b.x[0],
         b.x[1],
@@ -412,22 +412,22 @@ fn validate(args: &ValidateArgs) -> Result<()> {
         b.h[0],
         b.h[1]
     );
-    crate::say!(
+    nmopso::say!(
         "start {:?}  goal {:?}  nodes {}",
         problem.start,
         problem.goal,
         problem.nodes
     );
-    crate::say!(
+    nmopso::say!(
         "uav size {}, danger distance {}, segment length {:.3}..{:.3}",
         problem.uav_size,
         problem.danger_distance,
         problem.r_min,
         problem.r_max
     );
-    crate::say!("threats: {}", problem.threats.len());
+    nmopso::say!("threats: {}", problem.threats.len());
     for (i, t) in problem.threats.iter().enumerate() {
-        crate::say!("  [{i}] x {} y {} radius {}", t.x, t.y, t.radius);
+        nmopso::say!("  [{i}] x {} y {} radius {}", t.x, t.y, t.radius);
     }
     Ok(())
 }

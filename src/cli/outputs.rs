@@ -2,12 +2,12 @@
 //! build every output in memory, then write them.
 
 use super::args::{PickArg, names};
-use crate::export::{AltFrame, End, Mission, clearance_verdict, geojson};
-use crate::front::{FrontFile, check_writable, write_all_atomic};
-use crate::outputs::front_terrain;
-use crate::render::{Scene, render_all};
-use crate::{Error, Result};
 use clap::Args;
+use nmopso::export::{AltFrame, End, Mission, clearance_verdict, geojson};
+use nmopso::front::{FrontFile, check_writable, write_all_atomic};
+use nmopso::outputs::front_terrain;
+use nmopso::render::{Scene, render_all};
+use nmopso::{Error, Result};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
@@ -103,14 +103,14 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     if !args.force
         && let Some(warning) = clearance_verdict(&front, picked, &origin)?
     {
-        crate::note!("warning: {warning}");
+        nmopso::note!("warning: {warning}");
     }
     // Build everything first, then write: no file unless all of them can be made.
     let mut outputs = Vec::new();
     if let (Some(path), Some(kind)) = (&args.mission, kind) {
         let mission = Mission::new(&front, picked, args.alt_frame, args.end, &origin)?;
         for warning in &mission.warnings {
-            crate::note!("warning: {warning}");
+            nmopso::note!("warning: {warning}");
         }
         let bytes = match kind {
             MissionKind::QgcPlan => to_json(&mission.qgc_plan(), path)?,
@@ -131,9 +131,9 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         .collect();
     write_all_atomic(&all)?;
     if !args.quiet {
-        crate::say!("{}", args.pick.pick.describe(&front, picked));
+        nmopso::say!("{}", args.pick.pick.describe(&front, picked));
         for (path, _) in &outputs {
-            crate::say!("wrote {}", path.display());
+            nmopso::say!("wrote {}", path.display());
         }
     }
     Ok(())
@@ -152,9 +152,9 @@ pub fn render(args: &RenderArgs) -> Result<()> {
     };
     let written = render_all(&scene, &args.out_dir, args.svg)?;
     if !args.quiet {
-        crate::say!("{}", args.pick.pick.describe(&front, picked));
+        nmopso::say!("{}", args.pick.pick.describe(&front, picked));
         for path in written {
-            crate::say!("wrote {}", path.display());
+            nmopso::say!("wrote {}", path.display());
         }
     }
     Ok(())

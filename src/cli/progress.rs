@@ -2,16 +2,17 @@
 //! library's [`Progress`] reports, drawn on stderr and hidden by `--quiet`
 //! or when stderr is not a terminal.
 
-use crate::run::Progress;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use nmopso::run::Progress;
 
-/// A bar counting `unit`s (iterations, runs).
-pub struct Bar(ProgressBar);
+/// A bar counting `unit`s (iterations, runs), and whether warnings are
+/// silenced (`--quiet`).
+pub struct Bar(ProgressBar, bool);
 
 impl Bar {
     pub fn new(unit: &str, quiet: bool) -> Bar {
         if quiet {
-            return Bar(ProgressBar::hidden());
+            return Bar(ProgressBar::hidden(), true);
         }
         let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
         let template = format!(
@@ -20,7 +21,7 @@ impl Bar {
         if let Ok(style) = ProgressStyle::with_template(&template) {
             bar.set_style(style);
         }
-        Bar(bar)
+        Bar(bar, false)
     }
 }
 
@@ -32,6 +33,11 @@ impl Progress for Bar {
     fn tick(&self, message: &str) {
         self.0.inc(1);
         self.0.set_message(message.to_string());
+    }
+    fn warn(&self, message: &str) {
+        if !self.1 {
+            self.0.suspend(|| nmopso::note!("{message}"));
+        }
     }
 }
 

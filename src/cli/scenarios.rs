@@ -1,18 +1,17 @@
 //! `nmopso scenarios`: list the built-in scenarios, or with `generate`
-//! write one of the generated scenarios of [`crate::compare::generate`]
+//! write one of the generated scenarios of [`nmopso::compare::generate`]
 //! (the out-of-sample set of docs/RESULTS.md) or of a harder class of
-//! [`crate::compare::classes`] as a scenario file, with the DEM and zone
+//! [`nmopso::compare::classes`] as a scenario file, with the DEM and zone
 //! files it names beside it.
 
-use crate::compare::classes::{self, Class, ClassFrame, Heights, Options};
-use crate::compare::generate::generate;
-use crate::corridor;
-use crate::front::{write_all_atomic, write_atomic};
-use crate::params::Params;
-use crate::problem::TerrainCheck;
-use crate::scenario::Source;
-use crate::{Error, Result};
 use clap::{Args, Subcommand};
+use nmopso::compare::classes::{self, Class, ClassFrame, Heights, Options};
+use nmopso::corridor;
+use nmopso::front::{write_all_atomic, write_atomic};
+use nmopso::params::Params;
+use nmopso::problem::TerrainCheck;
+use nmopso::scenario::Source;
+use nmopso::{Error, Result};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
@@ -169,14 +168,7 @@ pub fn run(args: &ScenariosArgs) -> Result<()> {
     }
 }
 
-/// The scenario file of `generate(seed)`: pretty JSON, a final newline.
-/// Its DEM is named as the built-in scenarios name theirs (one of
-/// [`crate::terrain::BUILT_IN_DEMS`]), so it loads from any directory.
-pub fn text(seed: u64) -> Result<String> {
-    scenario_text(&generate(seed), seed)
-}
-
-fn scenario_text(scenario: &crate::scenario::Scenario, seed: u64) -> Result<String> {
+fn scenario_text(scenario: &nmopso::scenario::Scenario, seed: u64) -> Result<String> {
     let origin = format!("generated scenario {seed}");
     serde_json::to_string_pretty(scenario)
         .map(|t| t + "\n")
@@ -222,7 +214,7 @@ fn write(args: &GenerateArgs) -> Result<()> {
     let generated = classes::generate(args.seed, &options)?;
     let text = scenario_text(&generated.scenario, args.seed)?;
     let Some(out) = out else {
-        crate::say!("{}", text.trim_end());
+        nmopso::say!("{}", text.trim_end());
         return Ok(());
     };
     if generated.files.is_empty() {
@@ -238,7 +230,7 @@ fn write(args: &GenerateArgs) -> Result<()> {
 
 /// The scenario at `out`, as written, through the corridor search: one
 /// line on stdout.
-fn certify(out: &Path, scenario: crate::scenario::Scenario) -> Result<()> {
+fn certify(out: &Path, scenario: nmopso::scenario::Scenario) -> Result<()> {
     let source = Source {
         scenario,
         origin: out.display().to_string(),
@@ -246,7 +238,7 @@ fn certify(out: &Path, scenario: crate::scenario::Scenario) -> Result<()> {
     };
     let problem = source.problem(None, None)?;
     let report = corridor::search(&problem, &Params::default());
-    crate::say!("{}", report.describe());
+    nmopso::say!("{}", report.describe());
     Ok(())
 }
 

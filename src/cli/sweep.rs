@@ -1,10 +1,10 @@
 //! The `nmopso sweep` command line: run a sweep, or `sweep summarize` results.
 
 use super::progress::Bar;
-use crate::Result;
-use crate::front::check_writable;
-use crate::sweep::{Options, Shard, Sweep, execute, summary};
 use clap::{Args, Subcommand};
+use nmopso::Result;
+use nmopso::front::check_writable;
+use nmopso::sweep::{Options, Shard, Sweep, execute, summary};
 use std::path::PathBuf;
 
 /// The sweep file, as `sweep --help` shows it.
@@ -90,11 +90,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         shard: args.shard,
         keep_fronts: args.keep_fronts.clone(),
         data_dir: args.data_dir.clone(),
-        quiet: args.quiet,
     };
     if !args.quiet {
         for (algorithm, unused) in sweep.unused() {
-            crate::note!(
+            nmopso::note!(
                 "note: {algorithm} does not use {}: it runs once per value of the parameters it uses",
                 unused.join(", ")
             );
@@ -105,7 +104,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     drop(bar);
     let o = o?;
     if !args.quiet {
-        crate::say!(
+        nmopso::say!(
             "shard {}/{}: {} runs, {} already in {}, {} made now{}",
             args.shard.k,
             args.shard.n,
@@ -131,12 +130,12 @@ fn summarize(args: &SummarizeArgs) -> Result<()> {
     summary::write(&csv, args.out.as_deref())?;
     if !args.quiet {
         for file in &merged.torn {
-            crate::note!(
+            nmopso::note!(
                 "note: {}: left out its unterminated last line",
                 file.display()
             );
         }
-        crate::note!(
+        nmopso::note!(
             "{} runs from {} files ({} duplicate lines merged){}",
             merged.runs,
             args.results.len(),
