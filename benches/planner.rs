@@ -319,7 +319,6 @@ fn sweep_100(c: &mut Criterion) {
         shard: Shard { k: 0, n: 1 },
         keep_fronts: None,
         data_dir: None,
-        quiet: true,
     };
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);

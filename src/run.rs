@@ -100,6 +100,11 @@ pub trait Progress: Sync {
     }
     /// One more unit of work is done; `message` says what.
     fn tick(&self, message: &str);
+    /// Something the user should know that does not stop the work (a line
+    /// of a results file dropped, say); nobody hears it by default.
+    fn warn(&self, message: &str) {
+        let _ = message;
+    }
 }
 
 /// Nobody watching.

@@ -610,7 +610,6 @@ pub struct Options {
     pub shard: Shard,
     pub keep_fronts: Option<PathBuf>,
     pub data_dir: Option<PathBuf>,
-    pub quiet: bool,
 }
 
 /// What [`execute`] did.
@@ -706,12 +705,10 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
     if existing.torn {
         // Cut the unterminated last line so the next line starts clean.
         file.set_len(existing.valid_len).map_err(write_err)?;
-        if !options.quiet {
-            crate::note!(
-                "{}: dropped a torn last line (a run cut short); it runs again",
-                out.display()
-            );
-        }
+        progress.warn(&format!(
+            "{}: dropped a torn last line (a run cut short); it runs again",
+            out.display()
+        ));
     }
     file.seek(std::io::SeekFrom::End(0)).map_err(write_err)?;
     let file = Mutex::new(file);
