@@ -3,7 +3,7 @@
 //! it flies, and the min/max pyramid that decides most of that without
 //! reading the cells.
 //!
-//! The ground model is the planner's own ([`Dem::height_at`]): the height at
+//! The ground model is the planner's own ([`crate::terrain::Dem::height_at`]): the height at
 //! `(x, y)` is the cell at `(round(x), round(y))`, so cell `(c, r)` (0-based)
 //! is a flat-topped square over `x` in `[c + 0.5, c + 1.5]`, `y` in
 //! `[r + 0.5, r + 1.5]`, and the raster's edge cells reach out to infinity
@@ -26,7 +26,14 @@
 //! of [`MARGIN`] over the rounding of the interpolated altitude, so a walk
 //! decides exactly as the same walk down to every cell would.
 
-use crate::terrain::Dem;
+/// A raster of ground heights, row by row, as a walk reads it: the
+/// cells of a `grid` DEM ([`crate::terrain::Dem::ground`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Heights<'a> {
+    pub values: &'a [f32],
+    pub columns: usize,
+    pub rows: usize,
+}
 
 /// Rounding allowance (metres) in block decisions. The altitude interpolated
 /// at a point is off by a few ulps of the altitude, below 1e-9 m for any
@@ -337,14 +344,14 @@ fn span(i: usize, n: usize, size: usize) -> (f64, f64) {
 /// Without a `pyramid` both walks go from cell to cell, which is what a
 /// visitor that wants every cell does anyway (and builds no pyramid).
 pub fn walk<V: Visitor + Clone>(
-    dem: &Dem,
+    dem: Heights,
     pyramid: Option<&Pyramid>,
     a: [f64; 3],
     b: [f64; 3],
     visitor: &mut V,
 ) -> bool {
     let ray = Ray::new(a, b);
-    let cells = [[dem.columns(), dem.rows()]];
+    let cells = [[dem.columns, dem.rows]];
     let (levels, dims): (&[Level], &[[usize; 2]]) = match pyramid {
         Some(p) => (&p.levels, &p.dims),
         None => (&[], &cells),
@@ -392,7 +399,7 @@ fn block_of(c: f64, k: usize, n: usize) -> usize {
 }
 
 struct Walker<'a> {
-    dem: &'a Dem,
+    dem: Heights<'a>,
     /// Levels 1 and up of the pyramid (none: cells only).
     levels: &'a [Level],
     /// `[columns, rows]` of level 0 (the cells) and of each of `levels`.
@@ -528,13 +535,8 @@ impl Walker<'_> {
     ) -> Next {
         let ray = self.ray;
         if k == 0 {
-            let columns = self.dem.columns();
-            let ground = self
-                .dem
-                .heights()
-                .get(j * columns + i)
-                .copied()
-                .unwrap_or(0.0);
+            let columns = self.dem.columns;
+            let ground = self.dem.values.get(j * columns + i).copied().unwrap_or(0.0);
             let zb = if tb >= 1.0 { ray.z1 } else { zb };
             return if visitor.cell(ta, tb, za, zb, f64::from(ground)) {
                 Next::Done
@@ -756,6 +758,8 @@ impl Visitor for Cells {
 #[cfg(test)]
 mod tests {
     use super::*;
+    // The tests hold the walk to `Dem`'s own methods, which call it.
+    use crate::terrain::Dem;
 
     #[test]
     fn pyramid_levels_hold_block_extremes_up_to_one_block() {
@@ -947,7 +951,7 @@ mod tests {
                 (&[][..], &pyramid.dims[..1]),
             ] {
                 let walker = Walker {
-                    dem: &dem,
+                    dem: dem.ground(),
                     levels,
                     dims,
                     ray: &ray,

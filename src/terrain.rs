@@ -244,7 +244,7 @@ impl Dem {
     #[inline]
     pub fn segment_in_band(&self, a: [f64; 3], b: [f64; 3], h_min: f64, h_max: f64) -> bool {
         clearance::walk(
-            self,
+            self.ground(),
             Some(self.pyramid()),
             a,
             b,
@@ -258,14 +258,14 @@ impl Dem {
     /// at a time, and needs no pyramid built for a run checked at the nodes.
     pub fn segment_clearance(&self, a: [f64; 3], b: [f64; 3]) -> SegmentClearance {
         let mut c = SegmentClearance::default();
-        clearance::walk(self, None, a, b, &mut c);
+        clearance::walk(self.ground(), None, a, b, &mut c);
         c
     }
 
     /// Every cell under the segment `a`-`b`, ordered along it.
     pub fn cells_under(&self, a: [f64; 3], b: [f64; 3]) -> Vec<GroundStep> {
         let mut cells = Cells(Vec::new());
-        clearance::walk(self, None, a, b, &mut cells);
+        clearance::walk(self.ground(), None, a, b, &mut cells);
         let mut steps = cells.0;
         steps.sort_by(|p, q| p.ta.total_cmp(&q.ta).then(p.tb.total_cmp(&q.tb)));
         steps
@@ -291,6 +291,15 @@ impl Dem {
     /// All sanitised heights, row-major, first row northernmost.
     pub fn heights(&self) -> &[f32] {
         &self.heights
+    }
+
+    /// The cells as the segment walks of [`crate::clearance`] read them.
+    pub fn ground(&self) -> clearance::Heights<'_> {
+        clearance::Heights {
+            values: &self.heights,
+            columns: self.columns,
+            rows: self.rows,
+        }
     }
 
     /// Number of raster columns (the grid's x extent).
