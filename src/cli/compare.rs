@@ -22,7 +22,8 @@ pub struct CompareArgs {
     #[arg(required = true)]
     pub scenarios: Vec<String>,
     /// `all` or a comma-separated list of: nmopso, nmopso-paper, nmopso-no-mutation,
-    /// mopso-nav, mopso, nsga2, pesa2, pso, qpso, theta-pso, abc, de, ga.
+    /// mopso-nav, mopso, nsga2, pesa2, pso, qpso, theta-pso, abc, de, ga,
+    /// lattice.
     #[arg(long, default_value = "all")]
     pub algorithms: String,
     /// Seeds: a range A..B (inclusive), one seed N, or a list A,B,C.

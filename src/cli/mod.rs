@@ -72,8 +72,9 @@ pub struct PlanArgs {
     pub scenario: String,
     /// The algorithm: nmopso (default, the improved NMOPSO), nmopso-paper
     /// (the paper's, as the SPEC gives it), nmopso-no-mutation, mopso-nav,
-    /// mopso, nsga2, pesa2, pso, qpso, theta-pso, abc, de, ga. A baseline
-    /// gets as many cost-function calls as NMOPSO makes at these parameters.
+    /// mopso, nsga2, pesa2, pso, qpso, theta-pso, abc, de, ga, lattice (the
+    /// corridor search alone: one shortest feasible path). A baseline gets
+    /// as many cost-function calls as NMOPSO makes at these parameters.
     #[arg(long, default_value = "nmopso", value_parser = parse_algorithm)]
     pub algorithm: Algorithm,
     /// Random seed; the same seed gives the same front on any thread count.
