@@ -27,7 +27,7 @@
 //! binds ([`Report::describe`]).
 
 use crate::params::Params;
-use crate::pareto::feasible;
+use crate::pareto::weighted_sum;
 use crate::path::{Encoding, NavEncoding, Point};
 use crate::problem::{Objectives, Problem, Scratch, TerrainCheck, distance_to_segment};
 use crate::zones::Zone;
@@ -247,14 +247,7 @@ pub fn search(problem: &Problem, params: &Params) -> Report {
         }
     }
     seeds.sort_by(|a, b| {
-        // F1 + F2 + F3 + F4, as the single-objective baselines rank.
-        let sum = |s: &Seed| {
-            if feasible(&s.cost) {
-                s.cost.iter().sum()
-            } else {
-                f64::INFINITY
-            }
-        };
+        let sum = |s: &Seed| weighted_sum(&s.cost);
         (a.violation, sum(a))
             .partial_cmp(&(b.violation, sum(b)))
             .unwrap_or(std::cmp::Ordering::Equal)

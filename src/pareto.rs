@@ -11,6 +11,17 @@ pub fn feasible(f: &Objectives) -> bool {
     f.iter().all(|v| v.is_finite())
 }
 
+/// The weighted sum F = F1 + F2 + F3 + F4 (all weights 1, paper eq. (F));
+/// infinite when any objective is.
+#[inline]
+pub fn weighted_sum(f: &Objectives) -> f64 {
+    if feasible(f) {
+        f.iter().sum()
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// `a` dominates `b`: no worse everywhere, better somewhere, and feasible.
 #[inline]
 pub fn dominates(a: &Objectives, b: &Objectives) -> bool {

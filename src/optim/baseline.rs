@@ -87,13 +87,21 @@ pub fn initial_population(
             return Ok((xs, costs));
         }
     }
-    Err(Error::Infeasible(format!(
-        "scenario `{}` is probably infeasible: none of {n} random paths ({} encoding) \
+    Err(no_feasible_start(eval, attempts, &costs))
+}
+
+/// The error of an initial population with nothing feasible after
+/// `attempts` draws, the last of which evaluated to `costs`: how often each
+/// objective was infinite in it.
+pub fn no_feasible_start(eval: &Evaluator, attempts: usize, costs: &[Objectives]) -> Error {
+    Error::Infeasible(format!(
+        "scenario `{}` is probably infeasible: none of {} random paths ({} encoding) \
          in {attempts} attempts was feasible; in the last swarm: {}",
         eval.problem.name,
+        costs.len(),
         eval.encoding.name(),
-        diagnose(&costs, !eval.problem.zones.is_empty())
-    )))
+        diagnose(costs, !eval.problem.zones.is_empty())
+    ))
 }
 
 /// Why no random path was feasible: how often each objective was infinite
@@ -120,16 +128,7 @@ fn diagnose(costs: &[Objectives], zones: bool) -> String {
     reasons.join(", ")
 }
 
-/// The weighted sum F = F1 + F2 + F3 + F4 (all weights 1, paper eq. (F));
-/// infinite when any objective is.
-#[inline]
-pub fn weighted_sum(f: &Objectives) -> f64 {
-    if feasible(f) {
-        f.iter().sum()
-    } else {
-        f64::INFINITY
-    }
-}
+pub use crate::pareto::weighted_sum;
 
 /// What a single-objective search ranks a solution by, Deb's way (Deb
 /// 2000, "An efficient constraint handling method for genetic

@@ -5,7 +5,9 @@
 //! evaluated in parallel with rayon, by fours; each particle draws from its
 //! own random stream, the four of a group their move's uniforms together.
 
-use super::baseline::{ARCHIVE_STREAM, evaluate_all, initial_population, violations};
+use super::baseline::{
+    ARCHIVE_STREAM, evaluate_all, initial_population, no_feasible_start, violations,
+};
 use super::pso::{mirrored_move, velocity_from, velocity_limits};
 use super::xoshiro::uniforms_in_lanes;
 use super::{Evaluator, Optimizer, Stream, stream};
@@ -292,19 +294,23 @@ impl<'a> Nmopso<'a> {
             last = Some((xs, costs));
         }
         let lattice_path = self.lattice.as_ref().is_some_and(corridor::Report::found);
-        if let (true, true, Some(last)) = (self.variant.deb, lattice_path, last) {
-            return Ok(last);
+        // Every attempt drew (there is at least one).
+        let (xs, costs) = last.unwrap_or_default();
+        if self.variant.deb && lattice_path {
+            return Ok((xs, costs));
         }
-        // The paper's draw says why nothing was feasible.
-        let mut spent = 0;
-        let result = initial_population(&self.eval, n, attempts, self.seed, &mut spent);
-        self.evaluations += spent;
-        result.map_err(|e| match (e, &self.lattice) {
-            (Error::Infeasible(why), Some(lattice)) => {
-                Error::Infeasible(format!("{why}; corridor search: {}", lattice.describe()))
-            }
-            (e, _) => e,
-        })
+        // The last draw says why nothing was feasible.
+        Err(
+            match (
+                no_feasible_start(&self.eval, attempts, &costs),
+                &self.lattice,
+            ) {
+                (Error::Infeasible(why), Some(lattice)) => {
+                    Error::Infeasible(format!("{why}; corridor search: {}", lattice.describe()))
+                }
+                (e, _) => e,
+            },
+        )
     }
 
     /// The corridor search's fitted paths, the search run (and its cost
