@@ -4,6 +4,9 @@
 //! binding constraint of a blocked map, and the binary's `--algorithm
 //! lattice` and honest exit 3.
 
+mod common;
+
+use common::distance_to_segment as distance;
 use nmopso::corridor::{Constraint, search};
 use nmopso::params::Params;
 use nmopso::path::{Bounds, Encoding, NavEncoding, Point};
@@ -31,19 +34,6 @@ fn flat(threats: Vec<Threat>, check: TerrainCheck) -> Problem {
         10.0,
     )
     .with_terrain_check(check)
-}
-
-/// Horizontal distance from `(cx, cy)` to the segment `a`-`b`, by
-/// projection clamped to the segment (written here, not the crate's).
-fn distance(cx: f64, cy: f64, a: [f64; 3], b: [f64; 3]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((cx - a[0]) * dx + (cy - a[1]) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a[0] + t * dx - cx).hypot(a[1] + t * dy - cy)
 }
 
 #[test]
@@ -127,7 +117,7 @@ fn a_wall_with_one_gap_is_passed_through_the_gap_clear_of_every_threat() {
         points.push(p.goal);
         for w in points.windows(2) {
             for t in &p.threats {
-                let d = distance(t.x, t.y, w[0], w[1]);
+                let d = distance(t.x, t.y, &w[0], &w[1]);
                 assert!(d > t.radius + p.uav_size, "{d} from {t:?}");
             }
         }
@@ -223,7 +213,7 @@ fn plan_with_the_lattice_writes_one_feasible_path_clear_of_the_fields_threats() 
     assert_eq!(points.len(), 12);
     for w in points.windows(2) {
         for (x, y, r) in threats {
-            assert!(distance(x, y, w[0], w[1]) > r + 0.5);
+            assert!(distance(x, y, &w[0], &w[1]) > r + 0.5);
         }
         // Flat ground at 0: the band along the segment is the ends'.
         for p in w {

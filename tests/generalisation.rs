@@ -5,32 +5,14 @@
 //! `nmopso-paper` exits 3; and start and goal low in the band on
 //! christmas-3, where the improved start must not lose to the paper's.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn nmopso(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nmopso"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("runs")
-}
+use common::distance_to_segment as distance;
+use std::path::Path;
+use std::process::Command;
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("readable")).expect("JSON")
-}
-
-/// Horizontal distance from `(cx, cy)` to the segment `a`-`b`, by
-/// projection clamped to the segment.
-fn distance(cx: f64, cy: f64, a: &[f64], b: &[f64]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((cx - a[0]) * dx + (cy - a[1]) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a[0] + t * dx - cx).hypot(a[1] + t * dy - cy)
 }
 
 #[test]
@@ -38,7 +20,8 @@ fn a_certified_rugged_instance_is_planned_by_nmopso_where_the_papers_algorithm_e
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     // Class 0 of the study: 15 threats, relief 300 m, segments check.
-    let o = nmopso(
+    let o = common::nmopso(
+        d,
         &[
             "scenarios",
             "generate",
@@ -56,11 +39,11 @@ fn a_certified_rugged_instance_is_planned_by_nmopso_where_the_papers_algorithm_e
             "r.json",
             "--certify",
         ],
-        d,
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    common::ok(&o);
     assert!(String::from_utf8_lossy(&o.stdout).starts_with("solvable: "));
-    let o = nmopso(
+    let o = common::nmopso(
+        d,
         &[
             "plan",
             "r.json",
@@ -70,9 +53,8 @@ fn a_certified_rugged_instance_is_planned_by_nmopso_where_the_papers_algorithm_e
             "--out",
             "n.json",
         ],
-        d,
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    common::ok(&o);
     let scenario = json(&d.join("r.json"));
     let size = scenario["uav"]["size"].as_f64().unwrap();
     let threats = scenario["threats"].as_array().unwrap();
@@ -125,7 +107,8 @@ fn a_certified_rugged_instance_is_planned_by_nmopso_where_the_papers_algorithm_e
         "{summary}"
     );
     assert_eq!(json(&d.join("one.json"))["solutions"], front["solutions"]);
-    let o = nmopso(
+    let o = common::nmopso(
+        d,
         &[
             "plan",
             "r.json",
@@ -137,7 +120,6 @@ fn a_certified_rugged_instance_is_planned_by_nmopso_where_the_papers_algorithm_e
             "--out",
             "p.json",
         ],
-        d,
     );
     assert_eq!(o.status.code(), Some(3));
     let err = String::from_utf8_lossy(&o.stderr);
@@ -154,7 +136,8 @@ fn start_and_goal_low_in_the_band_cost_nmopso_nothing_against_the_papers_algorit
     s["start"][2] = 110.into();
     s["goal"][2] = 110.into();
     std::fs::write(d.join("low.json"), s.to_string()).unwrap();
-    let o = nmopso(
+    let o = common::nmopso(
+        d,
         &[
             "compare",
             "low.json",
@@ -166,9 +149,8 @@ fn start_and_goal_low_in_the_band_cost_nmopso_nothing_against_the_papers_algorit
             "--out",
             "out",
         ],
-        d,
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    common::ok(&o);
     let runs = std::fs::read_to_string(d.join("out/runs.csv")).unwrap();
     let header: Vec<&str> = runs.lines().next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
