@@ -15,7 +15,7 @@
 
 use crate::geo::{self, Georef};
 use crate::raster::Raster;
-use crate::scenario::Origin;
+use crate::types::Origin;
 use crate::terrain::{DemSource, Header, MAX_CELLS, Window};
 use crate::{Error, Result};
 use proj4rs::Proj;

@@ -2,7 +2,7 @@
 //! Pareto front with its waypoints, parameters, problem and metrics, and the
 //! atomic writer that never leaves a partial file behind.
 
-use crate::geo::Georef;
+use crate::geo::{Geo, Georef};
 use crate::metrics::{self, FrontMetrics};
 use crate::path::{Encoding, Point};
 use crate::problem::{
@@ -740,4 +740,15 @@ fn remove_stale_temporaries(target: &Path) {
             let _ = std::fs::remove_file(entry.path());
         }
     }
+}
+
+/// Record the georeferencing of `geo` in `front` and fill every solution's
+/// `geo` (latitude, longitude, altitude above sea level).
+pub fn georeference(front: &mut FrontFile, geo: &Geo) -> Result<()> {
+    for s in &mut front.solutions {
+        s.geo = Some(geo.points(&s.waypoints)?);
+    }
+    front.problem.georef = Some(geo.georef());
+    front.problem.frame_definition = Some(geo.definition());
+    Ok(())
 }

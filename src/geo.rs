@@ -6,38 +6,10 @@
 //! projections are done by `proj4rs` (a pure-Rust port of PROJ.4), never by
 //! formulas written here.
 
-use crate::front::FrontFile;
-use crate::problem::{Frame, Problem, Terrain};
-use crate::scenario::Origin;
+pub use crate::types::Georef;
+use crate::types::Origin;
 use crate::{Error, Result};
 use proj4rs::Proj;
-use serde::{Deserialize, Serialize};
-
-/// What a front file needs to place its frame on the Earth.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
-pub enum Georef {
-    /// `grid` frame: the DEM's projected CRS and its raster placement.
-    Grid {
-        /// EPSG code of the DEM's CRS.
-        epsg: u32,
-        /// Model coordinates (E0, N0) of the outer corner of the first cell.
-        tiepoint: [f64; 2],
-        /// Cell size (sx, sy), model units.
-        pixel_scale: [f64; 2],
-    },
-    /// `local` frame: metres east / north of a geographic origin.
-    Local { origin: Origin },
-    /// `map` frame: easting / northing in the DEM's projected CRS.
-    Map {
-        /// EPSG code of the DEM's CRS.
-        epsg: u32,
-    },
-    /// `geo` frame: metres east / north in the transverse Mercator projection
-    /// centred on `origin` (scale 1, WGS84; [`tmerc`]), into which the DEM
-    /// was resampled `spacing` metres apart.
-    Geo { origin: Origin, spacing: f64 },
-}
 
 /// The PROJ definition of the local frame centred on `origin`: a transverse
 /// Mercator projection with scale 1 on its central meridian, WGS84, metres.
@@ -94,54 +66,6 @@ pub fn convert(from: &Proj, to: &Proj, x: f64, y: f64) -> std::result::Result<[f
     } else {
         [p.0, p.1]
     })
-}
-
-impl Georef {
-    /// The georeferencing of `problem`: its DEM's CRS for a `grid` frame (none
-    /// when the DEM names no EPSG code), `origin` for a `local` one.
-    pub fn of(problem: &Problem, origin: Option<Origin>) -> Option<Georef> {
-        match (problem.frame, &problem.terrain) {
-            (Frame::Grid, Terrain::Dem(dem)) => dem.epsg().map(|epsg| Georef::Grid {
-                epsg,
-                tiepoint: dem.tiepoint(),
-                pixel_scale: dem.pixel_scale(),
-            }),
-            (Frame::Local, _) => origin.map(|origin| Georef::Local { origin }),
-            (Frame::Map | Frame::Geo, _) => problem.georef,
-            _ => None,
-        }
-    }
-}
-
-/// The conversion to WGS84 of `problem`'s frame, the one step every command
-/// that writes fronts takes. `Ok(None)` when the frame is not meant to be on
-/// the Earth (a `local` scenario without an origin); `Err(warning)` when it
-/// is but cannot be placed (a DEM without a usable CRS): the plan goes on,
-/// its front without latitudes, and the caller shows the warning.
-pub fn for_problem(
-    problem: &Problem,
-    origin: Option<Origin>,
-) -> std::result::Result<Option<Geo>, String> {
-    let lost = "the front will have no latitude / longitude";
-    if let Terrain::Dem(dem) = &problem.terrain
-        && dem.geographic()
-        && problem.frame == Frame::Grid
-    {
-        return Err(format!(
-            "{}: a geographic DEM's grid frame is not projected; {lost}",
-            dem.path().display()
-        ));
-    }
-    match Georef::of(problem, origin) {
-        Some(g) => Geo::new(g).map(Some).map_err(|e| format!("{e}; {lost}")),
-        None => match &problem.terrain {
-            Terrain::Dem(dem) if problem.frame == Frame::Grid => Err(format!(
-                "{}: the DEM names no EPSG code (CRS unknown); {lost}",
-                dem.path().display()
-            )),
-            _ => Ok(None),
-        },
-    }
 }
 
 /// A ready-made conversion from one front's frame to WGS84.
@@ -255,6 +179,11 @@ impl Geo {
         })
     }
 
+    /// The georeferencing this conversion was built from.
+    pub fn georef(&self) -> Georef {
+        self.georef
+    }
+
     /// The PROJ definition of the frame's projection: what a front file
     /// records so any tool can place its waypoints.
     pub fn definition(&self) -> String {
@@ -274,15 +203,4 @@ impl Geo {
             .map(|p| self.to_wgs84(p[0], p[1]).map(|[lat, lon]| [lat, lon, p[2]]))
             .collect()
     }
-}
-
-/// Record the georeferencing of `geo` in `front` and fill every solution's
-/// `geo` (latitude, longitude, altitude above sea level).
-pub fn georeference(front: &mut FrontFile, geo: &Geo) -> Result<()> {
-    for s in &mut front.solutions {
-        s.geo = Some(geo.points(&s.waypoints)?);
-    }
-    front.problem.georef = Some(geo.georef);
-    front.problem.frame_definition = Some(geo.definition());
-    Ok(())
 }

@@ -32,6 +32,7 @@ pub mod scenario;
 pub mod seeds;
 pub mod sweep;
 pub mod terrain;
+pub mod types;
 pub mod violation;
 pub mod zones;
 

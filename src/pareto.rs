@@ -2,7 +2,7 @@
 //! hypergrid of eq. (GridLocation), roulette selection over its cells, and the
 //! bounded repository of non-dominated solutions with crowding-driven deletion.
 
-use crate::problem::Objectives;
+use crate::types::Objectives;
 use rand::Rng;
 
 /// Whether every objective is finite.

@@ -6,19 +6,8 @@
 //! A Cartesian encoding (eq. pathX) slots in beside it for the baselines.
 
 use crate::fastmath::clamp;
+pub use crate::types::{Bounds, Point};
 use nalgebra::Vector3;
-
-/// A point `(x, y, h)`: horizontal position and height above ground.
-pub type Point = [f64; 3];
-
-/// Axis-aligned bounds of the horizontal map and of the altitude band.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Bounds {
-    pub x: [f64; 2],
-    pub y: [f64; 2],
-    /// Height above ground, metres.
-    pub h: [f64; 2],
-}
 
 /// The decision space of an optimiser and its map onto path nodes.
 pub trait Encoding: Sync {
@@ -163,23 +152,6 @@ impl NavEncoding {
     pub fn steered(mut self) -> Self {
         self.steer = true;
         self
-    }
-
-    /// The paper's chain for `problem`: from its start towards its goal, with
-    /// its node count and bounds, turns and climbs limited by `params`.
-    pub fn for_problem(problem: &crate::problem::Problem, params: &crate::params::Params) -> Self {
-        let nav = NavEncoding::new(
-            problem.start,
-            problem.goal,
-            problem.nodes,
-            problem.bounds,
-            params.theta_max,
-            params.psi_max,
-        );
-        match problem.terrain_check {
-            crate::problem::TerrainCheck::Segments => nav.steered(),
-            crate::problem::TerrainCheck::Nodes => nav,
-        }
     }
 }
 

@@ -4,7 +4,7 @@
 //! the optimisers never know whether a bar is drawn.
 
 use crate::pareto::Member;
-use crate::problem::Objectives;
+use crate::types::Objectives;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 

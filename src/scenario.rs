@@ -6,6 +6,7 @@ use crate::frames::{self, Rect};
 use crate::geo::{Geo, Georef};
 use crate::params::MAX_NODES;
 use crate::path::Bounds;
+pub use crate::types::Origin;
 use crate::problem::{Frame, Problem, Terrain, TerrainCheck, Threat};
 use crate::terrain;
 use crate::zones::{self, Zone};
@@ -173,13 +174,6 @@ impl Position {
 #[serde(deny_unknown_fields)]
 pub struct AreaSpec {
     pub margin: f64,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Origin {
-    pub lat: f64,
-    pub lon: f64,
 }
 
 /// Flat ground of a `local` scenario, or a DEM file of a `grid` one.

@@ -7,7 +7,7 @@ use clap::Args;
 use nmopso::compare::report::{self, Header};
 use nmopso::compare::{Comparison, Outcome, overlay, plot};
 use nmopso::front::write_atomic;
-use nmopso::geo;
+use nmopso::problem::georef;
 use nmopso::optim::Algorithm;
 use nmopso::optim::algorithm::{nmopso_evaluations, population};
 use nmopso::run::{Budget, Progress};
@@ -59,7 +59,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             nmopso::params::check_swarm(n, problem.nodes, "command line")?;
         }
         geos.push(
-            geo::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
+            georef::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
                 if !args.quiet {
                     nmopso::note!("warning: {}: {warning}", problem.name);
                 }

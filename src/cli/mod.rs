@@ -13,7 +13,8 @@ pub mod sweep;
 use args::{ParamArgs, PickArg, names};
 use clap::{Args, Parser, Subcommand};
 use nmopso::front::{FrontFile, check_writable};
-use nmopso::geo::{self, georeference};
+use nmopso::front::georeference;
+use nmopso::problem::georef;
 use nmopso::metrics::FrontMetrics;
 use nmopso::optim::{Algorithm, Evaluator, run_algorithm};
 use nmopso::outputs::{self as out, Format};
@@ -144,7 +145,7 @@ fn plan(args: &PlanArgs) -> Result<()> {
     if let (Some(warning), false) = (grid_warning(&problem), args.quiet) {
         nmopso::note!("warning: {warning}");
     }
-    let geo = geo::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
+    let geo = georef::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
         if !args.quiet {
             nmopso::note!("warning: {warning}");
         }

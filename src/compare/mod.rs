@@ -15,7 +15,8 @@ pub mod ranksum;
 pub mod report;
 
 use crate::front::{FrontFile, check_writable};
-use crate::geo::{Geo, georeference};
+use crate::front::georeference;
+use crate::geo::Geo;
 use crate::metrics::{self, HV_REFERENCE};
 use crate::optim::{Algorithm, Evaluator, run_algorithm};
 use crate::params::Params;

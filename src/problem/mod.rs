@@ -5,37 +5,14 @@
 //! caller-owned [`Scratch`].
 
 use crate::clearance::{GroundStep, SegmentClearance};
-use crate::path::{Bounds, Point, segment_limits};
+use crate::path::{NavEncoding, segment_limits};
+pub use crate::types::{Bounds, Frame, Objectives, Point};
+use crate::types::Georef;
 use crate::raster::Raster;
 use crate::terrain::Dem;
 use crate::zones::{Zone, ZoneSet};
 
-/// The four objective values, all minimised; `inf` marks an infeasible path.
-pub type Objectives = [f64; 4];
-
-/// Coordinate frame of a scenario (SPEC section 1, "Frames").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Frame {
-    /// 1-based raster column / row of a DEM, pixel units.
-    Grid,
-    /// Metres east / north of a geographic origin over flat ground.
-    Local,
-    /// Easting / northing, metres, in the DEM's projected CRS.
-    Map,
-    /// Latitude / longitude in the scenario; planned in metres east / north
-    /// of the mission's centre (a local transverse Mercator), into which the
-    /// DEM is resampled at load.
-    Geo,
-}
-
-impl Frame {
-    /// Whether the frame's lengths are metres and its angles physical
-    /// (every frame but `grid`, whose horizontal unit is the DEM's pixel).
-    pub fn is_metric(self) -> bool {
-        self != Frame::Grid
-    }
-}
+pub mod georef;
 
 /// Where a path is held to the altitude band (SPEC section 1, "Terrain
 /// check").
@@ -238,8 +215,8 @@ pub struct Problem {
     /// Where the altitude band is checked.
     pub terrain_check: TerrainCheck,
     /// How a `map` or `geo` frame sits on the Earth (the other frames' come
-    /// from their DEM or origin, [`crate::geo::Georef::of`]).
-    pub georef: Option<crate::geo::Georef>,
+    /// from their DEM or origin, [`Georef::of`]).
+    pub georef: Option<Georef>,
     /// No-fly zones, vertical prisms that count in F2 like the threats
     /// (empty unless [`Problem::with_zones`] gives some).
     pub zones: ZoneSet,
@@ -301,7 +278,7 @@ impl Problem {
     }
 
     /// The same problem placed on the Earth by `georef`.
-    pub fn with_georef(mut self, georef: crate::geo::Georef) -> Self {
+    pub fn with_georef(mut self, georef: Georef) -> Self {
         self.georef = Some(georef);
         self
     }
@@ -770,3 +747,23 @@ pub fn max_turn_and_climb(points: &[Point]) -> (f64, f64) {
     }
     (turn.to_degrees(), pitch.to_degrees())
 }
+
+impl NavEncoding {
+    /// The paper's chain for `problem`: from its start towards its goal, with
+    /// its node count and bounds, turns and climbs limited by `params`.
+    pub fn for_problem(problem: &Problem, params: &crate::params::Params) -> Self {
+        let nav = NavEncoding::new(
+            problem.start,
+            problem.goal,
+            problem.nodes,
+            problem.bounds,
+            params.theta_max,
+            params.psi_max,
+        );
+        match problem.terrain_check {
+            TerrainCheck::Segments => nav.steered(),
+            TerrainCheck::Nodes => nav,
+        }
+    }
+}
+

@@ -1,0 +1,79 @@
+//! Plain value types that every layer may use and that use nothing of the
+//! crate: points and bounds, the frames, the objective vector, a geographic
+//! origin and the georeferencing a front file carries. Everything else
+//! imports downward from here (docs/ARCHITECTURE.md, "Layers").
+
+use serde::{Deserialize, Serialize};
+
+/// A point `(x, y, h)`: horizontal position and height above ground.
+pub type Point = [f64; 3];
+
+/// Axis-aligned bounds of the horizontal map and of the altitude band.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+    /// Height above ground, metres.
+    pub h: [f64; 2],
+}
+
+/// The four objective values, all minimised; `inf` marks an infeasible path.
+pub type Objectives = [f64; 4];
+
+/// Coordinate frame of a scenario (SPEC section 1, "Frames").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Frame {
+    /// 1-based raster column / row of a DEM, pixel units.
+    Grid,
+    /// Metres east / north of a geographic origin over flat ground.
+    Local,
+    /// Easting / northing, metres, in the DEM's projected CRS.
+    Map,
+    /// Latitude / longitude in the scenario; planned in metres east / north
+    /// of the mission's centre (a local transverse Mercator), into which the
+    /// DEM is resampled at load.
+    Geo,
+}
+
+impl Frame {
+    /// Whether the frame's lengths are metres and its angles physical
+    /// (every frame but `grid`, whose horizontal unit is the DEM's pixel).
+    pub fn is_metric(self) -> bool {
+        self != Frame::Grid
+    }
+}
+
+/// A geographic origin: WGS84 latitude and longitude, degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Origin {
+    pub lat: f64,
+    pub lon: f64,
+}
+
+/// What a front file needs to place its frame on the Earth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Georef {
+    /// `grid` frame: the DEM's projected CRS and its raster placement.
+    Grid {
+        /// EPSG code of the DEM's CRS.
+        epsg: u32,
+        /// Model coordinates (E0, N0) of the outer corner of the first cell.
+        tiepoint: [f64; 2],
+        /// Cell size (sx, sy), model units.
+        pixel_scale: [f64; 2],
+    },
+    /// `local` frame: metres east / north of a geographic origin.
+    Local { origin: Origin },
+    /// `map` frame: easting / northing in the DEM's projected CRS.
+    Map {
+        /// EPSG code of the DEM's CRS.
+        epsg: u32,
+    },
+    /// `geo` frame: metres east / north in the transverse Mercator projection
+    /// centred on `origin` (scale 1, WGS84; [`crate::geo::tmerc`]), into which the DEM
+    /// was resampled `spacing` metres apart.
+    Geo { origin: Origin, spacing: f64 },
+}
