@@ -1,0 +1,551 @@
+//! Reading a single-band GeoTIFF: the header and its GeoKeys (EPSG code,
+//! NoData, tiepoint, pixel scale), the whole raster or a window of its strips
+//! or tiles, within the decoder's limits, every failure one line naming the
+//! file.
+
+use std::io::{Cursor, Read, Seek};
+use std::path::Path;
+use std::sync::Arc;
+
+use tiff::decoder::{Decoder, DecodingResult, Limits};
+use tiff::tags::Tag;
+use tiff::{ColorType, TiffError, TiffFormatError};
+
+use super::sanitise::{Sanitised, sanitise_f32};
+use super::{Dem, sanitise};
+use crate::{Error, Result};
+
+/// What a GeoTIFF holds before sanitising: its tags and its samples as the
+/// decoder returns them.
+pub(super) struct Raw {
+    pub(super) header: Header,
+    pub(super) image: DecodingResult,
+}
+
+impl Raw {
+    /// Decode GeoTIFF `bytes`, checking that they hold a georeferenced
+    /// single-band raster; `path` is what errors report.
+    pub(super) fn decode(bytes: &[u8], path: &Path) -> Result<Raw> {
+        let (mut decoder, header) = open(Cursor::new(bytes), path)?;
+        let image = decoder.read_image().map_err(|e| Error::Dem {
+            path: path.to_path_buf(),
+            reason: describe(e),
+        })?;
+        Ok(Raw { header, image })
+    }
+}
+
+/// An error unless a `columns` x `rows` raster is within [`MAX_CELLS`].
+pub(super) fn check_cells(columns: usize, rows: usize, path: &Path) -> Result<()> {
+    if columns.saturating_mul(rows) > MAX_CELLS {
+        return Err(Error::Dem {
+            path: path.to_path_buf(),
+            reason: format!(
+                "raster is {columns} x {rows} = {} cells, more than the {MAX_CELLS} a DEM may have",
+                columns.saturating_mul(rows)
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// What a GeoTIFF's tags say, read before any sample is decoded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Header {
+    pub columns: usize,
+    pub rows: usize,
+    /// Cell size (sx, sy), model units.
+    pub pixel_scale: [f64; 2],
+    /// Model coordinates (E0, N0) of the outer corner of the first cell.
+    pub tiepoint: [f64; 2],
+    pub epsg: Option<u32>,
+    /// Whether the CRS is geographic (degrees of latitude and longitude).
+    pub geographic: bool,
+    pub nodata: Option<f64>,
+}
+
+/// A rectangle of raster cells: 0-based first column and row, and its size.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Window {
+    pub col0: usize,
+    pub row0: usize,
+    pub columns: usize,
+    pub rows: usize,
+}
+
+/// Open a GeoTIFF and read its tags, checking that it holds a georeferenced
+/// single-band raster; `path` is what errors report.
+pub(super) fn open<R: Read + Seek>(reader: R, path: &Path) -> Result<(Decoder<R>, Header)> {
+    let fail = |reason: String| Error::Dem {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let mut decoder = Decoder::new(reader)
+        // The default 256 MiB cap would reject an 8k x 8k float32 DEM.
+        .map(|d| d.with_limits(decoder_limits()))
+        .map_err(|e| fail(describe(e)))?;
+
+    let (width, height) = decoder.dimensions().map_err(|e| fail(describe(e)))?;
+    let (columns, rows) = (width as usize, height as usize);
+    if columns == 0 || rows == 0 {
+        return Err(fail(format!(
+            "raster is {columns} x {rows}; it has no cells"
+        )));
+    }
+    // Checked first, before any other tag or sample is read: the planner
+    // keeps 4 bytes a cell, whatever the file's sample type or compression
+    // claims.
+    check_cells(columns, rows, path)?;
+    let bands: u64 = decoder
+        .find_tag_unsigned(Tag::SamplesPerPixel)
+        .map_err(|e| fail(describe(e)))?
+        .unwrap_or(1);
+    if bands != 1 {
+        return Err(fail(format!(
+            "has {bands} bands; a DEM must have exactly one"
+        )));
+    }
+    match decoder.colortype().map_err(|e| fail(describe(e)))? {
+        ColorType::Gray(_) => {}
+        other => {
+            return Err(fail(format!(
+                "colour type {other:?} is not a single band of heights"
+            )));
+        }
+    }
+    // The tiff crate inverts WhiteIsZero samples, which would turn heights
+    // upside down.
+    if decoder
+        .find_tag_unsigned::<u16>(Tag::PhotometricInterpretation)
+        .map_err(|e| fail(describe(e)))?
+        == Some(0)
+    {
+        return Err(fail(
+            "PhotometricInterpretation is WhiteIsZero; a DEM must be BlackIsZero".into(),
+        ));
+    }
+
+    let pixel_scale = read_pixel_scale(&mut decoder).map_err(fail)?;
+    let tiepoint = read_tiepoint(&mut decoder, pixel_scale).map_err(fail)?;
+    let nodata = read_nodata(&mut decoder).map_err(fail)?;
+    // A missing or malformed GeoKeyDirectory only means the CRS is unknown.
+    let keys = decoder
+        .find_tag(Tag::GeoKeyDirectoryTag)
+        .ok()
+        .flatten()
+        .and_then(|v| v.into_u16_vec().ok())
+        .unwrap_or_default();
+    let header = Header {
+        columns,
+        rows,
+        pixel_scale,
+        tiepoint,
+        epsg: epsg_from_geokeys(&keys),
+        geographic: geokey(&keys, MODEL_TYPE) == Some(MODEL_GEOGRAPHIC),
+        nodata,
+    };
+    Ok((decoder, header))
+}
+
+/// The cells of `window` (inside the raster) as a [`Dem`] of its own,
+/// decoding only the strips or tiles that meet it: a window of a large tiled
+/// DEM costs memory for the window and one chunk, not for the raster.
+pub(super) fn read_window<R: Read + Seek>(
+    reader: R,
+    path: &Path,
+    name: String,
+    window: Window,
+) -> Result<Dem> {
+    let fail = |reason: String| Error::Dem {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let (mut decoder, header) = open(reader, path)?;
+    check_window(&header, window, path)?;
+    let Window {
+        col0,
+        row0,
+        columns,
+        rows,
+    } = window;
+    let (cw, ch) = decoder.chunk_dimensions();
+    let (cw, ch) = (cw as usize, ch as usize);
+    if cw == 0 || ch == 0 {
+        return Err(fail("has chunks of zero size".into()));
+    }
+    let across = header.columns.div_ceil(cw);
+    // NaN marks NoData until the window is sanitised as a whole.
+    let mut raw = vec![f64::NAN; columns * rows];
+    for cy in row0 / ch..=(row0 + rows - 1) / ch {
+        for cx in col0 / cw..=(col0 + columns - 1) / cw {
+            let index =
+                u32::try_from(cy * across + cx).map_err(|_| fail("has too many chunks".into()))?;
+            let chunk = decoder.read_chunk(index).map_err(|e| fail(describe(e)))?;
+            let values = chunk_values(chunk, header.nodata).map_err(fail)?;
+            // The chunk's data width: edge tiles may be decoded padded or not.
+            let (x0, y0) = (cx * cw, cy * ch);
+            let data_w = cw.min(header.columns - x0);
+            let data_h = ch.min(header.rows - y0);
+            let stride = if values.len() >= cw * data_h && values.len() % cw == 0 {
+                cw
+            } else {
+                data_w
+            };
+            if values.len() < stride * data_h {
+                return Err(fail(format!(
+                    "chunk {index} decoded {} samples for {data_w} x {data_h} cells",
+                    values.len()
+                )));
+            }
+            for y in y0.max(row0)..(y0 + data_h).min(row0 + rows) {
+                let from = x0.max(col0);
+                let to = (x0 + data_w).min(col0 + columns);
+                let src = &values[(y - y0) * stride + (from - x0)..(y - y0) * stride + (to - x0)];
+                let start = (y - row0) * columns + (from - col0);
+                raw[start..start + src.len()].copy_from_slice(src);
+            }
+        }
+    }
+    Ok(window_dem(&header, window, &raw, path, name))
+}
+
+/// An error unless `window` is a non-empty rectangle inside `header`'s raster.
+pub(super) fn check_window(header: &Header, window: Window, path: &Path) -> Result<()> {
+    let Window {
+        col0,
+        row0,
+        columns,
+        rows,
+    } = window;
+    if columns == 0 || rows == 0 || col0 + columns > header.columns || row0 + rows > header.rows {
+        return Err(Error::Dem {
+            path: path.to_path_buf(),
+            reason: format!(
+                "window of {columns} x {rows} cells at column {col0}, row {row0} is not inside the {} x {} raster",
+                header.columns, header.rows
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The DEM of `window`'s `raw` samples (row-major, NoData as NaN), sanitised
+/// as a whole, its tiepoint moved to the window's corner.
+pub(super) fn window_dem(header: &Header, window: Window, raw: &[f64], path: &Path, name: String) -> Dem {
+    let sanitised = sanitise(raw.iter().map(|&v| (v, v.is_nan())));
+    let [sx, sy] = header.pixel_scale;
+    let [e0, n0] = header.tiepoint;
+    Dem {
+        columns: window.columns,
+        rows: window.rows,
+        heights: sanitised.heights,
+        pixel_scale: header.pixel_scale,
+        tiepoint: [e0 + window.col0 as f64 * sx, n0 - window.row0 as f64 * sy],
+        epsg: header.epsg,
+        geographic: header.geographic,
+        nodata: header.nodata,
+        nodata_cells: sanitised.nodata_cells,
+        min_height: sanitised.min_height,
+        max_height: sanitised.max_height,
+        path: path.to_path_buf(),
+        name,
+        pyramid: Arc::default(),
+    }
+}
+
+/// The samples of a decoded chunk as f64, NoData (compared in the sample's
+/// own type, as [`sanitise_image`] does) as NaN.
+pub(super) fn chunk_values(image: DecodingResult, nodata: Option<f64>) -> Result<Vec<f64>, String> {
+    fn via_f64(samples: impl Iterator<Item = f64>, nodata: Option<f64>) -> Vec<f64> {
+        samples
+            .map(|s| if Some(s) == nodata { f64::NAN } else { s })
+            .collect()
+    }
+    Ok(match image {
+        DecodingResult::F32(v) => {
+            let nd = nodata.map(|n| n as f32);
+            v.into_iter()
+                .map(|s| {
+                    if Some(s) == nd {
+                        f64::NAN
+                    } else {
+                        f64::from(s)
+                    }
+                })
+                .collect()
+        }
+        DecodingResult::F64(v) => via_f64(v.into_iter(), nodata),
+        DecodingResult::I16(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U16(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I8(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U8(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I32(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U32(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
+        DecodingResult::U64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
+        DecodingResult::F16(_) => return Err("16-bit float samples are not supported".into()),
+    })
+}
+
+/// The whole of file `path`. Reading it all first separates "cannot read"
+/// ([`Error::Read`]) from "read but malformed": afterwards any I/O error from
+/// the decoder can only mean the bytes ran out.
+pub(super) fn read_file(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Open file `path` for reading.
+pub(super) fn open_file(path: &Path) -> Result<std::fs::File> {
+    std::fs::File::open(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The last component of `path`, as text.
+pub(super) fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// Little-endian bytes of decoded samples, in their own type, and how many
+/// samples there are.
+pub(super) fn le_bytes(image: DecodingResult) -> Result<(Vec<u8>, usize), String> {
+    fn flat<T, const N: usize>(v: Vec<T>, bytes: fn(T) -> [u8; N]) -> (Vec<u8>, usize) {
+        let n = v.len();
+        (v.into_iter().flat_map(bytes).collect(), n)
+    }
+    Ok(match image {
+        DecodingResult::F32(v) => flat(v, f32::to_le_bytes),
+        DecodingResult::F64(v) => flat(v, f64::to_le_bytes),
+        DecodingResult::I16(v) => flat(v, i16::to_le_bytes),
+        DecodingResult::U16(v) => flat(v, u16::to_le_bytes),
+        DecodingResult::I8(v) => flat(v, i8::to_le_bytes),
+        DecodingResult::U8(v) => flat(v, u8::to_le_bytes),
+        DecodingResult::I32(v) => flat(v, i32::to_le_bytes),
+        DecodingResult::U32(v) => flat(v, u32::to_le_bytes),
+        DecodingResult::I64(v) => flat(v, i64::to_le_bytes),
+        DecodingResult::U64(v) => flat(v, u64::to_le_bytes),
+        DecodingResult::F16(_) => return Err("16-bit float samples are not supported".into()),
+    })
+}
+
+/// Most cells a DEM may have: 10,000 x 10,000, 400 MB as the planner's
+/// float32 heights.
+pub const MAX_CELLS: usize = 100_000_000;
+
+pub(super) fn decoder_limits() -> Limits {
+    let mut limits = Limits::default();
+    limits.decoding_buffer_size = 1 << 30;
+    limits.intermediate_buffer_size = 1 << 30;
+    limits
+}
+
+/// A reason for [`Error::Dem`] from a decoder error.
+pub(super) fn describe(err: TiffError) -> String {
+    match err {
+        TiffError::FormatError(
+            TiffFormatError::TiffSignatureNotFound | TiffFormatError::TiffSignatureInvalid,
+        ) => "not a TIFF file".into(),
+        TiffError::IoError(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => {
+            "truncated or corrupt TIFF: unexpected end of file".into()
+        }
+        TiffError::UnsupportedError(e) => format!("unsupported TIFF: {}", shorten(e.to_string())),
+        TiffError::LimitsExceeded => {
+            "too large for the decoder's limits (1 GiB of samples, 1 MiB per tag)".into()
+        }
+        other => format!("truncated or corrupt TIFF: {}", shorten(other.to_string())),
+    }
+}
+
+/// Corrupt files can make the tiff crate list thousands of bogus values in a
+/// message; keep the first few hundred characters.
+pub(super) fn shorten(mut text: String) -> String {
+    const MAX: usize = 300;
+    if let Some((cut, _)) = text.char_indices().nth(MAX) {
+        text.truncate(cut);
+        text.push_str("...");
+    }
+    text
+}
+
+pub(super) fn read_pixel_scale<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<[f64; 2], String> {
+    let values = read_f64_tag(
+        decoder,
+        Tag::ModelPixelScaleTag,
+        "ModelPixelScaleTag (33550)",
+    )?;
+    match values.as_slice() {
+        [sx, sy, ..] if sx.is_finite() && sy.is_finite() && *sx > 0.0 && *sy > 0.0 => {
+            Ok([*sx, *sy])
+        }
+        _ => Err(format!(
+            "ModelPixelScaleTag (33550) = {values:?}; need two positive, finite scales"
+        )),
+    }
+}
+
+pub(super) fn read_tiepoint<R: Read + Seek>(
+    decoder: &mut Decoder<R>,
+    [sx, sy]: [f64; 2],
+) -> Result<[f64; 2], String> {
+    let values = read_f64_tag(decoder, Tag::ModelTiepointTag, "ModelTiepointTag (33922)")?;
+    // Only the first tiepoint [i, j, k, X, Y, Z] counts; work back from raster
+    // point (i, j) to the corner (0, 0).
+    match values.as_slice() {
+        [i, j, _k, x, y, _z, ..] => {
+            let corner = [x - i * sx, y + j * sy];
+            if corner.iter().all(|c| c.is_finite()) {
+                Ok(corner)
+            } else {
+                Err(format!(
+                    "ModelTiepointTag (33922) = {values:?} is not finite"
+                ))
+            }
+        }
+        _ => Err(format!(
+            "ModelTiepointTag (33922) has {} values; need 6",
+            values.len()
+        )),
+    }
+}
+
+pub(super) fn read_f64_tag<R: Read + Seek>(
+    decoder: &mut Decoder<R>,
+    tag: Tag,
+    name: &str,
+) -> Result<Vec<f64>, String> {
+    match decoder.find_tag(tag) {
+        Ok(Some(value)) => value
+            .into_f64_vec()
+            .map_err(|_| format!("{name} does not hold numbers")),
+        Ok(None) => Err(format!("no {name}; the DEM must be georeferenced")),
+        Err(e) => Err(format!("cannot read {name}: {}", describe(e))),
+    }
+}
+
+/// GDAL writes NoData as ASCII text, e.g. "-3.40282299999999995e+38".
+pub(super) fn read_nodata<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<Option<f64>, String> {
+    let text = match decoder.find_tag(Tag::GdalNodata) {
+        Ok(Some(value)) => value
+            .into_string()
+            .map_err(|_| "GDAL_NODATA tag (42113) is not ASCII text".to_string())?,
+        Ok(None) => return Ok(None),
+        Err(e) => {
+            return Err(format!(
+                "cannot read GDAL_NODATA tag (42113): {}",
+                describe(e)
+            ));
+        }
+    };
+    let trimmed = text.trim();
+    trimmed
+        .parse::<f64>()
+        .map(Some)
+        .map_err(|_| format!("GDAL_NODATA tag (42113) = `{trimmed}` is not a number"))
+}
+
+/// Sanitise a decoded image. NoData is compared in the sample's own type, as
+/// GDAL does: the f32 samples of the shared DEMs hold -3.402823e38, which is the
+/// tag's -3.40282299999999995e+38 rounded to f32, not that f64 value.
+pub(super) fn sanitise_image(image: DecodingResult, nodata: Option<f64>) -> Result<Sanitised, String> {
+    // Integer samples convert to f64 exactly, so there the f64 comparison is
+    // the native one (u64/i64 beyond 2^53 could alias; no DEM stores those).
+    fn via_f64(samples: impl ExactSizeIterator<Item = f64>, nodata: Option<f64>) -> Sanitised {
+        sanitise(samples.map(|s| (s, Some(s) == nodata)))
+    }
+    let sanitised = match image {
+        DecodingResult::F32(v) => sanitise_f32(v, nodata.map(|n| n as f32)),
+        DecodingResult::F64(v) => via_f64(v.into_iter(), nodata),
+        DecodingResult::I16(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U16(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I8(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U8(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I32(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::U32(v) => via_f64(v.into_iter().map(f64::from), nodata),
+        DecodingResult::I64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
+        DecodingResult::U64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
+        DecodingResult::F16(_) => return Err("16-bit float samples are not supported".into()),
+    };
+    // An infinite height is no height: a DEM of +-inf would pass and then
+    // make every path infeasible for a reason nobody could see. Heights are
+    // kept as float32, so a float64 beyond its range is infinite too.
+    let f32_range = |h: f64| h.abs() <= f64::from(f32::MAX);
+    if !(f32_range(sanitised.min_height) && f32_range(sanitised.max_height)) {
+        return Err(format!(
+            "heights span {} .. {}: every height must be finite, within float32's range (NaN or the NoData value marks a missing cell)",
+            sanitised.min_height, sanitised.max_height
+        ));
+    }
+    Ok(sanitised)
+}
+
+pub(super) const MODEL_TYPE: u16 = 1024;
+pub(super) const MODEL_GEOGRAPHIC: u16 = 2;
+pub(super) const PROJECTED_CS_TYPE: u16 = 3072;
+pub(super) const PROJECTION: u16 = 3074;
+pub(super) const GEODETIC_DATUM: u16 = 2050;
+pub(super) const GEOGRAPHIC_TYPE: u16 = 2048;
+pub(super) const USER_DEFINED: u16 = 32767;
+
+/// The inline value of GeoKey `wanted` in a GeoKeyDirectoryTag. Each entry
+/// is [key, location, count, value]; location 0 means the value is inline,
+/// which is how all the short keys used here are stored.
+pub(super) fn geokey(directory: &[u16], wanted: u16) -> Option<u16> {
+    let (header, entries) = directory.split_at_checked(4)?;
+    let count = usize::from(*header.get(3)?);
+    entries
+        .chunks_exact(4)
+        .take(count)
+        .find(|e| e[0] == wanted && e[1] == 0)
+        .map(|e| e[3])
+}
+
+/// EPSG code of the CRS described by a GeoKeyDirectoryTag: the geographic
+/// type of a geographic model, else the
+/// ProjectedCSTypeGeoKey if it names one, else a UTM ProjectionGeoKey combined
+/// with a GDA94 or WGS84 datum. None when the keys do not determine it.
+pub(super) fn epsg_from_geokeys(directory: &[u16]) -> Option<u32> {
+    let key = |wanted: u16| geokey(directory, wanted);
+    // A geographic model names its CRS in the GeographicTypeGeoKey (EPSG:4326
+    // for WGS84 latitude / longitude, as Copernicus GLO-30 and SRTM are).
+    if key(MODEL_TYPE) == Some(MODEL_GEOGRAPHIC) {
+        return key(GEOGRAPHIC_TYPE)
+            .filter(|&c| c != 0 && c != USER_DEFINED)
+            .map(u32::from);
+    }
+
+    if let Some(code) = key(PROJECTED_CS_TYPE)
+        && code != 0
+        && code != USER_DEFINED
+    {
+        return Some(u32::from(code));
+    }
+
+    let (zone, south) = match key(PROJECTION)? {
+        p @ 16001..=16060 => (u32::from(p - 16000), false),
+        p @ 16101..=16160 => (u32::from(p - 16100), true),
+        _ => return None,
+    };
+    let datum = match (key(GEODETIC_DATUM), key(GEOGRAPHIC_TYPE)) {
+        (Some(6283), _) | (_, Some(4283)) => Datum::Gda94,
+        (Some(6326), _) | (_, Some(4326)) => Datum::Wgs84,
+        _ => return None,
+    };
+    match (datum, south) {
+        // MGA zones are GDA94's UTM south zones; GDA94 has no north zones.
+        (Datum::Gda94, true) => Some(28300 + zone),
+        (Datum::Gda94, false) => None,
+        (Datum::Wgs84, false) => Some(32600 + zone),
+        (Datum::Wgs84, true) => Some(32700 + zone),
+    }
+}
+
+pub(super) enum Datum {
+    Gda94,
+    Wgs84,
+}
