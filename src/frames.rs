@@ -15,8 +15,8 @@
 
 use crate::geo::{self, Georef};
 use crate::raster::Raster;
-use crate::types::Origin;
 use crate::terrain::{DemSource, Header, MAX_CELLS, Window};
+use crate::types::Origin;
 use crate::{Error, Result};
 use proj4rs::Proj;
 

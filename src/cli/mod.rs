@@ -12,13 +12,13 @@ pub mod sweep;
 
 use args::{ParamArgs, PickArg, names};
 use clap::{Args, Parser, Subcommand};
-use nmopso::front::{FrontFile, check_writable};
 use nmopso::front::georeference;
-use nmopso::problem::georef;
+use nmopso::front::{FrontFile, check_writable};
 use nmopso::metrics::FrontMetrics;
 use nmopso::optim::{Algorithm, Evaluator, run_algorithm};
 use nmopso::outputs::{self as out, Format};
 use nmopso::params::Params;
+use nmopso::problem::georef;
 use nmopso::problem::{Frame, Terrain};
 use nmopso::run::{Budget, Progress};
 use nmopso::scenario::{BUILTIN_NAMES, Source, builtin};

@@ -14,8 +14,8 @@ pub mod plot;
 pub mod ranksum;
 pub mod report;
 
-use crate::front::{FrontFile, check_writable};
 use crate::front::georeference;
+use crate::front::{FrontFile, check_writable};
 use crate::geo::Geo;
 use crate::metrics::{self, HV_REFERENCE};
 use crate::optim::{Algorithm, Evaluator, run_algorithm};

@@ -6,10 +6,10 @@
 
 use crate::clearance::{GroundStep, SegmentClearance};
 use crate::path::{NavEncoding, segment_limits};
-pub use crate::types::{Bounds, Frame, Objectives, Point};
-use crate::types::Georef;
 use crate::raster::Raster;
 use crate::terrain::Dem;
+use crate::types::Georef;
+pub use crate::types::{Bounds, Frame, Objectives, Point};
 use crate::zones::{Zone, ZoneSet};
 
 pub mod georef;
@@ -766,4 +766,3 @@ impl NavEncoding {
         }
     }
 }
-

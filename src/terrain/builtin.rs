@@ -5,7 +5,6 @@ use std::borrow::Cow;
 use std::io::Cursor;
 use std::path::Path;
 
-
 use super::geotiff::{Header, open};
 use super::sanitise::Sanitised;
 use crate::{Error, Result};

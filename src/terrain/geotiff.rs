@@ -231,7 +231,13 @@ pub(super) fn check_window(header: &Header, window: Window, path: &Path) -> Resu
 
 /// The DEM of `window`'s `raw` samples (row-major, NoData as NaN), sanitised
 /// as a whole, its tiepoint moved to the window's corner.
-pub(super) fn window_dem(header: &Header, window: Window, raw: &[f64], path: &Path, name: String) -> Dem {
+pub(super) fn window_dem(
+    header: &Header,
+    window: Window,
+    raw: &[f64],
+    path: &Path,
+    name: String,
+) -> Dem {
     let sanitised = sanitise(raw.iter().map(|&v| (v, v.is_nan())));
     let [sx, sy] = header.pixel_scale;
     let [e0, n0] = header.tiepoint;
@@ -373,7 +379,9 @@ pub(super) fn shorten(mut text: String) -> String {
     text
 }
 
-pub(super) fn read_pixel_scale<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<[f64; 2], String> {
+pub(super) fn read_pixel_scale<R: Read + Seek>(
+    decoder: &mut Decoder<R>,
+) -> Result<[f64; 2], String> {
     let values = read_f64_tag(
         decoder,
         Tag::ModelPixelScaleTag,
@@ -452,7 +460,10 @@ pub(super) fn read_nodata<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<Op
 /// Sanitise a decoded image. NoData is compared in the sample's own type, as
 /// GDAL does: the f32 samples of the shared DEMs hold -3.402823e38, which is the
 /// tag's -3.40282299999999995e+38 rounded to f32, not that f64 value.
-pub(super) fn sanitise_image(image: DecodingResult, nodata: Option<f64>) -> Result<Sanitised, String> {
+pub(super) fn sanitise_image(
+    image: DecodingResult,
+    nodata: Option<f64>,
+) -> Result<Sanitised, String> {
     // Integer samples convert to f64 exactly, so there the f64 comparison is
     // the native one (u64/i64 beyond 2^53 could alias; no DEM stores those).
     fn via_f64(samples: impl ExactSizeIterator<Item = f64>, nodata: Option<f64>) -> Sanitised {

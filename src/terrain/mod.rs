@@ -14,7 +14,6 @@ use std::io::{BufReader, Cursor};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
-
 use crate::clearance::{self, BandCheck, Cells, GroundStep, Pyramid, SegmentClearance};
 use crate::{Error, Result};
 
@@ -22,11 +21,14 @@ mod builtin;
 mod geotiff;
 mod sanitise;
 pub mod write;
-use sanitise::Sanitised;
-pub use builtin::{BUILT_IN_DEMS, DATA_DIR_ENV, built_in_dem};
 use builtin::{BUILT_IN_BYTES, built_in, built_in_index, built_in_sanitised, f32_samples};
+pub use builtin::{BUILT_IN_DEMS, DATA_DIR_ENV, built_in_dem};
 pub use geotiff::{Header, MAX_CELLS, Window};
-use geotiff::{Raw, check_window, file_name, le_bytes, open, open_file, read_file, read_window, sanitise_image, window_dem};
+use geotiff::{
+    Raw, check_window, file_name, le_bytes, open, open_file, read_file, read_window,
+    sanitise_image, window_dem,
+};
+use sanitise::Sanitised;
 
 /// A single-band elevation raster with its georeferencing.
 ///
