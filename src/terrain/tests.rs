@@ -80,7 +80,7 @@ fn grid_index_is_round_clamp_subtract() {
         4503599627370497.0,
         1e300,
     ];
-    let mut rng = crate::optim::stream(7, 0, 0);
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(7);
     for _ in 0..20_000 {
         // Values over -10..1100, halves included.
         let v: f64 = rand::Rng::random_range(&mut rng, -10.0..1100.0);

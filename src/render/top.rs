@@ -1,0 +1,402 @@
+//! The top view of the paper's figures: shaded terrain, threats and no-fly
+//! zones with their danger zones, every Pareto path thin and the picked one
+//! bold, start and goal, and a colour bar.
+
+use super::{DrawResult, FLAT_SHADE, Scene, TOP_MARGINS, height_range, rgb, terrain_rgb};
+use crate::problem::Terrain;
+use crate::zones::Zone;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Vertices of a circle in plotted coordinates.
+pub(super) fn circle(s: &Scene, cx: f64, cy: f64, r: f64) -> Vec<(f64, f64)> {
+    (0..=72)
+        .map(|k| {
+            let a = std::f64::consts::TAU * f64::from(k) / 72.0;
+            (cx + r * a.cos(), s.vy(cy + r * a.sin()))
+        })
+        .collect()
+}
+
+/// Shaded colour of the terrain at frame `(x, y)`: the height ramp lit from
+/// the north-west; sea (height 0 on a DEM) is blue.
+pub(super) fn shaded(s: &Scene, x: f64, y: f64, lo: f64, hi: f64) -> RGBColor {
+    // The step between neighbouring samples in frame units, metres per
+    // frame unit, and which way north is along y (grid rows grow southwards).
+    let ([ux, uy], [sx, sy], north) = match s.terrain {
+        Terrain::Dem(dem) => ([1.0, 1.0], dem.pixel_scale(), -1.0),
+        Terrain::Raster(r) => (r.spacing(), [1.0, 1.0], 1.0),
+        Terrain::Flat(_) => return rgb(terrain_rgb(FLAT_SHADE), 1.0),
+    };
+    let at = |x: f64, y: f64| s.terrain.height_at(x, y);
+    let h = at(x, y);
+    if h <= 0.0 {
+        return RGBColor(170, 200, 230);
+    }
+    let dzdx = (at(x + ux, y) - at(x - ux, y)) / (2.0 * ux * sx);
+    let dzdn = (at(x, y + north * uy) - at(x, y - north * uy)) / (2.0 * uy * sy);
+    let n = [-dzdx, -dzdn, 1.0];
+    let light = [-1.0, 1.0, 1.4];
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let cos = (n[0] * light[0] + n[1] * light[1] + n[2] * light[2]) / (norm(n) * norm(light));
+    let flat = light[2] / norm(light);
+    let factor = (0.35 + 0.65 * cos / flat).clamp(0.3, 1.2);
+    rgb(terrain_rgb((h - lo) / (hi - lo)), factor)
+}
+
+/// The corner of the map (a third of each side) that the fewest path points
+/// and threat centres fall in, for the legend.
+pub(super) fn legend_corner(s: &Scene) -> SeriesLabelPosition {
+    let p = &s.front.problem;
+    let [[x0, x1], [y0, y1]] = p.map;
+    let points = s
+        .front
+        .solutions
+        .iter()
+        .flat_map(|sol| sol.waypoints.iter().map(|w| (w[0], w[1])))
+        .chain(p.threats.iter().map(|t| (t.x, t.y)));
+    // Corners by (left, top) in the picture; grid rows grow downwards.
+    let mut counts = [0usize; 4];
+    for (x, y) in points {
+        let (u, v) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+        let v_top = if s.grid() { v } else { 1.0 - v };
+        let left = u < 1.0 / 3.0;
+        let right = u > 2.0 / 3.0;
+        let top = v_top < 1.0 / 3.0;
+        let bottom = v_top > 2.0 / 3.0;
+        for (k, hit) in [left && top, right && top, left && bottom, right && bottom]
+            .into_iter()
+            .enumerate()
+        {
+            counts[k] += usize::from(hit);
+        }
+    }
+    let corners = [
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::LowerLeft,
+        SeriesLabelPosition::LowerRight,
+    ];
+    let best = (0..4).min_by_key(|&k| counts[k]).unwrap_or(0);
+    corners[best].clone()
+}
+
+pub(super) fn top_view<DB: DrawingBackend>(
+    s: &Scene,
+    root: &DrawingArea<DB, Shift>,
+    cell: u32,
+) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    let (width, _) = root.dim_in_pixel();
+    let (map_area, bar_area) = root.split_horizontally(width - TOP_MARGINS.1 + 20);
+    let mut chart = top_chart(s, &map_area)?;
+    let (lo, hi) = height_range(s.terrain);
+    draw_terrain_cells(s, &mut chart, cell, (lo, hi))?;
+    draw_threats(s, &mut chart)?;
+    draw_zones(s, &mut chart, cell)?;
+    draw_paths(s, &mut chart)?;
+    draw_start_and_goal(s, &mut chart)?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .position(legend_corner(s))
+        .draw()?;
+    draw_colour_bar(s, &bar_area, (lo, hi))?;
+    root.present()
+}
+
+/// The top view's chart, in plotted coordinates (`Scene::vy`: north up).
+pub(super) type TopChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The plotted y range of the map: grid rows negated, north up.
+pub(super) fn plotted_y_range(s: &Scene) -> (f64, f64) {
+    let [_, [y0, y1]] = s.front.problem.map;
+    if s.grid() { (-y1, -y0) } else { (y0, y1) }
+}
+
+/// The top view's caption, axes and their labels over the map area.
+pub(super) fn top_chart<'a, DB: DrawingBackend>(
+    s: &Scene,
+    map_area: &'a DrawingArea<DB, Shift>,
+) -> std::result::Result<TopChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let [[x0, x1], _] = s.front.problem.map;
+    let (ya, yb) = plotted_y_range(s);
+    let mut chart = ChartBuilder::on(map_area)
+        .caption(
+            format!(
+                "{}: {} Pareto paths, picked #{} (bold)",
+                s.front.scenario,
+                s.front.solutions.len(),
+                s.picked
+            ),
+            ("sans-serif", 20),
+        )
+        .margin(10)
+        .x_label_area_size(TOP_MARGINS.3 - 10)
+        .y_label_area_size(TOP_MARGINS.0 - 10)
+        .build_cartesian_2d(x0..x1, ya..yb)?;
+    let grid = s.grid();
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(if grid {
+            "x (column, pixels)"
+        } else {
+            "x east (m)"
+        })
+        .y_desc(if grid {
+            "y (row, pixels)"
+        } else {
+            "y north (m)"
+        })
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{:.0}", if grid { -v } else { *v }))
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    Ok(chart)
+}
+
+/// The shaded terrain, one rectangle per `cell` pixels of the plot area;
+/// `(lo, hi)` is the height range of the colour ramp.
+pub(super) fn draw_terrain_cells<DB: DrawingBackend>(
+    s: &Scene,
+    chart: &mut TopChart<DB>,
+    cell: u32,
+    (lo, hi): (f64, f64),
+) -> DrawResult<DB> {
+    let [[x0, x1], _] = s.front.problem.map;
+    let (ya, yb) = plotted_y_range(s);
+    let grid = s.grid();
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let (nx, ny) = (pw.div_ceil(cell), ph.div_ceil(cell));
+    let (dx, dy) = ((x1 - x0) / f64::from(nx), (yb - ya) / f64::from(ny));
+    let mut cells = Vec::with_capacity((nx * ny) as usize);
+    for j in 0..ny {
+        for i in 0..nx {
+            let (ax, ay) = (x0 + f64::from(i) * dx, ya + f64::from(j) * dy);
+            let (cx, cy) = (ax + dx / 2.0, ay + dy / 2.0);
+            let frame_y = if grid { -cy } else { cy };
+            let c = shaded(s, cx, frame_y, lo, hi);
+            cells.push(Rectangle::new([(ax, ay), (ax + dx, ay + dy)], c.filled()));
+        }
+    }
+    chart.draw_series(cells)?;
+    Ok(())
+}
+
+/// Each threat's danger zone and collision core; the first one labels both
+/// in the legend.
+pub(super) fn draw_threats<DB: DrawingBackend>(
+    s: &Scene,
+    chart: &mut TopChart<DB>,
+) -> DrawResult<DB> {
+    let p = &s.front.problem;
+    let danger = RGBColor(255, 150, 0);
+    for (k, t) in p.threats.iter().enumerate() {
+        let zone = circle(s, t.x, t.y, t.radius + p.uav_size + p.danger_distance);
+        chart.draw_series([Polygon::new(zone.clone(), danger.mix(0.25))])?;
+        let series = chart.draw_series([PathElement::new(zone, danger.stroke_width(1))])?;
+        if k == 0 {
+            series.label("danger zone").legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 16, y + 5)], danger.mix(0.4).filled())
+            });
+        }
+        let core =
+            chart.draw_series([Polygon::new(circle(s, t.x, t.y, t.radius), RED.mix(0.55))])?;
+        if k == 0 {
+            core.label("threat").legend(|(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 16, y + 5)], RED.mix(0.6).filled())
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Each no-fly zone filled (its holes left open) with its danger band, the
+/// ground where a segment would pay in F2 (gap under `D + S`), and its
+/// rings outlined. The fill is drawn in square cells, each coloured by the
+/// zone's gap at its centre ([`Zone::gap`]), so holes and the band's
+/// rounded corners come out as F2 sees them. Only the cells in the zone's
+/// box grown by the band are looked at; cells are at least 4 pixels (the
+/// terrain's `cell` if larger), coarser for a zone of many vertices so one
+/// zone costs at most [`ZONE_FILL_BUDGET`] vertex visits, and a zone too
+/// large even for 64-pixel cells is outlined only.
+pub(super) fn draw_zones<DB: DrawingBackend>(
+    s: &Scene,
+    chart: &mut TopChart<DB>,
+    cell: u32,
+) -> DrawResult<DB> {
+    let p = &s.front.problem;
+    let [[x0, x1], _] = p.map;
+    let (ya, yb) = plotted_y_range(s);
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let band = p.uav_size + p.danger_distance;
+    let (purple, danger) = (RGBColor(120, 40, 160), RGBColor(255, 150, 0));
+    for (k, zone) in p.zones.iter().enumerate() {
+        let b = zone.bbox();
+        let (lo_y, hi_y) = (s.vy(b.y[0] - band), s.vy(b.y[1] + band));
+        let (lo_y, hi_y) = (lo_y.min(hi_y), lo_y.max(hi_y));
+        let vertices = zone.vertices() as f64;
+        let mut size = cell.max(4);
+        loop {
+            let (nx, ny) = (pw.div_ceil(size).max(1), ph.div_ceil(size).max(1));
+            let (dx, dy) = ((x1 - x0) / f64::from(nx), (yb - ya) / f64::from(ny));
+            // The cells (i, j) of this grid that the grown box covers.
+            let span = |lo: f64, hi: f64, origin: f64, step: f64, n: u32| {
+                let first = ((lo - origin) / step).floor().clamp(0.0, f64::from(n));
+                let last = ((hi - origin) / step).ceil().clamp(0.0, f64::from(n));
+                (first as u32, last as u32)
+            };
+            let (i0, i1) = span(b.x[0] - band, b.x[1] + band, x0, dx, nx);
+            let (j0, j1) = span(lo_y, hi_y, ya, dy, ny);
+            let count = f64::from(i1.saturating_sub(i0)) * f64::from(j1.saturating_sub(j0));
+            if count * vertices > ZONE_FILL_BUDGET {
+                if size >= 64 {
+                    break;
+                }
+                size *= 2;
+                continue;
+            }
+            let mut cells = Vec::new();
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    let (ax, ay) = (x0 + f64::from(i) * dx, ya + f64::from(j) * dy);
+                    let (cx, cy) = (ax + dx / 2.0, s.vy(ay + dy / 2.0));
+                    let g = zone.gap([cx, cy, 0.0], [cx, cy, 0.0]);
+                    let colour = if g == 0.0 {
+                        purple.mix(0.45)
+                    } else if g < band {
+                        danger.mix(0.25)
+                    } else {
+                        continue;
+                    };
+                    cells.push(Rectangle::new(
+                        [(ax, ay), (ax + dx, ay + dy)],
+                        colour.filled(),
+                    ));
+                }
+            }
+            chart.draw_series(cells)?;
+            break;
+        }
+        let rings: Vec<Vec<(f64, f64)>> = match zone {
+            Zone::Circle { x, y, radius } => vec![circle(s, *x, *y, *radius)],
+            Zone::Polygon { rings } => rings
+                .iter()
+                .map(|r| r.iter().map(|v| (v[0], s.vy(v[1]))).collect())
+                .collect(),
+        };
+        for (r, ring) in rings.into_iter().enumerate() {
+            let series = chart.draw_series([PathElement::new(ring, purple.stroke_width(2))])?;
+            if k == 0 && r == 0 {
+                series.label("no-fly zone").legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 16, y + 5)], purple.mix(0.5).filled())
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Most vertex visits one zone's fill in the top view may take.
+pub(super) const ZONE_FILL_BUDGET: f64 = 2e7;
+
+/// Every Pareto path thin and grey, then the picked one bold with its
+/// waypoints.
+pub(super) fn draw_paths<DB: DrawingBackend>(
+    s: &Scene,
+    chart: &mut TopChart<DB>,
+) -> DrawResult<DB> {
+    let path_of = |i: usize| -> Vec<(f64, f64)> {
+        s.front.solutions[i]
+            .waypoints
+            .iter()
+            .map(|w| (w[0], s.vy(w[1])))
+            .collect()
+    };
+    let grey = RGBColor(40, 40, 40);
+    for i in (0..s.front.solutions.len()).filter(|&i| i != s.picked) {
+        let series =
+            chart.draw_series(LineSeries::new(path_of(i), grey.mix(0.6).stroke_width(1)))?;
+        if i == usize::from(s.picked == 0) {
+            series.label("Pareto paths").legend(move |(x, y)| {
+                PathElement::new([(x, y), (x + 16, y)], grey.stroke_width(1))
+            });
+        }
+    }
+    let blue = RGBColor(20, 60, 230);
+    chart
+        .draw_series(LineSeries::new(path_of(s.picked), blue.stroke_width(4)))?
+        .label(format!("picked #{}", s.picked))
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], blue.stroke_width(4)));
+    chart.draw_series(
+        path_of(s.picked)
+            .into_iter()
+            .map(|c| Circle::new(c, 3, WHITE.filled())),
+    )?;
+    Ok(())
+}
+
+/// The start (a triangle) and goal (a circle) markers.
+pub(super) fn draw_start_and_goal<DB: DrawingBackend>(
+    s: &Scene,
+    chart: &mut TopChart<DB>,
+) -> DrawResult<DB> {
+    let p = &s.front.problem;
+    chart
+        .draw_series([TriangleMarker::new(
+            (p.start[0], s.vy(p.start[1])),
+            9,
+            GREEN.filled(),
+        )])?
+        .label("start")
+        .legend(|(x, y)| TriangleMarker::new((x + 8, y), 6, GREEN.filled()));
+    chart
+        .draw_series([Circle::new(
+            (p.goal[0], s.vy(p.goal[1])),
+            8,
+            MAGENTA.filled(),
+        )])?
+        .label("goal")
+        .legend(|(x, y)| Circle::new((x + 8, y), 5, MAGENTA.filled()));
+    Ok(())
+}
+
+/// The colour bar of terrain height `lo..hi` beside the map.
+pub(super) fn draw_colour_bar<DB: DrawingBackend>(
+    s: &Scene,
+    bar_area: &DrawingArea<DB, Shift>,
+    (lo, hi): (f64, f64),
+) -> DrawResult<DB> {
+    let mut bar = ChartBuilder::on(bar_area)
+        .margin_top(TOP_MARGINS.2 + 10)
+        .margin_bottom(TOP_MARGINS.3)
+        .margin_left(10)
+        .margin_right(8)
+        .set_label_area_size(LabelAreaPosition::Right, 80)
+        .build_cartesian_2d(0.0..1.0, lo..hi)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc("terrain height (m)")
+        .label_style(("sans-serif", 12))
+        .draw()?;
+    let steps = 100;
+    bar.draw_series((0..steps).map(|k| {
+        let a = lo + (hi - lo) * f64::from(k) / f64::from(steps);
+        let b = lo + (hi - lo) * f64::from(k + 1) / f64::from(steps);
+        let t = (a - lo) / (hi - lo);
+        let c = match s.terrain {
+            Terrain::Dem(_) | Terrain::Raster(_) => terrain_rgb(t),
+            Terrain::Flat(_) => terrain_rgb(FLAT_SHADE),
+        };
+        Rectangle::new([(0.0, a), (1.0, b)], rgb(c, 1.0).filled())
+    }))?;
+    Ok(())
+}
