@@ -9,7 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// Vertices of a circle in plotted coordinates.
-pub(super) fn circle(s: &Scene, cx: f64, cy: f64, r: f64) -> Vec<(f64, f64)> {
+fn circle(s: &Scene, cx: f64, cy: f64, r: f64) -> Vec<(f64, f64)> {
     (0..=72)
         .map(|k| {
             let a = std::f64::consts::TAU * f64::from(k) / 72.0;
@@ -46,7 +46,7 @@ pub(super) fn shaded(s: &Scene, x: f64, y: f64, lo: f64, hi: f64) -> RGBColor {
 
 /// The corner of the map (a third of each side) that the fewest path points
 /// and threat centres fall in, for the legend.
-pub(super) fn legend_corner(s: &Scene) -> SeriesLabelPosition {
+fn legend_corner(s: &Scene) -> SeriesLabelPosition {
     let p = &s.front.problem;
     let [[x0, x1], [y0, y1]] = p.map;
     let points = s
@@ -108,20 +108,20 @@ pub(super) fn top_view<DB: DrawingBackend>(
 }
 
 /// The top view's chart, in plotted coordinates (`Scene::vy`: north up).
-pub(super) type TopChart<'a, DB> = ChartContext<
+type TopChart<'a, DB> = ChartContext<
     'a,
     DB,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
 /// The plotted y range of the map: grid rows negated, north up.
-pub(super) fn plotted_y_range(s: &Scene) -> (f64, f64) {
+fn plotted_y_range(s: &Scene) -> (f64, f64) {
     let [_, [y0, y1]] = s.front.problem.map;
     if s.grid() { (-y1, -y0) } else { (y0, y1) }
 }
 
 /// The top view's caption, axes and their labels over the map area.
-pub(super) fn top_chart<'a, DB: DrawingBackend>(
+fn top_chart<'a, DB: DrawingBackend>(
     s: &Scene,
     map_area: &'a DrawingArea<DB, Shift>,
 ) -> std::result::Result<TopChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
@@ -164,7 +164,7 @@ pub(super) fn top_chart<'a, DB: DrawingBackend>(
 
 /// The shaded terrain, one rectangle per `cell` pixels of the plot area;
 /// `(lo, hi)` is the height range of the colour ramp.
-pub(super) fn draw_terrain_cells<DB: DrawingBackend>(
+fn draw_terrain_cells<DB: DrawingBackend>(
     s: &Scene,
     chart: &mut TopChart<DB>,
     cell: u32,
@@ -192,10 +192,7 @@ pub(super) fn draw_terrain_cells<DB: DrawingBackend>(
 
 /// Each threat's danger zone and collision core; the first one labels both
 /// in the legend.
-pub(super) fn draw_threats<DB: DrawingBackend>(
-    s: &Scene,
-    chart: &mut TopChart<DB>,
-) -> DrawResult<DB> {
+fn draw_threats<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) -> DrawResult<DB> {
     let p = &s.front.problem;
     let danger = RGBColor(255, 150, 0);
     for (k, t) in p.threats.iter().enumerate() {
@@ -227,7 +224,7 @@ pub(super) fn draw_threats<DB: DrawingBackend>(
 /// terrain's `cell` if larger), coarser for a zone of many vertices so one
 /// zone costs at most [`ZONE_FILL_BUDGET`] vertex visits, and a zone too
 /// large even for 64-pixel cells is outlined only.
-pub(super) fn draw_zones<DB: DrawingBackend>(
+fn draw_zones<DB: DrawingBackend>(
     s: &Scene,
     chart: &mut TopChart<DB>,
     cell: u32,
@@ -305,14 +302,11 @@ pub(super) fn draw_zones<DB: DrawingBackend>(
 }
 
 /// Most vertex visits one zone's fill in the top view may take.
-pub(super) const ZONE_FILL_BUDGET: f64 = 2e7;
+const ZONE_FILL_BUDGET: f64 = 2e7;
 
 /// Every Pareto path thin and grey, then the picked one bold with its
 /// waypoints.
-pub(super) fn draw_paths<DB: DrawingBackend>(
-    s: &Scene,
-    chart: &mut TopChart<DB>,
-) -> DrawResult<DB> {
+fn draw_paths<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) -> DrawResult<DB> {
     let path_of = |i: usize| -> Vec<(f64, f64)> {
         s.front.solutions[i]
             .waypoints
@@ -344,10 +338,7 @@ pub(super) fn draw_paths<DB: DrawingBackend>(
 }
 
 /// The start (a triangle) and goal (a circle) markers.
-pub(super) fn draw_start_and_goal<DB: DrawingBackend>(
-    s: &Scene,
-    chart: &mut TopChart<DB>,
-) -> DrawResult<DB> {
+fn draw_start_and_goal<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) -> DrawResult<DB> {
     let p = &s.front.problem;
     chart
         .draw_series([TriangleMarker::new(
@@ -369,7 +360,7 @@ pub(super) fn draw_start_and_goal<DB: DrawingBackend>(
 }
 
 /// The colour bar of terrain height `lo..hi` beside the map.
-pub(super) fn draw_colour_bar<DB: DrawingBackend>(
+fn draw_colour_bar<DB: DrawingBackend>(
     s: &Scene,
     bar_area: &DrawingArea<DB, Shift>,
     (lo, hi): (f64, f64),

@@ -22,7 +22,7 @@ pub(super) fn threats(list: &[(f64, f64, f64)]) -> Vec<ThreatSpec> {
         .collect()
 }
 
-pub(super) fn christmas(
+fn christmas(
     name: &str,
     dem: &str,
     start: [f64; 3],
@@ -61,7 +61,7 @@ pub(super) fn christmas(
 /// along the segments, a planning area 300 m around start and goal, and two
 /// no-fly zones (`data/christmas-geo-zones.geojson`: a polygon and a
 /// circle).
-pub(super) fn christmas_geo() -> Scenario {
+fn christmas_geo() -> Scenario {
     let at = |lat: f64, lon: f64, agl: f64| Position::LatLon(LatLonAgl { lat, lon, agl });
     let threat =
         |lat: f64, lon: f64, radius: f64| ThreatSpec::LatLon(LatLonRadius { lat, lon, radius });
@@ -96,7 +96,7 @@ pub(super) fn christmas_geo() -> Scenario {
 }
 
 /// `christmas-geo`'s zone file, as `scenarios/christmas-geo.json` names it.
-pub(super) const CHRISTMAS_GEO_ZONES: &str = "../data/christmas-geo-zones.geojson";
+const CHRISTMAS_GEO_ZONES: &str = "../data/christmas-geo-zones.geojson";
 
 /// The zone files built into the binary, by the name their built-in
 /// scenario gives: a built-in has no directory to find them in.

@@ -134,7 +134,7 @@ pub(super) fn check_finite(origin: &str, field: &str, v: f64) -> Result<()> {
 /// A scenario's name becomes the default output file name, so it must be a
 /// plain file name: not empty, no path separator, not `.` or `..`, no control
 /// character.
-pub(super) fn check_name(name: &str, o: &str) -> Result<()> {
+fn check_name(name: &str, o: &str) -> Result<()> {
     let reason = if name.trim().is_empty() {
         "must not be empty"
     } else if name.contains(['/', '\\']) {
@@ -220,7 +220,7 @@ pub(super) fn check_name_and_origin(s: &Scenario, o: &str) -> Result<()> {
 }
 
 /// A finite, non-empty altitude band at or above the ground.
-pub(super) fn check_altitude_band(s: &Scenario, o: &str) -> Result<()> {
+fn check_altitude_band(s: &Scenario, o: &str) -> Result<()> {
     check_finite(o, "altitude.min", s.altitude.min)?;
     check_finite(o, "altitude.max", s.altitude.max)?;
     if s.altitude.min < 0.0 {
@@ -243,7 +243,7 @@ pub(super) fn check_altitude_band(s: &Scenario, o: &str) -> Result<()> {
 }
 
 /// A UAV size >= 0 and a danger distance > 0.
-pub(super) fn check_uav(s: &Scenario, o: &str) -> Result<()> {
+fn check_uav(s: &Scenario, o: &str) -> Result<()> {
     if !(s.uav.size.is_finite() && s.uav.size >= 0.0) {
         return Err(Error::field(
             o,
@@ -265,7 +265,7 @@ pub(super) fn check_uav(s: &Scenario, o: &str) -> Result<()> {
 
 /// A map with room to fly, and lengths no larger than it: what `plan`
 /// accepts, the front-file reader (and so `render` and `export`) accepts.
-pub(super) fn check_map_size(s: &Scenario, o: &str, placed: &Placed) -> Result<()> {
+fn check_map_size(s: &Scenario, o: &str, placed: &Placed) -> Result<()> {
     let Rect { x: bx, y: by } = placed.area;
     let (w, h) = (bx[1] - bx[0], by[1] - by[0]);
     if !(w > 0.0 && h > 0.0) {
@@ -309,7 +309,7 @@ pub(super) fn check_map_size(s: &Scenario, o: &str, placed: &Placed) -> Result<(
 }
 
 /// The map's horizontal bounds, for the checks of what must lie on it.
-pub(super) struct MapArea {
+struct MapArea {
     area: Rect,
     /// A `map` or `geo` planning area (named so in messages), not a map.
     metric: bool,
@@ -332,12 +332,7 @@ impl MapArea {
 }
 
 /// Every threat finite, with a radius > 0 and its centre on the map.
-pub(super) fn check_threats(
-    s: &Scenario,
-    o: &str,
-    map: &MapArea,
-    threats: &[Threat],
-) -> Result<()> {
+fn check_threats(s: &Scenario, o: &str, map: &MapArea, threats: &[Threat]) -> Result<()> {
     for (i, t) in threats.iter().enumerate() {
         check_finite(o, &format!("threats[{i}].x"), t.x)?;
         check_finite(o, &format!("threats[{i}].y"), t.y)?;
@@ -367,7 +362,7 @@ pub(super) fn check_threats(
 
 /// The start or goal `p` (named `field`): on the map, inside the altitude
 /// band, and outside every threat's collision zone.
-pub(super) fn check_endpoint(
+fn check_endpoint(
     s: &Scenario,
     o: &str,
     map: &MapArea,

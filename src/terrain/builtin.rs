@@ -31,7 +31,7 @@ pub(super) const BUILT_IN_BYTES: [&[u8]; 3] = [
 /// float32, row-major, before sanitising), decoded from the TIFF by
 /// `build.rs` at build time: reading a window of a built-in DEM takes its
 /// tags from the TIFF and its samples from here, without inflating them.
-pub(super) const BUILT_IN_SAMPLES: [&[u8]; 3] = [
+const BUILT_IN_SAMPLES: [&[u8]; 3] = [
     include_bytes!(concat!(env!("OUT_DIR"), "/ChrismasTerrain.f32")),
     include_bytes!(concat!(env!("OUT_DIR"), "/ChrismasTerrain2.f32")),
     include_bytes!(concat!(env!("OUT_DIR"), "/ChristmasGeo.f32")),
@@ -40,7 +40,7 @@ pub(super) const BUILT_IN_SAMPLES: [&[u8]; 3] = [
 /// `include_bytes!` aligned as float32, so that its samples can be borrowed
 /// in place as `&[f32]`.
 #[repr(C)]
-pub(super) struct AlignedF32<B: ?Sized> {
+struct AlignedF32<B: ?Sized> {
     _align: [f32; 0],
     bytes: B,
 }
@@ -50,7 +50,7 @@ pub(super) struct AlignedF32<B: ?Sized> {
 /// built-in DEM read whole borrows them from the binary, so a run starts
 /// without copying or sanitising 3.7 MB (about 5 ms of a whole `plan`), and
 /// only the pages its paths touch are ever read.
-pub(super) static BUILT_IN_SANITISED: [&AlignedF32<[u8]>; 3] = [
+static BUILT_IN_SANITISED: [&AlignedF32<[u8]>; 3] = [
     &AlignedF32 {
         _align: [],
         bytes: *include_bytes!(concat!(env!("OUT_DIR"), "/ChrismasTerrain.sanitised.f32")),
@@ -67,7 +67,7 @@ pub(super) static BUILT_IN_SANITISED: [&AlignedF32<[u8]>; 3] = [
 
 /// What `build.rs` found sanitising one of [`BUILT_IN_SANITISED`], with the
 /// NoData value it used (the TIFF's GDAL_NODATA tag).
-pub(super) struct BuiltInSummary {
+struct BuiltInSummary {
     nodata: Option<f64>,
     nodata_cells: usize,
     min_height: f64,
@@ -75,7 +75,7 @@ pub(super) struct BuiltInSummary {
 }
 
 /// The summary of each of [`BUILT_IN_SANITISED`], written by `build.rs`.
-pub(super) const BUILT_IN_SUMMARIES: [BuiltInSummary; 3] =
+const BUILT_IN_SUMMARIES: [BuiltInSummary; 3] =
     include!(concat!(env!("OUT_DIR"), "/built_in_summaries.rs"));
 
 /// The sanitised heights of built-in DEM `i`, whose tags are `header`,
@@ -105,7 +105,7 @@ pub(super) fn built_in_sanitised(i: usize, header: &Header, path: &Path) -> Resu
 
 /// Little-endian float32 `bytes` as the samples themselves, in place, where
 /// the target's byte order and the bytes' alignment allow.
-pub(super) fn borrow_f32(bytes: &'static [u8]) -> Option<&'static [f32]> {
+fn borrow_f32(bytes: &'static [u8]) -> Option<&'static [f32]> {
     if cfg!(target_endian = "big") {
         return None;
     }

@@ -36,7 +36,7 @@ impl Raw {
 }
 
 /// An error unless a `columns` x `rows` raster is within [`MAX_CELLS`].
-pub(super) fn check_cells(columns: usize, rows: usize, path: &Path) -> Result<()> {
+fn check_cells(columns: usize, rows: usize, path: &Path) -> Result<()> {
     if columns.saturating_mul(rows) > MAX_CELLS {
         return Err(Error::Dem {
             path: path.to_path_buf(),
@@ -261,7 +261,7 @@ pub(super) fn window_dem(
 
 /// The samples of a decoded chunk as f64, NoData (compared in the sample's
 /// own type, as [`sanitise_image`] does) as NaN.
-pub(super) fn chunk_values(image: DecodingResult, nodata: Option<f64>) -> Result<Vec<f64>, String> {
+fn chunk_values(image: DecodingResult, nodata: Option<f64>) -> Result<Vec<f64>, String> {
     fn via_f64(samples: impl Iterator<Item = f64>, nodata: Option<f64>) -> Vec<f64> {
         samples
             .map(|s| if Some(s) == nodata { f64::NAN } else { s })
@@ -344,7 +344,7 @@ pub(super) fn le_bytes(image: DecodingResult) -> Result<(Vec<u8>, usize), String
 /// float32 heights.
 pub const MAX_CELLS: usize = 100_000_000;
 
-pub(super) fn decoder_limits() -> Limits {
+fn decoder_limits() -> Limits {
     let mut limits = Limits::default();
     limits.decoding_buffer_size = 1 << 30;
     limits.intermediate_buffer_size = 1 << 30;
@@ -352,7 +352,7 @@ pub(super) fn decoder_limits() -> Limits {
 }
 
 /// A reason for [`Error::Dem`] from a decoder error.
-pub(super) fn describe(err: TiffError) -> String {
+fn describe(err: TiffError) -> String {
     match err {
         TiffError::FormatError(
             TiffFormatError::TiffSignatureNotFound | TiffFormatError::TiffSignatureInvalid,
@@ -370,7 +370,7 @@ pub(super) fn describe(err: TiffError) -> String {
 
 /// Corrupt files can make the tiff crate list thousands of bogus values in a
 /// message; keep the first few hundred characters.
-pub(super) fn shorten(mut text: String) -> String {
+fn shorten(mut text: String) -> String {
     const MAX: usize = 300;
     if let Some((cut, _)) = text.char_indices().nth(MAX) {
         text.truncate(cut);
@@ -379,9 +379,7 @@ pub(super) fn shorten(mut text: String) -> String {
     text
 }
 
-pub(super) fn read_pixel_scale<R: Read + Seek>(
-    decoder: &mut Decoder<R>,
-) -> Result<[f64; 2], String> {
+fn read_pixel_scale<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<[f64; 2], String> {
     let values = read_f64_tag(
         decoder,
         Tag::ModelPixelScaleTag,
@@ -397,7 +395,7 @@ pub(super) fn read_pixel_scale<R: Read + Seek>(
     }
 }
 
-pub(super) fn read_tiepoint<R: Read + Seek>(
+fn read_tiepoint<R: Read + Seek>(
     decoder: &mut Decoder<R>,
     [sx, sy]: [f64; 2],
 ) -> Result<[f64; 2], String> {
@@ -422,7 +420,7 @@ pub(super) fn read_tiepoint<R: Read + Seek>(
     }
 }
 
-pub(super) fn read_f64_tag<R: Read + Seek>(
+fn read_f64_tag<R: Read + Seek>(
     decoder: &mut Decoder<R>,
     tag: Tag,
     name: &str,
@@ -437,7 +435,7 @@ pub(super) fn read_f64_tag<R: Read + Seek>(
 }
 
 /// GDAL writes NoData as ASCII text, e.g. "-3.40282299999999995e+38".
-pub(super) fn read_nodata<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<Option<f64>, String> {
+fn read_nodata<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<Option<f64>, String> {
     let text = match decoder.find_tag(Tag::GdalNodata) {
         Ok(Some(value)) => value
             .into_string()
@@ -495,18 +493,18 @@ pub(super) fn sanitise_image(
     Ok(sanitised)
 }
 
-pub(super) const MODEL_TYPE: u16 = 1024;
-pub(super) const MODEL_GEOGRAPHIC: u16 = 2;
+const MODEL_TYPE: u16 = 1024;
+const MODEL_GEOGRAPHIC: u16 = 2;
 pub(super) const PROJECTED_CS_TYPE: u16 = 3072;
-pub(super) const PROJECTION: u16 = 3074;
-pub(super) const GEODETIC_DATUM: u16 = 2050;
-pub(super) const GEOGRAPHIC_TYPE: u16 = 2048;
-pub(super) const USER_DEFINED: u16 = 32767;
+const PROJECTION: u16 = 3074;
+const GEODETIC_DATUM: u16 = 2050;
+const GEOGRAPHIC_TYPE: u16 = 2048;
+const USER_DEFINED: u16 = 32767;
 
 /// The inline value of GeoKey `wanted` in a GeoKeyDirectoryTag. Each entry
 /// is [key, location, count, value]; location 0 means the value is inline,
 /// which is how all the short keys used here are stored.
-pub(super) fn geokey(directory: &[u16], wanted: u16) -> Option<u16> {
+fn geokey(directory: &[u16], wanted: u16) -> Option<u16> {
     let (header, entries) = directory.split_at_checked(4)?;
     let count = usize::from(*header.get(3)?);
     entries
@@ -520,7 +518,7 @@ pub(super) fn geokey(directory: &[u16], wanted: u16) -> Option<u16> {
 /// type of a geographic model, else the
 /// ProjectedCSTypeGeoKey if it names one, else a UTM ProjectionGeoKey combined
 /// with a GDA94 or WGS84 datum. None when the keys do not determine it.
-pub(super) fn epsg_from_geokeys(directory: &[u16]) -> Option<u32> {
+fn epsg_from_geokeys(directory: &[u16]) -> Option<u32> {
     let key = |wanted: u16| geokey(directory, wanted);
     // A geographic model names its CRS in the GeographicTypeGeoKey (EPSG:4326
     // for WGS84 latitude / longitude, as Copernicus GLO-30 and SRTM are).
@@ -556,7 +554,7 @@ pub(super) fn epsg_from_geokeys(directory: &[u16]) -> Option<u32> {
     }
 }
 
-pub(super) enum Datum {
+enum Datum {
     Gda94,
     Wgs84,
 }

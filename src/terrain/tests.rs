@@ -92,3 +92,123 @@ fn grid_index_is_round_clamp_subtract() {
         }
     }
 }
+
+// The walk held to every cell: `Dem`'s own segment checks, which call
+// `clearance::walk`, against a brute-force pass over the cells.
+/// Every cell of `dem` whose closed square the segment meets, by brute
+/// force: the segment clipped against each cell on its own.
+fn brute_force(dem: &Dem, a: [f64; 3], b: [f64; 3]) -> Vec<(f64, f64, f64)> {
+    let mut out = Vec::new();
+    let (c, r) = (dem.columns(), dem.rows());
+    for row in 0..r {
+        for col in 0..c {
+            // Cell coordinates and the crossing formula of the walk, so
+            // that corners touched exactly agree to the bit.
+            let lo = |i: usize| if i == 0 { f64::NEG_INFINITY } else { i as f64 };
+            let hi = |i: usize, n: usize| {
+                if i + 1 == n {
+                    f64::INFINITY
+                } else {
+                    i as f64 + 1.0
+                }
+            };
+            let mut t = (0.0f64, 1.0f64);
+            let mut inside = true;
+            for (p, q, l, h) in [
+                (a[0], b[0], lo(col), hi(col, c)),
+                (a[1], b[1], lo(row), hi(row, r)),
+            ] {
+                let (p, q) = (p - 0.5, q - 0.5);
+                if p == q {
+                    inside &= l <= p && p <= h;
+                } else {
+                    let inv = 1.0 / (q - p);
+                    let (s0, s1) = ((l - p) * inv, (h - p) * inv);
+                    t = (t.0.max(s0.min(s1)), t.1.min(s0.max(s1)));
+                }
+            }
+            if inside && t.0 <= t.1 {
+                let ground = f64::from(dem.sample(col, row).unwrap());
+                out.push((t.0, t.1, ground));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_pyramid_walk_decides_as_every_cell_would() {
+    use rand::Rng;
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(11);
+    let (c, r) = (37, 29);
+    // Rolling ground with a few spikes.
+    let heights: Vec<f32> = (0..c * r)
+        .map(|k| {
+            let (x, y) = ((k % c) as f32, (k / c) as f32);
+            let spike = if rng.random_bool(0.03) { 40.0 } else { 0.0 };
+            50.0 + 20.0 * (x / 6.0).sin() * (y / 5.0).cos() + spike
+        })
+        .collect();
+    let dem = Dem::from_heights(c, r, heights, [5.0, 5.0], [0.0, 0.0]);
+    let (mut passed, mut failed) = (0, 0);
+    for n in 0..20_000 {
+        let point = |rng: &mut rand::rngs::StdRng| {
+            let (x, y) = if n % 5 == 0 {
+                // On cell boundaries and centres, and axis-parallel runs.
+                (
+                    f64::from(rng.random_range(2..2 * c as i32)) / 2.0,
+                    f64::from(rng.random_range(2..2 * r as i32)) / 2.0,
+                )
+            } else {
+                (
+                    rng.random_range(0.0..c as f64 + 1.5),
+                    rng.random_range(0.0..r as f64 + 1.5),
+                )
+            };
+            [x, y, rng.random_range(40.0..140.0)]
+        };
+        let a = point(&mut rng);
+        let mut b = point(&mut rng);
+        if n % 7 == 0 {
+            b[0] = a[0];
+        }
+        if n % 11 == 0 {
+            b[1] = a[1];
+        }
+        let cells = brute_force(&dem, a, b);
+        let z = |t: f64| (1.0 - t) * a[2] + t * b[2];
+        let (h_min, h_max) = (rng.random_range(0.0..30.0), rng.random_range(40.0..90.0));
+        let expected = cells
+            .iter()
+            .all(|&(ta, tb, g)| z(ta).min(z(tb)) >= g + h_min && z(ta).max(z(tb)) <= g + h_max);
+        assert_eq!(
+            dem.segment_in_band(a, b, h_min, h_max),
+            expected,
+            "{a:?} {b:?} {h_min} {h_max}"
+        );
+        if expected {
+            passed += 1;
+        } else {
+            failed += 1;
+        }
+        let low = cells
+            .iter()
+            .map(|&(ta, tb, g)| (z(ta) - g).min(z(tb) - g))
+            .fold(f64::INFINITY, f64::min);
+        let high = cells
+            .iter()
+            .map(|&(ta, tb, g)| (z(ta) - g).max(z(tb) - g))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let got = dem.segment_clearance(a, b);
+        assert!(
+            (got.min - low).abs() < 1e-9 && (got.max - high).abs() < 1e-9,
+            "{got:?} vs {low} {high}"
+        );
+        let steps = dem.cells_under(a, b);
+        assert_eq!(steps.len(), cells.len(), "{a:?} {b:?}");
+    }
+    assert!(
+        passed > 1000 && failed > 1000,
+        "{passed} passed, {failed} failed"
+    );
+}

@@ -45,7 +45,7 @@ pub(super) struct Camera {
     /// Unit vector from the scene towards the camera: larger dot = nearer.
     pub(super) toward: [f64; 3],
     pub(super) k: f64,
-    pub(super) origin: (f64, f64),
+    origin: (f64, f64),
 }
 
 pub(super) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {

@@ -14,7 +14,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// The height axis's ticks, one per 24 pixels of its length at most.
-pub(super) fn z_ticks(l: &Layout) -> Vec<f64> {
+fn z_ticks(l: &Layout) -> Vec<f64> {
     let zt = (l.top - l.world.floor) * l.world.exaggeration;
     let (a, b) = (l.cam.px([0.0, 0.0, 0.0]), l.cam.px([0.0, 0.0, zt]));
     axis_ticks(l.world.floor, l.top, 6, (b.1 - a.1).abs(), 24.0)
@@ -72,7 +72,7 @@ pub(super) fn back_walls<DB: DrawingBackend>(
 
 /// How far from its axis an axis title goes along the screen direction
 /// `o`: past the tick labels, as wide as their longest is along `o`.
-pub(super) fn title_offset(ticks: &[f64], o: (f64, f64)) -> f64 {
+fn title_offset(ticks: &[f64], o: (f64, f64)) -> f64 {
     let chars = ticks
         .iter()
         .map(|&v| tick_label(v).len())

@@ -10,7 +10,7 @@ use crate::zones::Zone;
 use plotters::prelude::*;
 
 /// The colour of ground at `h` (absolute) lit by `factor`.
-pub(super) fn ground_colour(s: &Scene, h: f64, (lo, hi): (f64, f64), factor: f64) -> RGBColor {
+fn ground_colour(s: &Scene, h: f64, (lo, hi): (f64, f64), factor: f64) -> RGBColor {
     match s.terrain {
         Terrain::Flat(_) => rgb(terrain_rgb(FLAT_SHADE), factor),
         Terrain::Dem(_) | Terrain::Raster(_) if h <= 0.0 => SEA,
@@ -102,7 +102,7 @@ pub(super) fn terrain_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
 }
 
 /// How many sides a cylinder is drawn with: fewer when there are many.
-pub(super) fn cylinder_sides(count: usize) -> usize {
+fn cylinder_sides(count: usize) -> usize {
     match count {
         0..=50 => 72,
         51..=500 => 24,
@@ -117,7 +117,7 @@ pub(super) fn cylinder_sides(count: usize) -> usize {
 /// (no seams): a far run sorts at its farthest foot, so the terrain inside
 /// is drawn over it, and a near run at its nearest foot, so it tints what
 /// is inside and the terrain in front hides it.
-pub(super) fn prism(l: &Layout, ring: &[(f64, f64)], colour: RGBColor, out: &mut Vec<Prim>) {
+fn prism(l: &Layout, ring: &[(f64, f64)], colour: RGBColor, out: &mut Vec<Prim>) {
     if ring.len() < 3 {
         return;
     }
@@ -212,13 +212,13 @@ pub(super) fn prism(l: &Layout, ring: &[(f64, f64)], colour: RGBColor, out: &mut
 
 /// The depth bias that puts a line lying on the terrain in front of the
 /// quads it lies on (about one quad).
-pub(super) fn ground_bias(l: &Layout) -> f64 {
+fn ground_bias(l: &Layout) -> f64 {
     let [e, n] = l.world.extent();
     (e / l.mesh.nx as f64).hypot(n / l.mesh.ny as f64)
 }
 
 /// A circle of frame radius `r` (scaled per axis) around frame `(x, y)`.
-pub(super) fn ring_of_circle(x: f64, y: f64, r: f64, sides: usize) -> Vec<(f64, f64)> {
+fn ring_of_circle(x: f64, y: f64, r: f64, sides: usize) -> Vec<(f64, f64)> {
     (0..=sides)
         .map(|k| {
             let a = std::f64::consts::TAU * k as f64 / sides as f64;
@@ -236,7 +236,7 @@ pub(super) fn threat_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
 }
 
 /// Most zone wall edges in all; rings with more vertices are thinned.
-pub(super) const ZONE_EDGE_BUDGET: usize = 20_000;
+const ZONE_EDGE_BUDGET: usize = 20_000;
 
 pub(super) fn zone_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
     let zones = &s.front.problem.zones;
