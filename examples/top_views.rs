@@ -22,7 +22,7 @@ fn main() {
             .and_then(|s| s.problem(None, None))
             .unwrap_or_else(|e| panic!("{e}"));
         let mut outcomes = Vec::new();
-        for a in Algorithm::ALL {
+        for &a in Algorithm::ALL {
             for seed in 1.. {
                 let file = front_path(&dir, name, a, seed);
                 if !file.exists() {
@@ -42,7 +42,8 @@ fn main() {
             }
         }
         let present: Vec<Algorithm> = Algorithm::ALL
-            .into_iter()
+            .iter()
+            .copied()
             .filter(|a| outcomes.iter().any(|o| o.algorithm == *a))
             .collect();
         let mine: Vec<&Outcome> = outcomes.iter().collect();

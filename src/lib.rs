@@ -18,6 +18,7 @@ pub mod frames;
 pub mod front;
 pub mod geo;
 pub mod metrics;
+pub mod objective;
 pub mod optim;
 pub mod outputs;
 pub mod params;

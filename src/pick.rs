@@ -161,14 +161,10 @@ impl Pick {
     /// The line a command prints about the solution it picked, once its
     /// work has succeeded.
     pub fn describe(&self, front: &FrontFile, i: usize) -> String {
-        let c = front.solutions[i].objectives;
         format!(
-            "picked solution {i} of {} ({self}): F1 {:.4}  F2 {:.4}  F3 {:.4}  F4 {:.4}",
+            "picked solution {i} of {} ({self}): {}",
             front.solutions.len(),
-            c[0],
-            c[1],
-            c[2],
-            c[3]
+            crate::objective::describe(&front.solutions[i].objectives, "  ")
         )
     }
 }

@@ -77,3 +77,12 @@ pub enum Georef {
     /// was resampled `spacing` metres apart.
     Geo { origin: Origin, spacing: f64 },
 }
+
+/// A vertical cylinder of infinite height.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Threat {
+    pub x: f64,
+    pub y: f64,
+    pub radius: f64,
+}

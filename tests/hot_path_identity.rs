@@ -11,6 +11,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 use nmopso::fastmath::sin_cos;
+use nmopso::objective;
 use nmopso::optim::stream;
 use nmopso::path::{Bounds, Encoding, NavEncoding, Point};
 use nmopso::problem::{
@@ -91,7 +92,13 @@ fn reference(problem: &Problem, nodes: &[Point]) -> [f64; 4] {
     {
         f3 = f64::INFINITY;
     }
-    [f1, f2, f3, smoothness_cost(&abs)]
+    let f = [f1, f2, f3, smoothness_cost(&abs)];
+    // The objective set, each evaluated on its own, gives the same bits
+    // (before the segments check, which is the problem's, not an objective's).
+    let each = objective::evaluate_each(&problem.inputs(nodes, &abs));
+    let nodes_only = [f1, f2, altitude_cost(nodes.iter().map(|p| p[2]), h_min, h_max), f[3]];
+    assert_eq!(bits(each), bits(nodes_only), "the objective set differs");
+    f
 }
 
 /// The chain as it was written with nalgebra before the hand-written product,

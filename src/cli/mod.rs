@@ -103,7 +103,7 @@ fn parse_algorithm(s: &str) -> std::result::Result<Algorithm, String> {
     Algorithm::from_name(s).ok_or_else(|| {
         format!(
             "`{s}`: unknown algorithm; valid: {}",
-            Algorithm::ALL.map(Algorithm::name).join(", ")
+            Algorithm::names()
         )
     })
 }
@@ -244,8 +244,7 @@ pub fn summary(
          {:<12}{:>10}{:>10}{:>10}{:>10}\n",
         params.particles, params.iterations, metrics.size, "objective", "min", "max", "mean", "std"
     );
-    let names = ["F1 length", "F2 threat", "F3 altitude", "F4 smooth"];
-    for (name, o) in names.iter().zip(&metrics.objectives) {
+    for (name, o) in nmopso::objective::labels().iter().zip(&metrics.objectives) {
         s += &format!(
             "{name:<12}{:>10.4}{:>10.4}{:>10.4}{:>10.4}\n",
             o.min, o.max, o.mean, o.std

@@ -11,6 +11,7 @@ use super::{Algorithm, Budget, CHECKPOINTS, Outcome};
 use crate::metrics::{self, HV_REFERENCE, SD_DIVISIONS};
 use crate::optim::baseline::weighted_sum;
 use crate::pareto::dominates;
+use crate::objective;
 use crate::problem::Objectives;
 use std::fmt::Write;
 
@@ -401,7 +402,8 @@ fn write_hypervolume_row(s: &mut String, x: &Summary, nm: Option<f64>) {
 /// NMOPSO and the single-objective algorithms that were run, in table order.
 fn single_objective_columns(per_scenario: &[Vec<Summary>]) -> Vec<Algorithm> {
     Algorithm::ALL
-        .into_iter()
+        .iter()
+        .copied()
         .filter(|a| *a == Algorithm::Nmopso || !a.multi_objective())
         .filter(|a| {
             per_scenario
@@ -422,10 +424,12 @@ fn write_single_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<
         s,
         "## Comparison with single-objective algorithms (the paper's first table)\n"
     );
+    let sum: Vec<&str> = objective::keys().collect();
     let _ = writeln!(
         s,
         "Objectives of each algorithm's best path (for NMOPSO: the member of its front with the \
-         smallest F = F1 + F2 + F3 + F4), mean ± std over the feasible runs.\n"
+         smallest F = {}), mean ± std over the feasible runs.\n",
+        sum.join(" + ")
     );
     let _ = write!(s, "| Scen. | Objective |");
     for a in &singles {
@@ -437,7 +441,7 @@ fn write_single_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<
     }
     let _ = writeln!(s);
     for (name, sums) in h.scenarios.iter().zip(per_scenario) {
-        for (i, obj) in ["F1", "F2", "F3", "F4", "F"].iter().enumerate() {
+        for (i, obj) in objective::keys().chain(["F"]).enumerate() {
             let _ = write!(s, "| {} | {obj} |", if i == 0 { name.as_str() } else { "" });
             for a in &singles {
                 let cell = sums
@@ -470,13 +474,14 @@ fn write_multi_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<S
         "Per-front max, min, mean and std of each objective, and s_d (M = 7), each averaged over the feasible runs (± std over them).\n"
     );
     let _ = write!(s, "| Scen. | Alg. |");
-    for f in ["F1", "F2", "F3", "F4"] {
+    let m = objective::SET.len();
+    for f in objective::keys() {
         for k in ["max", "min", "mean", "std"] {
             let _ = write!(s, " {f} {k} |");
         }
     }
     let _ = writeln!(s, " s_d |");
-    let _ = writeln!(s, "|{}", " --- |".repeat(19));
+    let _ = writeln!(s, "|{}", " --- |".repeat(3 + 4 * m));
     for (name, sums) in h.scenarios.iter().zip(per_scenario) {
         for (j, x) in sums
             .iter()
@@ -490,10 +495,10 @@ fn write_multi_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<S
                 x.algorithm.label()
             );
             if x.feasible == 0 {
-                let _ = writeln!(s, "{} no feasible path |", " - |".repeat(16));
+                let _ = writeln!(s, "{} no feasible path |", " - |".repeat(4 * m));
                 continue;
             }
-            for i in 0..4 {
+            for i in 0..m {
                 for k in 0..4 {
                     let _ = write!(s, " {} |", pm(&x.stat(i, k)));
                 }

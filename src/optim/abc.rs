@@ -16,6 +16,8 @@ use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, random_position, scores,
     violations,
 };
+use super::algorithm::{Spec, to_settings};
+use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::pareto::{cumulative, roulette};
@@ -166,6 +168,62 @@ impl Optimizer for Abc<'_> {
     }
 
     best_path_accessors!();
+}
+
+/// ABC in the registry ([`super::Algorithm`]).
+pub struct AbcSpec;
+
+impl AbcSpec {
+    /// Its settings at the shared `p`.
+    fn params(&self, p: &Params) -> AbcParams {
+        AbcParams {
+            colony: self.population(p),
+            init_attempts: p.init_attempts,
+            ..AbcParams::default()
+        }
+    }
+}
+
+impl Spec for AbcSpec {
+    fn name(&self) -> &'static str {
+        "abc"
+    }
+
+    fn label(&self) -> &'static str {
+        "ABC"
+    }
+
+    fn multi_objective(&self) -> bool {
+        false
+    }
+
+    fn navigation(&self) -> bool {
+        false
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    /// Its colony (employed and onlooker bees), at least 4.
+    fn population(&self, p: &Params) -> usize {
+        p.population.unwrap_or(p.particles).max(4)
+    }
+
+    /// A cycle calls the cost of every bee; the start, of the food sources
+    /// (half the colony).
+    fn calls(&self, p: &Params) -> (f64, f64) {
+        let colony = self.params(p).colony;
+        (colony as f64, (colony / 2) as f64)
+    }
+
+    fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {
+        to_settings(&self.params(p))
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(Abc::new(eval, self.params(p), seed))
+    }
 }
 
 #[cfg(test)]

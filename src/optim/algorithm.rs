@@ -3,18 +3,7 @@
 //! shared [`Params`], how the budgets are made equal, and
 //! [`run_algorithm`], the one way every command runs an optimiser.
 
-use super::abc::{Abc, AbcParams};
-use super::de::{De, DeParams};
-use super::ga::{Ga, GaParams};
-use super::lattice::Lattice;
-use super::mopso::{self, Mopso, MopsoParams};
-use super::nmopso::Variant;
-use super::nsga2::{Nsga2, Nsga2Params};
-use super::pesa2::{Pesa2, Pesa2Params};
-use super::pso::{Pso, PsoParams};
-use super::qpso::{Qpso, QpsoParams};
-use super::theta_pso::ThetaPso;
-use super::{Evaluator, Nmopso, Optimizer};
+use super::{Evaluator, Optimizer};
 use crate::cartesian::CartesianEncoding;
 use crate::params::{Mutation, Params};
 use crate::pareto::Member;
@@ -24,160 +13,172 @@ use crate::run::{AlgorithmRun, Budget, IterationStatus, Plan, RunResult};
 use crate::{Error, Result};
 use serde_json::{Map, Value};
 
-/// The algorithms of a comparison, in the order of the tables.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Algorithm {
-    Nmopso,
-    NmopsoPaper,
-    NmopsoNoMutation,
-    MopsoNav,
-    Mopso,
-    Nsga2,
-    Pesa2,
-    Pso,
-    Qpso,
-    ThetaPso,
-    Abc,
-    De,
-    Ga,
-    Lattice,
+/// What an algorithm declares of itself: its names, what it searches, the
+/// shared parameters its run depends on, its own settings derived from
+/// them, its cost per iteration and how it is built. Each algorithm's file
+/// holds its `Spec`; [`registry!`] below lists them.
+pub trait Spec: Sync {
+    /// The name on the command line, in front files and tables.
+    fn name(&self) -> &'static str;
+    /// The name the paper's tables use.
+    fn label(&self) -> &'static str;
+    /// Whether it searches for a Pareto front (else it minimises F = F1 + .. + F4).
+    fn multi_objective(&self) -> bool;
+    /// Whether it searches the navigation variables (else Cartesian waypoints).
+    fn navigation(&self) -> bool;
+    /// The keys of [`Params`], beyond [`COMMON`] and `population`, that
+    /// change its run.
+    fn parameters(&self) -> &'static [&'static str];
+    /// Whether a run depends on the parameter `name` (a key of [`Params`])
+    /// under the equal-evaluations budget.
+    fn uses(&self, name: &str) -> bool {
+        COMMON.contains(&name) || name == "population" || self.parameters().contains(&name)
+    }
+    /// Its population at `p`: `population` if given, else `particles`.
+    fn population(&self, p: &Params) -> usize {
+        p.population.unwrap_or(p.particles)
+    }
+    /// Its own settings at `p`, as the front file records them.
+    fn settings(&self, p: &Params) -> Map<String, Value>;
+    /// Cost-function calls of one iteration (on average) and of initialisation.
+    fn calls(&self, p: &Params) -> (f64, f64) {
+        let n = self.population(p) as f64;
+        (n, n)
+    }
+    /// Iterations and evaluation cap under `budget`: NMOPSO's iterations,
+    /// or as many iterations as NMOPSO's calls pay for, capped at them.
+    fn plan(&self, p: &Params, budget: Budget) -> Plan {
+        equal_plan(self.calls(p), p, budget)
+    }
+    /// The optimiser over `eval` at `p`.
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a>;
+}
+
+/// The plan of an algorithm that calls the cost `per_iteration` times an
+/// iteration (on average) and `init` times to start: NMOPSO's iterations
+/// under [`Budget::Iterations`]; under [`Budget::Evaluations`], as many
+/// iterations as NMOPSO's calls pay for, capped at them.
+pub fn equal_plan((per_iteration, init): (f64, f64), p: &Params, budget: Budget) -> Plan {
+    let target = nmopso_evaluations(p);
+    match budget {
+        Budget::Iterations => Plan {
+            iterations: p.iterations,
+            max_evaluations: u64::MAX,
+            expected_evaluations: (init + per_iteration * p.iterations as f64).round() as u64,
+        },
+        Budget::Evaluations => Plan {
+            iterations: ((target as f64 - init).max(0.0) / per_iteration.max(1.0)).ceil()
+                as usize,
+            max_evaluations: target,
+            expected_evaluations: target,
+        },
+    }
+}
+
+/// The parameters every algorithm but the lattice depends on: its
+/// population, its start, the problem's nodes and the evaluation budget,
+/// which is NMOPSO's calls at these settings.
+pub const COMMON: [&str; 6] = [
+    "particles",
+    "iterations",
+    "mutation",
+    "mu",
+    "nodes",
+    "init_attempts",
+];
+
+/// A settings struct as the front file's map of the algorithm's own
+/// parameters.
+pub fn to_settings(settings: &impl serde::Serialize) -> Map<String, Value> {
+    match serde_json::to_value(settings) {
+        Ok(Value::Object(map)) => map,
+        _ => Map::new(),
+    }
+}
+
+/// The registry: each line an [`Algorithm`] variant and its [`Spec`], in
+/// the order of the tables. Adding an algorithm is its file and one line here.
+macro_rules! registry {
+    ($($variant:ident => $spec:expr,)*) => {
+        /// The algorithms of a comparison, in the order of the tables.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum Algorithm {
+            $($variant,)*
+        }
+
+        impl Algorithm {
+            /// Every algorithm, in the order of the tables.
+            pub const ALL: &[Algorithm] = &[$(Algorithm::$variant,)*];
+
+            /// What the algorithm declares of itself.
+            pub fn spec(self) -> &'static dyn Spec {
+                match self {
+                    $(Algorithm::$variant => &$spec,)*
+                }
+            }
+        }
+    };
+}
+
+registry! {
+    Nmopso => super::nmopso::spec::IMPROVED,
+    NmopsoPaper => super::nmopso::spec::PAPER,
+    NmopsoNoMutation => super::nmopso::spec::NO_MUTATION,
+    MopsoNav => super::mopso::NAV,
+    Mopso => super::mopso::CARTESIAN,
+    Nsga2 => super::nsga2::Nsga2Spec,
+    Pesa2 => super::pesa2::Pesa2Spec,
+    Pso => super::pso::PsoSpec,
+    Qpso => super::qpso::QpsoSpec,
+    ThetaPso => super::theta_pso::ThetaPsoSpec,
+    Abc => super::abc::AbcSpec,
+    De => super::de::DeSpec,
+    Ga => super::ga::GaSpec,
+    Lattice => super::lattice::LatticeSpec,
 }
 
 impl Algorithm {
-    pub const ALL: [Algorithm; 14] = [
-        Algorithm::Nmopso,
-        Algorithm::NmopsoPaper,
-        Algorithm::NmopsoNoMutation,
-        Algorithm::MopsoNav,
-        Algorithm::Mopso,
-        Algorithm::Nsga2,
-        Algorithm::Pesa2,
-        Algorithm::Pso,
-        Algorithm::Qpso,
-        Algorithm::ThetaPso,
-        Algorithm::Abc,
-        Algorithm::De,
-        Algorithm::Ga,
-        Algorithm::Lattice,
-    ];
-
     /// The name on the command line, in front files and tables.
     pub fn name(self) -> &'static str {
-        match self {
-            Algorithm::Nmopso => "nmopso",
-            Algorithm::NmopsoPaper => "nmopso-paper",
-            Algorithm::NmopsoNoMutation => "nmopso-no-mutation",
-            Algorithm::MopsoNav => "mopso-nav",
-            Algorithm::Mopso => "mopso",
-            Algorithm::Nsga2 => "nsga2",
-            Algorithm::Pesa2 => "pesa2",
-            Algorithm::Pso => "pso",
-            Algorithm::Qpso => "qpso",
-            Algorithm::ThetaPso => "theta-pso",
-            Algorithm::Abc => "abc",
-            Algorithm::De => "de",
-            Algorithm::Ga => "ga",
-            Algorithm::Lattice => "lattice",
-        }
+        self.spec().name()
     }
 
     /// The name the paper's tables use.
     pub fn label(self) -> &'static str {
-        match self {
-            Algorithm::Nmopso => "NMOPSO",
-            Algorithm::NmopsoPaper => "NMOPSO (paper)",
-            Algorithm::NmopsoNoMutation => "NMOPSO w/o mutation",
-            Algorithm::MopsoNav => "MOPSO (nav)",
-            Algorithm::Mopso => "MOPSO",
-            Algorithm::Nsga2 => "NSGA-II",
-            Algorithm::Pesa2 => "PESA-II",
-            Algorithm::Pso => "PSO",
-            Algorithm::Qpso => "QPSO",
-            Algorithm::ThetaPso => "θ-PSO",
-            Algorithm::Abc => "ABC",
-            Algorithm::De => "DE",
-            Algorithm::Ga => "GA",
-            Algorithm::Lattice => "Lattice A*",
-        }
+        self.spec().label()
     }
 
     /// Whether it searches for a Pareto front (else it minimises F = F1 + .. + F4).
     pub fn multi_objective(self) -> bool {
-        matches!(
-            self,
-            Algorithm::Nmopso
-                | Algorithm::NmopsoPaper
-                | Algorithm::NmopsoNoMutation
-                | Algorithm::MopsoNav
-                | Algorithm::Mopso
-                | Algorithm::Nsga2
-                | Algorithm::Pesa2
-        )
+        self.spec().multi_objective()
     }
 
     /// Whether it searches the navigation variables (else Cartesian waypoints).
     pub fn navigation(self) -> bool {
-        matches!(
-            self,
-            Algorithm::Nmopso
-                | Algorithm::NmopsoPaper
-                | Algorithm::NmopsoNoMutation
-                | Algorithm::MopsoNav
-                | Algorithm::Lattice
-        )
+        self.spec().navigation()
     }
 
     /// Whether a run of this algorithm depends on the parameter `name` (a
     /// key of [`Params`]) under the equal-evaluations budget. A sweep runs
     /// each algorithm once per distinct set of the parameters it uses.
     pub fn uses(self, name: &str) -> bool {
-        // Every algorithm: its population, its start, the problem's nodes and
-        // the evaluation budget, which is NMOPSO's calls at these settings.
-        const COMMON: [&str; 6] = [
-            "particles",
-            "iterations",
-            "mutation",
-            "mu",
-            "nodes",
-            "init_attempts",
-        ];
-        const PSO: [&str; 5] = ["w", "w_damp", "c1", "c2", "velocity_limit"];
-        const ARCHIVE: [&str; 2] = ["repository", "grid_divisions"];
-        const CHAIN: [&str; 2] = ["theta_max", "psi_max"];
-        if self == Algorithm::Lattice {
-            return name == "nodes" || CHAIN.contains(&name);
-        }
-        if COMMON.contains(&name) {
-            return true;
-        }
-        if name == "population" {
-            return !matches!(
-                self,
-                Algorithm::Nmopso | Algorithm::NmopsoPaper | Algorithm::NmopsoNoMutation
-            );
-        }
-        match self {
-            Algorithm::Nmopso | Algorithm::NmopsoPaper | Algorithm::NmopsoNoMutation => true,
-            Algorithm::MopsoNav => ARCHIVE.contains(&name) || CHAIN.contains(&name),
-            Algorithm::Mopso | Algorithm::Pesa2 => ARCHIVE.contains(&name),
-            Algorithm::Pso | Algorithm::ThetaPso => PSO.contains(&name),
-            Algorithm::Nsga2
-            | Algorithm::Qpso
-            | Algorithm::Abc
-            | Algorithm::De
-            | Algorithm::Ga
-            | Algorithm::Lattice => false,
-        }
+        self.spec().uses(name)
     }
 
     /// The iterations and evaluation cap of this algorithm at `params` under `budget`.
     pub fn plan(self, params: &Params, budget: Budget) -> Plan {
-        Settings::new(params).plan(self, params, budget)
+        self.spec().plan(params, budget)
     }
 
     /// Parse a name as written by [`Algorithm::name`].
     pub fn from_name(name: &str) -> Option<Algorithm> {
-        Algorithm::ALL.into_iter().find(|a| a.name() == name)
+        Algorithm::ALL.iter().copied().find(|a| a.name() == name)
+    }
+
+    /// Every name, comma-separated, in table order.
+    pub fn names() -> String {
+        let names: Vec<&str> = Algorithm::ALL.iter().map(|a| a.name()).collect();
+        names.join(", ")
     }
 
     /// Parse `all` or a comma-separated list; unknown names are an error
@@ -193,10 +194,7 @@ impl Algorithm {
                     "command line",
                     "--algorithms",
                     format!("`{name}`"),
-                    format!(
-                        "unknown algorithm; valid: all, {}",
-                        Algorithm::ALL.map(Algorithm::name).join(", ")
-                    ),
+                    format!("unknown algorithm; valid: all, {}", Algorithm::names()),
                 )
             })?;
             if !out.contains(&a) {
@@ -205,6 +203,19 @@ impl Algorithm {
         }
         out.sort();
         Ok(out)
+    }
+
+    /// The algorithm's own parameters, for the front file: its settings,
+    /// and the chain's limits when it searches navigation variables.
+    pub fn record(self, p: &Params) -> Map<String, Value> {
+        let mut map = self.spec().settings(p);
+        // The node count is the problem's; the front file records it once.
+        map.remove("nodes");
+        if self.navigation() {
+            map.insert("theta_max".into(), p.theta_max.into());
+            map.insert("psi_max".into(), p.psi_max.into());
+        }
+        map
     }
 }
 
@@ -253,9 +264,8 @@ pub fn run_algorithm(
     budget: Budget,
     observe: impl FnMut(&IterationStatus, &[Member]),
 ) -> Result<AlgorithmRun> {
-    let settings = Settings::new(params);
-    let plan = settings.plan(algorithm, params, budget);
-    let mut opt = settings.build(algorithm, eval, params, seed);
+    let plan = algorithm.plan(params, budget);
+    let mut opt = algorithm.spec().build(eval, params, seed);
     let clock = std::time::Instant::now();
     let (run, infeasible) =
         match super::run_with(opt.as_mut(), plan.iterations, plan.max_evaluations, observe) {
@@ -276,226 +286,14 @@ pub fn run_algorithm(
     Ok(AlgorithmRun {
         run,
         plan,
-        settings: settings.record(algorithm, params),
+        settings: algorithm.record(params),
         infeasible,
     })
 }
 
-/// NSGA-II's population when `population` is not given: pymoo's setting
-/// in the comparison the issue measured (pymoo 0.6 `NSGA2(pop_size=50)`),
-/// which is better than 100 at this budget (docs/RESULTS.md).
-pub const NSGA2_POPULATION: usize = 50;
-
-/// The population of the baseline `a` at `p`: `population` if given, else
-/// `particles` (NSGA-II: [`NSGA2_POPULATION`], or `particles` if fewer);
-/// NMOPSO's is `particles`.
-/// ABC's is its colony (employed and onlooker bees), at least 4 as DE's;
-/// GA's at least 2.
+/// The population of `a` at `p` ([`Spec::population`]).
 pub fn population(a: Algorithm, p: &Params) -> usize {
-    match (a, p.population) {
-        (Algorithm::Nmopso | Algorithm::NmopsoPaper | Algorithm::NmopsoNoMutation, _) => {
-            p.particles
-        }
-        (Algorithm::Abc | Algorithm::De, n) => n.unwrap_or(p.particles).max(4),
-        (Algorithm::Ga, n) => n.unwrap_or(p.particles).max(2),
-        (_, Some(n)) => n,
-        (Algorithm::Nsga2, None) => NSGA2_POPULATION.min(p.particles),
-        (_, None) => p.particles,
-    }
-}
-
-/// The parameters of every baseline from the shared ones: population
-/// [`population`], archive `repository`, `init_attempts`; the rest are each
-/// algorithm's published defaults.
-struct Settings {
-    mopso: MopsoParams,
-    nsga2: Nsga2Params,
-    pesa2: Pesa2Params,
-    pso: PsoParams,
-    qpso: QpsoParams,
-    abc: AbcParams,
-    de: DeParams,
-    ga: GaParams,
-}
-
-impl Settings {
-    fn new(p: &Params) -> Settings {
-        let (n, attempts) = (p.population.unwrap_or(p.particles), p.init_attempts);
-        let size = |a| population(a, p);
-        Settings {
-            mopso: MopsoParams {
-                particles: n,
-                repository: p.repository,
-                grid_divisions: p.grid_divisions,
-                init_attempts: attempts,
-                ..MopsoParams::default()
-            },
-            nsga2: Nsga2Params {
-                population: size(Algorithm::Nsga2),
-                init_attempts: attempts,
-                ..Nsga2Params::default()
-            },
-            pesa2: Pesa2Params {
-                internal: n,
-                archive: p.repository,
-                grid_divisions: p.grid_divisions,
-                init_attempts: attempts,
-                ..Pesa2Params::default()
-            },
-            pso: PsoParams {
-                particles: n,
-                w: p.w,
-                w_damp: p.w_damp,
-                c1: p.c1,
-                c2: p.c2,
-                velocity_limit: p.velocity_limit,
-                init_attempts: attempts,
-            },
-            qpso: QpsoParams {
-                particles: n,
-                init_attempts: attempts,
-                ..QpsoParams::default()
-            },
-            abc: AbcParams {
-                colony: size(Algorithm::Abc),
-                init_attempts: attempts,
-                ..AbcParams::default()
-            },
-            de: DeParams {
-                population: size(Algorithm::De),
-                init_attempts: attempts,
-                ..DeParams::default()
-            },
-            ga: GaParams {
-                population: size(Algorithm::Ga),
-                init_attempts: attempts,
-                ..GaParams::default()
-            },
-        }
-    }
-
-    /// The algorithm's own parameters, for the front file: its settings,
-    /// and the chain's limits when it searches navigation variables.
-    fn record(&self, a: Algorithm, p: &Params) -> Map<String, Value> {
-        let value = match a {
-            Algorithm::Nmopso | Algorithm::NmopsoPaper => serde_json::to_value(p),
-            Algorithm::NmopsoNoMutation => serde_json::to_value(Params {
-                mutation: Mutation::Off,
-                ..p.clone()
-            }),
-            Algorithm::MopsoNav | Algorithm::Mopso => serde_json::to_value(&self.mopso),
-            Algorithm::Nsga2 => serde_json::to_value(&self.nsga2),
-            Algorithm::Pesa2 => serde_json::to_value(&self.pesa2),
-            Algorithm::Pso | Algorithm::ThetaPso => serde_json::to_value(&self.pso),
-            Algorithm::Qpso => serde_json::to_value(&self.qpso),
-            Algorithm::Abc => serde_json::to_value(&self.abc),
-            Algorithm::De => serde_json::to_value(&self.de),
-            Algorithm::Ga => serde_json::to_value(&self.ga),
-            Algorithm::Lattice => serde_json::to_value(Map::new()),
-        };
-        let mut map = match value {
-            Ok(Value::Object(map)) => map,
-            _ => Map::new(),
-        };
-        // The node count is the problem's; the front file records it once.
-        map.remove("nodes");
-        // NMOPSO's swarm is `particles`; the baselines' population is not its
-        // (GA, DE and NSGA-II keep their own `population` field).
-        if matches!(
-            a,
-            Algorithm::Nmopso | Algorithm::NmopsoPaper | Algorithm::NmopsoNoMutation
-        ) {
-            map.remove("population");
-        }
-        if a == Algorithm::Nmopso
-            && let Ok(v) = serde_json::to_value(Variant::IMPROVED)
-        {
-            map.insert("variant".into(), v);
-        }
-        if a.navigation() {
-            map.insert("theta_max".into(), p.theta_max.into());
-            map.insert("psi_max".into(), p.psi_max.into());
-        }
-        map
-    }
-
-    /// Cost-function calls of one iteration (on average) and of initialisation.
-    fn calls(&self, a: Algorithm, p: &Params) -> (f64, f64) {
-        let n = population(a, p) as f64;
-        match a {
-            Algorithm::MopsoNav | Algorithm::Mopso => {
-                (mopso::evaluations_per_iteration(&self.mopso), n)
-            }
-            Algorithm::Abc => (self.abc.colony as f64, (self.abc.colony / 2) as f64),
-            Algorithm::De => (self.de.population as f64, self.de.population as f64),
-            Algorithm::Ga => (self.ga.population as f64, self.ga.population as f64),
-            _ => (n, n),
-        }
-    }
-
-    /// Iterations and evaluation cap of `a` under `budget`.
-    fn plan(&self, a: Algorithm, p: &Params, budget: Budget) -> Plan {
-        let (per_iteration, init) = self.calls(a, p);
-        let target = nmopso_evaluations(p);
-        match (budget, a) {
-            // One search, no iterations; its cost is what it reports.
-            (_, Algorithm::Lattice) => Plan {
-                iterations: 0,
-                max_evaluations: u64::MAX,
-                expected_evaluations: 0,
-            },
-            (Budget::Iterations, _)
-            | (Budget::Evaluations, Algorithm::Nmopso | Algorithm::NmopsoPaper) => Plan {
-                iterations: p.iterations,
-                max_evaluations: u64::MAX,
-                expected_evaluations: if matches!(a, Algorithm::Nmopso | Algorithm::NmopsoPaper) {
-                    target
-                } else {
-                    (init + per_iteration * p.iterations as f64).round() as u64
-                },
-            },
-            (Budget::Evaluations, _) => Plan {
-                iterations: ((target as f64 - init).max(0.0) / per_iteration.max(1.0)).ceil()
-                    as usize,
-                max_evaluations: target,
-                expected_evaluations: target,
-            },
-        }
-    }
-
-    fn build<'a>(
-        &self,
-        a: Algorithm,
-        eval: Evaluator<'a>,
-        p: &Params,
-        seed: u64,
-    ) -> Box<dyn Optimizer + 'a> {
-        match a {
-            Algorithm::Nmopso => Box::new(Nmopso::with_variant(eval, p, Variant::IMPROVED, seed)),
-            Algorithm::NmopsoPaper => Box::new(Nmopso::new(eval, p, seed)),
-            Algorithm::NmopsoNoMutation => Box::new(Nmopso::new(
-                eval,
-                &Params {
-                    mutation: Mutation::Off,
-                    ..p.clone()
-                },
-                seed,
-            )),
-            Algorithm::MopsoNav => {
-                Box::new(Mopso::new(eval, "mopso-nav", self.mopso.clone(), seed))
-            }
-            Algorithm::Mopso => Box::new(Mopso::new(eval, "mopso", self.mopso.clone(), seed)),
-            Algorithm::Nsga2 => Box::new(Nsga2::new(eval, self.nsga2.clone(), seed)),
-            Algorithm::Pesa2 => Box::new(Pesa2::new(eval, self.pesa2.clone(), seed)),
-            Algorithm::Pso => Box::new(Pso::new(eval, self.pso.clone(), seed)),
-            Algorithm::Qpso => Box::new(Qpso::new(eval, self.qpso.clone(), seed)),
-            Algorithm::ThetaPso => Box::new(ThetaPso::new(eval, self.pso.clone(), seed)),
-            Algorithm::Abc => Box::new(Abc::new(eval, self.abc.clone(), seed)),
-            Algorithm::De => Box::new(De::new(eval, self.de.clone(), seed)),
-            Algorithm::Ga => Box::new(Ga::new(eval, self.ga.clone(), seed)),
-            Algorithm::Lattice => Box::new(Lattice::new(eval, p)),
-        }
-    }
+    a.spec().population(p)
 }
 
 #[cfg(test)]
@@ -526,22 +324,21 @@ mod tests {
             iterations: 3,
             ..Params::default()
         };
-        let s = Settings::new(&p);
         // NMOPSO keeps its 3 iterations; PSO gets ceil((53 - 10) / 10) = 5.
         assert_eq!(
-            s.plan(Algorithm::Nmopso, &p, Budget::Evaluations)
+            Algorithm::Nmopso.plan(&p, Budget::Evaluations)
                 .iterations,
             3
         );
-        let pso = s.plan(Algorithm::Pso, &p, Budget::Evaluations);
+        let pso = Algorithm::Pso.plan(&p, Budget::Evaluations);
         assert_eq!((pso.iterations, pso.max_evaluations), (5, 53));
         // ABC starts with 5 sources, then 10 calls a cycle: ceil(48 / 10) = 5.
         assert_eq!(
-            s.plan(Algorithm::Abc, &p, Budget::Evaluations).iterations,
+            Algorithm::Abc.plan(&p, Budget::Evaluations).iterations,
             5
         );
         // Equal iterations: everyone 3, no cap.
-        let it = s.plan(Algorithm::Nsga2, &p, Budget::Iterations);
+        let it = Algorithm::Nsga2.plan(&p, Budget::Iterations);
         assert_eq!((it.iterations, it.max_evaluations), (3, u64::MAX));
     }
 
@@ -567,7 +364,7 @@ mod tests {
         let Value::Object(defaults) = serde_json::to_value(&base).unwrap() else {
             panic!("params are an object")
         };
-        for a in Algorithm::ALL {
+        for &a in Algorithm::ALL {
             for (name, value) in &defaults {
                 let changed = match value {
                     Value::String(_) => Value::from("off"),
@@ -577,10 +374,8 @@ mod tests {
                 let mut map = defaults.clone();
                 map.insert(name.clone(), changed);
                 let other: Params = serde_json::from_value(Value::Object(map)).unwrap();
-                let (s0, s1) = (Settings::new(&base), Settings::new(&other));
-                let differs = s0.record(a, &base) != s1.record(a, &other)
-                    || s0.plan(a, &base, Budget::Evaluations)
-                        != s1.plan(a, &other, Budget::Evaluations);
+                let differs = a.record(&base) != a.record(&other)
+                    || a.plan(&base, Budget::Evaluations) != a.plan(&other, Budget::Evaluations);
                 assert_eq!(a.uses(name), differs, "{} and {name}", a.name());
             }
         }

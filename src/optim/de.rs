@@ -10,6 +10,8 @@ use super::baseline::best_path_accessors;
 use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
 };
+use super::algorithm::{Spec, to_settings};
+use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use rand::Rng;
@@ -153,6 +155,55 @@ impl Optimizer for De<'_> {
     }
 
     best_path_accessors!();
+}
+
+/// DE in the registry ([`super::Algorithm`]).
+pub struct DeSpec;
+
+impl DeSpec {
+    /// Its settings at the shared `p`.
+    fn params(&self, p: &Params) -> DeParams {
+        DeParams {
+            population: self.population(p),
+            init_attempts: p.init_attempts,
+            ..DeParams::default()
+        }
+    }
+}
+
+impl Spec for DeSpec {
+    fn name(&self) -> &'static str {
+        "de"
+    }
+
+    fn label(&self) -> &'static str {
+        "DE"
+    }
+
+    fn multi_objective(&self) -> bool {
+        false
+    }
+
+    fn navigation(&self) -> bool {
+        false
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    /// At least 4: a mutant needs three others.
+    fn population(&self, p: &Params) -> usize {
+        p.population.unwrap_or(p.particles).max(4)
+    }
+
+    fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {
+        to_settings(&self.params(p))
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(De::new(eval, self.params(p), seed))
+    }
 }
 
 #[cfg(test)]

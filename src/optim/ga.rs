@@ -12,6 +12,8 @@ use super::baseline::best_path_accessors;
 use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, tournament, violations,
 };
+use super::algorithm::{Spec, to_settings};
+use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use rand::Rng;
@@ -156,6 +158,55 @@ impl Optimizer for Ga<'_> {
     }
 
     best_path_accessors!();
+}
+
+/// GA in the registry ([`super::Algorithm`]).
+pub struct GaSpec;
+
+impl GaSpec {
+    /// Its settings at the shared `p`.
+    fn params(&self, p: &Params) -> GaParams {
+        GaParams {
+            population: self.population(p),
+            init_attempts: p.init_attempts,
+            ..GaParams::default()
+        }
+    }
+}
+
+impl Spec for GaSpec {
+    fn name(&self) -> &'static str {
+        "ga"
+    }
+
+    fn label(&self) -> &'static str {
+        "GA"
+    }
+
+    fn multi_objective(&self) -> bool {
+        false
+    }
+
+    fn navigation(&self) -> bool {
+        false
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    /// At least 2: a crossover needs two parents.
+    fn population(&self, p: &Params) -> usize {
+        p.population.unwrap_or(p.particles).max(2)
+    }
+
+    fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {
+        to_settings(&self.params(p))
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(Ga::new(eval, self.params(p), seed))
+    }
 }
 
 #[cfg(test)]

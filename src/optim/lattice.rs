@@ -3,6 +3,9 @@
 //! [`crate::corridor::search`] once and keeps the shortest feasible fitted
 //! path (least F1), a single-objective answer; it has no iterations.
 
+use super::algorithm::Spec;
+use crate::run::{Budget, Plan};
+use serde_json::{Map, Value};
 use super::{Evaluator, Optimizer};
 use crate::corridor;
 use crate::params::Params;
@@ -77,5 +80,53 @@ impl Optimizer for Lattice<'_> {
 
     fn evaluations(&self) -> u64 {
         self.evaluations
+    }
+}
+
+/// The lattice search in the registry ([`super::Algorithm`]): one search,
+/// no iterations, no settings of its own; it depends on the nodes and the
+/// chain's limits only.
+pub struct LatticeSpec;
+
+impl Spec for LatticeSpec {
+    fn name(&self) -> &'static str {
+        "lattice"
+    }
+
+    fn label(&self) -> &'static str {
+        "Lattice A*"
+    }
+
+    fn multi_objective(&self) -> bool {
+        false
+    }
+
+    fn navigation(&self) -> bool {
+        true
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        &["nodes", "theta_max", "psi_max"]
+    }
+
+    fn uses(&self, name: &str) -> bool {
+        self.parameters().contains(&name)
+    }
+
+    fn settings(&self, _: &Params) -> Map<String, Value> {
+        Map::new()
+    }
+
+    /// One search, no iterations; its cost is what it reports.
+    fn plan(&self, _: &Params, _: Budget) -> Plan {
+        Plan {
+            iterations: 0,
+            max_evaluations: u64::MAX,
+            expected_evaluations: 0,
+        }
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, _: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(Lattice::new(eval, p))
     }
 }

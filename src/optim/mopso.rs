@@ -14,6 +14,8 @@ use super::baseline::{
 };
 use super::nmopso::{keep_new, mutation_rate};
 use super::pso::{mirrored_move, velocity, velocity_limits};
+use super::algorithm::{Spec, to_settings};
+use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::pareto::{Member, Repository};
@@ -255,6 +257,71 @@ impl Optimizer for Mopso<'_> {
 
     fn evaluations(&self) -> u64 {
         self.evaluations
+    }
+}
+
+/// MOPSO in the registry ([`super::Algorithm`]): on Cartesian waypoints
+/// (`mopso`), or on the navigation variables (`mopso-nav`), where the
+/// chain's limits are its parameters too.
+pub struct MopsoSpec {
+    navigation: bool,
+}
+
+/// `mopso-nav`: MOPSO on the navigation variables.
+pub const NAV: MopsoSpec = MopsoSpec { navigation: true };
+/// `mopso`: MOPSO on Cartesian waypoints.
+pub const CARTESIAN: MopsoSpec = MopsoSpec { navigation: false };
+
+impl MopsoSpec {
+    /// Its settings at the shared `p`.
+    fn params(&self, p: &Params) -> MopsoParams {
+        MopsoParams {
+            particles: self.population(p),
+            repository: p.repository,
+            grid_divisions: p.grid_divisions,
+            init_attempts: p.init_attempts,
+            ..MopsoParams::default()
+        }
+    }
+}
+
+impl Spec for MopsoSpec {
+    fn name(&self) -> &'static str {
+        if self.navigation { "mopso-nav" } else { "mopso" }
+    }
+
+    fn label(&self) -> &'static str {
+        if self.navigation { "MOPSO (nav)" } else { "MOPSO" }
+    }
+
+    fn multi_objective(&self) -> bool {
+        true
+    }
+
+    fn navigation(&self) -> bool {
+        self.navigation
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        if self.navigation {
+            &["repository", "grid_divisions", "theta_max", "psi_max"]
+        } else {
+            &["repository", "grid_divisions"]
+        }
+    }
+
+    fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {
+        to_settings(&self.params(p))
+    }
+
+    /// A swarm's calls and its mutants' ([`evaluations_per_iteration`]).
+    fn calls(&self, p: &Params) -> (f64, f64) {
+        let params = self.params(p);
+        (evaluations_per_iteration(&params), params.particles as f64)
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(Mopso::new(eval, self.name(), self.params(p), seed))
     }
 }
 

@@ -790,5 +790,7 @@ impl Optimizer for Nmopso<'_> {
     }
 }
 
+pub mod spec;
+
 #[cfg(test)]
 mod tests;

@@ -15,6 +15,8 @@
 use super::baseline::{
     SHARED_STREAM, evaluate_scored, initial_population, polynomial_mutation, violations,
 };
+use super::algorithm::{Spec, to_settings};
+use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::pareto::{Member, dominates, feasible};
@@ -425,6 +427,61 @@ impl Optimizer for Nsga2<'_> {
 
     fn evaluations(&self) -> u64 {
         self.evaluations
+    }
+}
+
+/// NSGA-II's population when `population` is not given: pymoo's setting
+/// in the comparison the issue measured (pymoo 0.6 `NSGA2(pop_size=50)`),
+/// which is better than 100 at this budget (docs/RESULTS.md).
+pub const NSGA2_POPULATION: usize = 50;
+
+/// NSGA-II in the registry ([`super::Algorithm`]).
+pub struct Nsga2Spec;
+
+impl Nsga2Spec {
+    /// Its settings at the shared `p`.
+    fn params(&self, p: &Params) -> Nsga2Params {
+        Nsga2Params {
+            population: self.population(p),
+            init_attempts: p.init_attempts,
+            ..Nsga2Params::default()
+        }
+    }
+}
+
+impl Spec for Nsga2Spec {
+    fn name(&self) -> &'static str {
+        "nsga2"
+    }
+
+    fn label(&self) -> &'static str {
+        "NSGA-II"
+    }
+
+    fn multi_objective(&self) -> bool {
+        true
+    }
+
+    fn navigation(&self) -> bool {
+        false
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    /// `population` if given, else [`NSGA2_POPULATION`] (or `particles` if fewer).
+    fn population(&self, p: &Params) -> usize {
+        p.population
+            .unwrap_or(NSGA2_POPULATION.min(p.particles))
+    }
+
+    fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {
+        to_settings(&self.params(p))
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(Nsga2::new(eval, self.params(p), seed))
     }
 }
 

@@ -9,6 +9,8 @@
 use super::baseline::{
     ARCHIVE_STREAM, SHARED_STREAM, evaluate_all, initial_population, polynomial_mutation, sbx,
 };
+use super::algorithm::{Spec, to_settings};
+use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::pareto::{Cell, Grid, Member, group_by_cell, insert_non_dominated};
@@ -207,6 +209,52 @@ impl Optimizer for Pesa2<'_> {
 
     fn evaluations(&self) -> u64 {
         self.evaluations
+    }
+}
+
+/// PESA-II in the registry ([`super::Algorithm`]).
+pub struct Pesa2Spec;
+
+impl Pesa2Spec {
+    /// Its settings at the shared `p`.
+    fn params(&self, p: &Params) -> Pesa2Params {
+        Pesa2Params {
+            internal: self.population(p),
+            archive: p.repository,
+            grid_divisions: p.grid_divisions,
+            init_attempts: p.init_attempts,
+            ..Pesa2Params::default()
+        }
+    }
+}
+
+impl Spec for Pesa2Spec {
+    fn name(&self) -> &'static str {
+        "pesa2"
+    }
+
+    fn label(&self) -> &'static str {
+        "PESA-II"
+    }
+
+    fn multi_objective(&self) -> bool {
+        true
+    }
+
+    fn navigation(&self) -> bool {
+        false
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        &["repository", "grid_divisions"]
+    }
+
+    fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {
+        to_settings(&self.params(p))
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(Pesa2::new(eval, self.params(p), seed))
     }
 }
 

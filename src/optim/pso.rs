@@ -12,6 +12,8 @@ use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
 };
 use super::baseline::{best_path_accessors, update_personal_bests};
+use super::algorithm::{Spec, to_settings};
+use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::fastmath::clamp;
@@ -191,6 +193,54 @@ impl Optimizer for Pso<'_> {
     }
 
     best_path_accessors!();
+}
+
+/// PSO in the registry ([`super::Algorithm`]).
+pub struct PsoSpec;
+
+impl PsoSpec {
+    /// Its settings at the shared `p`.
+    pub(super) fn params(&self, p: &Params) -> PsoParams {
+        PsoParams {
+            particles: self.population(p),
+            w: p.w,
+            w_damp: p.w_damp,
+            c1: p.c1,
+            c2: p.c2,
+            velocity_limit: p.velocity_limit,
+            init_attempts: p.init_attempts,
+        }
+    }
+}
+
+impl Spec for PsoSpec {
+    fn name(&self) -> &'static str {
+        "pso"
+    }
+
+    fn label(&self) -> &'static str {
+        "PSO"
+    }
+
+    fn multi_objective(&self) -> bool {
+        false
+    }
+
+    fn navigation(&self) -> bool {
+        false
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        &["w", "w_damp", "c1", "c2", "velocity_limit"]
+    }
+
+    fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {
+        to_settings(&self.params(p))
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(Pso::new(eval, self.params(p), seed))
+    }
 }
 
 #[cfg(test)]

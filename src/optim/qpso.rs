@@ -11,6 +11,8 @@ use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
 };
 use super::baseline::{best_path_accessors, update_personal_bests};
+use super::algorithm::{Spec, to_settings};
+use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use rand::Rng;
@@ -146,6 +148,50 @@ impl Optimizer for Qpso<'_> {
     }
 
     best_path_accessors!();
+}
+
+/// QPSO in the registry ([`super::Algorithm`]).
+pub struct QpsoSpec;
+
+impl QpsoSpec {
+    /// Its settings at the shared `p`.
+    fn params(&self, p: &Params) -> QpsoParams {
+        QpsoParams {
+            particles: self.population(p),
+            init_attempts: p.init_attempts,
+            ..QpsoParams::default()
+        }
+    }
+}
+
+impl Spec for QpsoSpec {
+    fn name(&self) -> &'static str {
+        "qpso"
+    }
+
+    fn label(&self) -> &'static str {
+        "QPSO"
+    }
+
+    fn multi_objective(&self) -> bool {
+        false
+    }
+
+    fn navigation(&self) -> bool {
+        false
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {
+        to_settings(&self.params(p))
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(Qpso::new(eval, self.params(p), seed))
+    }
 }
 
 #[cfg(test)]

@@ -13,6 +13,9 @@ use super::baseline::{
 };
 use super::baseline::{best_path_accessors, update_personal_bests};
 use super::pso::{PsoParams, mirrored_move, velocity};
+use super::algorithm::{Spec, to_settings};
+use super::pso::PsoSpec;
+use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::problem::Objectives;
@@ -144,6 +147,39 @@ impl Optimizer for ThetaPso<'_> {
     }
 
     best_path_accessors!();
+}
+
+/// θ-PSO in the registry ([`super::Algorithm`]): PSO's settings on angles.
+pub struct ThetaPsoSpec;
+
+impl Spec for ThetaPsoSpec {
+    fn name(&self) -> &'static str {
+        "theta-pso"
+    }
+
+    fn label(&self) -> &'static str {
+        "θ-PSO"
+    }
+
+    fn multi_objective(&self) -> bool {
+        false
+    }
+
+    fn navigation(&self) -> bool {
+        false
+    }
+
+    fn parameters(&self) -> &'static [&'static str] {
+        PsoSpec.parameters()
+    }
+
+    fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {
+        to_settings(&PsoSpec.params(p))
+    }
+
+    fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
+        Box::new(ThetaPso::new(eval, PsoSpec.params(p), seed))
+    }
 }
 
 #[cfg(test)]

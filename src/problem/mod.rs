@@ -9,7 +9,15 @@ use crate::path::{NavEncoding, segment_limits};
 use crate::raster::Raster;
 use crate::terrain::Dem;
 use crate::types::Georef;
-pub use crate::types::{Bounds, Frame, Objectives, Point};
+pub use crate::objective::altitude::altitude_cost;
+pub use crate::objective::danger::{
+    distance_to_segment, threat_and_zone_cost, threat_cost,
+};
+pub use crate::objective::length::path_length_cost;
+pub use crate::objective::smoothness::{angle_between, smoothness_cost};
+use crate::objective::smoothness::{TURNS, add_turns, turn_arguments};
+use crate::objective::{Inputs, is_zero, norm, sub};
+pub use crate::types::{Bounds, Frame, Objectives, Point, Threat};
 use crate::zones::{Zone, ZoneSet};
 
 pub mod georef;
@@ -181,15 +189,6 @@ fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
     })
 }
 
-/// A vertical cylinder of infinite height.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Threat {
-    pub x: f64,
-    pub y: f64,
-    pub radius: f64,
-}
-
 /// A validated planning problem.
 #[derive(Debug, Clone)]
 pub struct Problem {
@@ -359,6 +358,21 @@ impl Problem {
         pub fn evaluate / evaluate_avx2(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) -> Objectives = objectives
     }
 
+    /// What the objectives read of the path `abs` through the interior
+    /// `nodes` and of this problem ([`crate::objective::evaluate_each`]).
+    pub fn inputs<'a>(&'a self, nodes: &'a [Point], abs: &'a [[f64; 3]]) -> Inputs<'a> {
+        Inputs {
+            abs,
+            nodes,
+            r_min: self.r_min,
+            threats: &self.threats,
+            zones: &self.zones,
+            uav_size: self.uav_size,
+            danger_distance: self.danger_distance,
+            band: self.bounds.h,
+        }
+    }
+
     /// [`Problem::evaluate`], for whichever instructions it is compiled.
     #[inline(always)]
     fn objectives(&self, nodes: &[Point], abs: &mut Vec<[f64; 3]>) -> Objectives {
@@ -474,260 +488,6 @@ fn length_and_smoothness(abs: &[[f64; 3]], r_min: f64) -> (f64, f64) {
         turns / (n as f64 * std::f64::consts::PI)
     };
     (f1, f4)
-}
-
-#[inline]
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-#[inline]
-fn norm(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-}
-
-/// F1, eq. (F1): `1 - |P_{n+1} - P_0| / sum |P_{j+1} - P_j|`, inf if any
-/// segment is shorter than `r_min`.
-pub fn path_length_cost(abs: &[[f64; 3]], r_min: f64) -> f64 {
-    let mut total = 0.0;
-    for w in abs.windows(2) {
-        let len = norm(sub(w[1], w[0]));
-        if len < r_min {
-            return f64::INFINITY;
-        }
-        total += len;
-    }
-    match (abs.first(), abs.last()) {
-        (Some(&a), Some(&b)) if total > 0.0 => 1.0 - norm(sub(b, a)) / total,
-        _ => 0.0,
-    }
-}
-
-/// Squared horizontal distance from `(cx, cy)` to the segment `a`-`b`.
-#[inline]
-fn distance_to_segment_squared(cx: f64, cy: f64, a: [f64; 3], b: [f64; 3]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let (px, py) = (cx - a[0], cy - a[1]);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        ((px * dx + py * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let (ex, ey) = (px - t * dx, py - t * dy);
-    ex * ex + ey * ey
-}
-
-/// Horizontal distance from `(cx, cy)` to the segment `a`-`b`.
-pub fn distance_to_segment(cx: f64, cy: f64, a: [f64; 3], b: [f64; 3]) -> f64 {
-    distance_to_segment_squared(cx, cy, a, b).sqrt()
-}
-
-/// F2, eqs. (F2, ColisionT), averaged over `K (n + 1)` segment-threat pairs.
-///
-/// Most segments are far from most threats, so a pair whose bounding boxes
-/// are farther apart than the danger zone is skipped before its distance is
-/// computed. The test is conservative (a margin of 1e-9 relative and 1e-6
-/// frame units, far above the rounding error of the distance for any map
-/// under 1e9 units): a skipped pair would have contributed 0, so the sum,
-/// taken pair by pair in threat order, is the same to the bit as without it.
-pub fn threat_cost(abs: &[[f64; 3]], threats: &[Threat], size: f64, danger: f64) -> f64 {
-    let segments = abs.len().saturating_sub(1);
-    if threats.is_empty() || segments == 0 {
-        return 0.0;
-    }
-    let mut sum = 0.0;
-    for t in threats {
-        if !cylinder_terms(abs, t, size, danger, &mut sum) {
-            return f64::INFINITY;
-        }
-    }
-    sum / (threats.len() * segments) as f64
-}
-
-/// Add the F2 terms of the cylinder `t` with every segment of `abs` to
-/// `sum`, segment by segment; false (and `sum` partial) if a segment enters
-/// its collision zone. The body of [`threat_cost`]'s loop, shared with the
-/// circle zones so a circle zone and the same cylinder as a threat give the
-/// same bits.
-#[inline(always)]
-fn cylinder_terms(abs: &[[f64; 3]], t: &Threat, size: f64, danger: f64, sum: &mut f64) -> bool {
-    let collide = size + t.radius;
-    let safe = collide + danger;
-    let reach = safe * (1.0 + 1e-9) + 1e-6;
-    let (x0, x1, y0, y1) = (t.x - reach, t.x + reach, t.y - reach, t.y + reach);
-    let Some((&first, rest)) = abs.split_first() else {
-        return true;
-    };
-    let mut previous = first;
-    for &b in rest {
-        let a = std::mem::replace(&mut previous, b);
-        if (a[0] < x0 && b[0] < x0)
-            || (a[0] > x1 && b[0] > x1)
-            || (a[1] < y0 && b[1] < y0)
-            || (a[1] > y1 && b[1] > y1)
-        {
-            continue;
-        }
-        // Compare squares first: no square root for a pair out of range.
-        let d2 = distance_to_segment_squared(t.x, t.y, a, b);
-        if d2 >= safe * safe {
-            continue;
-        }
-        if d2 <= collide * collide {
-            return false;
-        }
-        *sum += 1.0 - (d2.sqrt() - collide) / danger;
-    }
-    true
-}
-
-/// F2 with no-fly zones (SPEC section 1, "No-fly zones"): the threats' terms
-/// as in [`threat_cost`], then each zone's with every segment, averaged over
-/// `(K + Z) (n + 1)` pairs. A zone's term comes from `g`, the horizontal
-/// gap from the segment to it ([`Zone::gap`]): inf for `g <= D`,
-/// `1 - (g - D) / S` for `D < g < D + S`, 0 beyond. A circle zone's is
-/// computed as a threat's (`g = d - R`), so it equals that threat's to the
-/// bit. A polygon more than `D + S` away by bounding boxes (the same margin
-/// as [`threat_cost`]'s cull) is skipped: its term would be 0. With no
-/// zones this is [`threat_cost`], bit for bit.
-pub fn threat_and_zone_cost(
-    abs: &[[f64; 3]],
-    threats: &[Threat],
-    zones: &ZoneSet,
-    size: f64,
-    danger: f64,
-) -> f64 {
-    let segments = abs.len().saturating_sub(1);
-    if zones.is_empty() || segments == 0 {
-        return threat_cost(abs, threats, size, danger);
-    }
-    let mut sum = 0.0;
-    for t in threats {
-        if !cylinder_terms(abs, t, size, danger, &mut sum) {
-            return f64::INFINITY;
-        }
-    }
-    let safe = size + danger;
-    let reach = safe * (1.0 + 1e-9) + 1e-6;
-    for (zone, bbox) in zones.with_boxes() {
-        match *zone {
-            Zone::Circle { x, y, radius } => {
-                if !cylinder_terms(abs, &Threat { x, y, radius }, size, danger, &mut sum) {
-                    return f64::INFINITY;
-                }
-            }
-            Zone::Polygon { .. } => {
-                for w in abs.windows(2) {
-                    let (a, b) = (w[0], w[1]);
-                    if !bbox.near(a, b, reach) {
-                        continue;
-                    }
-                    let g = zone.gap(a, b);
-                    if g >= safe {
-                        continue;
-                    }
-                    if g <= size {
-                        return f64::INFINITY;
-                    }
-                    sum += 1.0 - (g - size) / danger;
-                }
-            }
-        }
-    }
-    sum / ((threats.len() + zones.len()) * segments) as f64
-}
-
-/// F3, eq. (F3): mean of `2 |h - h_mean| / (h_max - h_min)` over the interior
-/// heights above ground, inf if one is outside the band.
-pub fn altitude_cost(heights: impl ExactSizeIterator<Item = f64>, h_min: f64, h_max: f64) -> f64 {
-    let n = heights.len();
-    if n == 0 {
-        return 0.0;
-    }
-    let mean = 0.5 * (h_min + h_max);
-    let mut sum = 0.0;
-    for h in heights {
-        if !(h_min..=h_max).contains(&h) {
-            return f64::INFINITY;
-        }
-        sum += 2.0 * (h - mean).abs() / (h_max - h_min);
-    }
-    sum / n as f64
-}
-
-#[inline]
-fn is_zero(v: [f64; 3]) -> bool {
-    v == [0.0; 3]
-}
-
-/// Angle between two vectors, `atan2(|a x b|, a . b)`, in `[0, pi]`. The
-/// norm is `+0` or positive, so [`crate::fastmath::atan2_nonneg_y`] serves
-/// (within an ulp of std's atan2); F4's two paths both come here, so they
-/// agree to the bit. Always inlined: as a call it takes its arrays through
-/// memory, and its 16-byte loads of the caller's 8- and 16-byte stores
-/// miss store forwarding (F4 took 2.4x as long on christmas-4's front).
-#[inline(always)]
-pub fn angle_between(a: [f64; 3], b: [f64; 3]) -> f64 {
-    let (y, x) = turn_arguments(a, b);
-    crate::fastmath::atan2_nonneg_y(y, x)
-}
-
-/// `(|a x b|, a . b)`, the arguments of [`angle_between`]'s atan2.
-#[inline(always)]
-fn turn_arguments(a: [f64; 3], b: [f64; 3]) -> (f64, f64) {
-    let c = [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ];
-    (norm(c), a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
-}
-
-/// Turns gathered by [`length_and_smoothness`] for one batch of arctangents.
-const TURNS: usize = 16;
-
-/// `sum` plus the angles `atan2(ys[k], xs[k])`, added one by one in
-/// order: the same bits as adding [`angle_between`] of each pair in turn.
-#[inline(always)]
-fn add_turns(sum: f64, ys: &[f64], xs: &[f64]) -> f64 {
-    let mut angles = [0.0; TURNS];
-    let angles = &mut angles[..ys.len()];
-    crate::fastmath::atan2_nonneg_y_slice(ys, xs, angles);
-    angles.iter().fold(sum, |sum, a| sum + a)
-}
-
-/// F4, eq. (F4): mean of `|eta| / pi` over the interior points. A zero-length
-/// segment is skipped in favour of the nearest non-zero one before / after;
-/// where there is none, that point does not turn.
-pub fn smoothness_cost(abs: &[[f64; 3]]) -> f64 {
-    let n = abs.len().saturating_sub(2);
-    if n == 0 {
-        return 0.0;
-    }
-    let seg = |k: usize| sub(abs[k + 1], abs[k]);
-    let mut sum = 0.0;
-    // The last non-zero segment before point j, and the index of the first
-    // non-zero one from j on (n + 1: none); both only move forward, so the
-    // whole pass is linear in n however many segments are zero.
-    let mut incoming = None;
-    let mut next = 0;
-    for j in 1..=n {
-        let before = seg(j - 1);
-        if !is_zero(before) {
-            incoming = Some(before);
-        }
-        if next < j {
-            next = j;
-            while next <= n && is_zero(seg(next)) {
-                next += 1;
-            }
-        }
-        if let (Some(a), true) = (incoming, next <= n) {
-            sum += angle_between(a, seg(next));
-        }
-    }
-    sum / (n as f64 * std::f64::consts::PI)
 }
 
 /// Largest heading change and largest climb-angle change (degrees) at the

@@ -12,7 +12,7 @@
 //! the DejaVu Sans font embedded from `assets/fonts` (licence beside it).
 
 use crate::front::{FrontFile, check_writable, write_all_atomic};
-use crate::problem::{Frame, Terrain};
+use crate::problem::{Frame, Objectives, Terrain};
 use crate::{Error, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -40,7 +40,6 @@ const TOP_MARGINS: (u32, u32, u32, u32) = (80, 150, 50, 60);
 /// Where on the colour ramp flat ground sits.
 const FLAT_SHADE: f64 = 0.3;
 
-const OBJECTIVE_NAMES: [&str; 4] = ["F1 length", "F2 threat", "F3 altitude", "F4 smooth"];
 
 type DrawResult<DB> =
     std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -192,12 +191,13 @@ fn profile<DB: DrawingBackend>(
         .chain(alt.iter().map(|a| a.1))
         .fold(f64::NEG_INFINITY, f64::max);
     let top = top + 0.08 * (top - g_min);
-    let o = sol.objectives;
     let mut chart = ChartBuilder::on(root)
         .caption(
             format!(
-                "{}: side profile of path #{} (F1 {:.4}, F2 {:.4}, F3 {:.4}, F4 {:.4})",
-                s.front.scenario, s.picked, o[0], o[1], o[2], o[3]
+                "{}: side profile of path #{} ({})",
+                s.front.scenario,
+                s.picked,
+                crate::objective::describe(&sol.objectives, ", ")
             ),
             ("sans-serif", 18),
         )
@@ -280,19 +280,20 @@ fn pareto<DB: DrawingBackend>(
         &("sans-serif", 20).into_text_style(&title),
         (20, 10),
     )?;
-    let costs: Vec<[f64; 4]> = s.front.solutions.iter().map(|x| x.objectives).collect();
+    let costs: Vec<Objectives> = s.front.solutions.iter().map(|x| x.objectives).collect();
+    let (names, m) = (crate::objective::labels(), crate::objective::SET.len());
     let range = |i: usize| {
         let lo = costs.iter().map(|c| c[i]).fold(f64::INFINITY, f64::min);
         let hi = costs.iter().map(|c| c[i]).fold(f64::NEG_INFINITY, f64::max);
         (lo, hi)
     };
-    let panels = body.split_evenly((4, 4));
+    let panels = body.split_evenly((m, m));
     for (k, panel) in panels.iter().enumerate() {
-        let (row, col) = (k / 4, k % 4);
+        let (row, col) = (k / m, k % m);
         if row == col {
             let (lo, hi) = range(row);
             panel.draw_text(
-                OBJECTIVE_NAMES[row],
+                &names[row],
                 &("sans-serif", 18).into_text_style(panel),
                 (40, 90),
             )?;
@@ -313,8 +314,8 @@ fn pareto<DB: DrawingBackend>(
             .configure_mesh()
             .x_labels(4)
             .y_labels(4)
-            .x_desc(OBJECTIVE_NAMES[col])
-            .y_desc(OBJECTIVE_NAMES[row])
+            .x_desc(&names[col])
+            .y_desc(&names[row])
             .label_style(("sans-serif", 10))
             .axis_desc_style(("sans-serif", 11))
             .light_line_style(WHITE.mix(0.0))

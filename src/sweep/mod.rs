@@ -306,7 +306,7 @@ impl Sweep {
                     a,
                     format!(
                         "unknown algorithm; known: {}",
-                        Algorithm::ALL.map(Algorithm::name).join(", ")
+                        Algorithm::names()
                     ),
                 ));
             }
