@@ -543,14 +543,37 @@ fn check_clearance(front: &FrontFile, i: usize, origin: &str) -> Result<()> {
     Ok(())
 }
 
-/// The hidden temporary beside `target` that [`write_atomic`] renames into place.
-fn temporary(target: &Path) -> PathBuf {
+/// A fresh hidden temporary beside `target`, `.NAME.PID.XXXXXX.tmp`, that
+/// [`write_atomic`] persists (renames) into place. `tempfile` picks a name no
+/// other file has (`O_EXCL`, retried on a clash) and removes the file when
+/// the handle drops, so an error or a panic leaves nothing behind; the PID
+/// in the name lets [`remove_stale_temporaries`] clean up after a `kill -9`.
+/// The file is opened as `File::create` would (mode 0666 less the umask,
+/// not tempfile's 0600), and its open error is the bare OS error, without
+/// tempfile's path decoration, so a message names the target only.
+fn temporary(target: &Path) -> std::io::Result<tempfile::NamedTempFile> {
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_default();
-    target.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+    let dir = match target.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    tempfile::Builder::new()
+        .prefix(&format!(".{name}.{}.", std::process::id()))
+        .suffix(".tmp")
+        .rand_bytes(TEMP_RAND)
+        .make_in(dir, |path| {
+            std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(path)
+        })
 }
+
+/// How many random characters a temporary's name carries after the PID.
+const TEMP_RAND: usize = 6;
 
 fn write_error(target: &Path, source: std::io::Error) -> Error {
     Error::Write {
@@ -629,11 +652,9 @@ pub fn check_writable(target: &Path) -> Result<()> {
             .open(&path)
             .map(drop)
             .map_err(|e| write_error(target, e)),
-        Landing::File(path) => {
-            let temp = temporary(&path);
-            std::fs::File::create(&temp).map_err(|e| write_error(target, e))?;
-            std::fs::remove_file(&temp).map_err(|e| write_error(target, e))
-        }
+        Landing::File(path) => temporary(&path)
+            .and_then(|temp| temp.close())
+            .map_err(|e| write_error(target, e)),
     }
 }
 
@@ -656,61 +677,42 @@ pub fn write_all_atomic(outputs: &[(&Path, &[u8])]) -> Result<()> {
         .iter()
         .map(|(target, _)| landing(target))
         .collect::<Result<Vec<_>>>()?;
-    let mut temps: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(outputs.len());
-    let cleanup = |temps: &[(PathBuf, PathBuf)]| {
-        for (t, _) in temps {
-            let _ = std::fs::remove_file(t);
-        }
-    };
+    // Every temporary is removed when `temps` drops, unless persisted first.
+    let mut temps = Vec::with_capacity(outputs.len());
     for ((target, bytes), landing) in outputs.iter().zip(&landings) {
         let Landing::File(path) = landing else {
             continue;
         };
         remove_stale_temporaries(path);
-        let temp = temporary(path);
-        let written = (|| {
-            let mut file = std::fs::File::create(&temp)?;
-            temps.push((temp.clone(), path.clone()));
+        let written = temporary(path).and_then(|mut temp| {
+            let file = temp.as_file_mut();
             file.write_all(bytes)?;
-            file.sync_all()
-        })();
-        if let Err(e) = written {
-            cleanup(&temps);
-            return Err(write_error(target, e));
-        }
+            file.sync_all()?;
+            Ok(temp)
+        });
+        temps.push((*target, path, written.map_err(|e| write_error(target, e))?));
     }
     for ((target, bytes), landing) in outputs.iter().zip(&landings) {
         let Landing::Device(path) = landing else {
             continue;
         };
-        let written = std::fs::OpenOptions::new()
+        std::fs::OpenOptions::new()
             .write(true)
             .open(path)
-            .and_then(|mut device| device.write_all(bytes).and_then(|()| device.flush()));
-        if let Err(e) = written {
-            cleanup(&temps);
-            return Err(write_error(target, e));
-        }
+            .and_then(|mut device| device.write_all(bytes).and_then(|()| device.flush()))
+            .map_err(|e| write_error(target, e))?;
     }
-    let targets = outputs
-        .iter()
-        .zip(&landings)
-        .filter_map(|((target, _), l)| match l {
-            Landing::File(_) => Some(*target),
-            Landing::Device(_) => None,
-        });
-    for (target, (temp, path)) in targets.zip(&temps) {
-        if let Err(e) = std::fs::rename(temp, path) {
-            cleanup(&temps);
-            return Err(write_error(target, e));
-        }
+    for (target, path, temp) in temps {
+        temp.persist(path)
+            .map_err(|e| write_error(target, e.error))?;
     }
     Ok(())
 }
 
 /// Remove temporaries of `target` left by a process that no longer runs (a
-/// `kill -9` mid-write): `.NAME.PID.tmp` whose PID has no `/proc` entry.
-/// Where there is no `/proc`, nothing is removed.
+/// `kill -9` mid-write): `.NAME.PID.XXXXXX.tmp` (or the older `.NAME.PID.tmp`)
+/// whose PID has no `/proc` entry. Where there is no `/proc`, nothing is
+/// removed.
 fn remove_stale_temporaries(target: &Path) {
     let (Some(dir), Some(name)) = (target.parent(), target.file_name()) else {
         return;
@@ -732,7 +734,7 @@ fn remove_stale_temporaries(target: &Path) {
         let Some(pid) = file
             .strip_prefix(&prefix)
             .and_then(|rest| rest.strip_suffix(".tmp"))
-            .and_then(|pid| pid.parse::<u32>().ok())
+            .and_then(stale_pid)
         else {
             continue;
         };
@@ -740,4 +742,16 @@ fn remove_stale_temporaries(target: &Path) {
             let _ = std::fs::remove_file(entry.path());
         }
     }
+}
+
+/// The PID of a temporary's `PID.XXXXXX` (or older `PID`) middle part; None
+/// for anything else, such as the temporary of a target whose name merely
+/// starts with this one's (`.a.5.PID.XXXXXX.tmp` seen from `a`).
+fn stale_pid(middle: &str) -> Option<u32> {
+    let (pid, rand) = middle.split_once('.').unwrap_or((middle, ""));
+    let rand_ok = rand.is_empty()
+        || (rand.len() == TEMP_RAND && rand.bytes().all(|b| b.is_ascii_alphanumeric()));
+    (rand_ok && pid.bytes().all(|b| b.is_ascii_digit()))
+        .then(|| pid.parse().ok())
+        .flatten()
 }
