@@ -503,40 +503,56 @@ fn write_multi_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<S
     }
 }
 
+/// The CSV text of `rows`: the `csv` crate quotes a field that holds a
+/// comma, a quote or a line break (a scenario name or a file path may), and
+/// ends each row with `\n`.
+fn csv_text(rows: &[Vec<String>]) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        w.write_record(row)
+            .expect("every row as wide as the header, written to memory");
+    }
+    let bytes = w.into_inner().expect("a Vec takes every byte");
+    String::from_utf8(bytes).expect("the fields are text")
+}
+
+/// A mean, a standard deviation or a median as a CSV cell: empty for NaN.
+fn cell(v: f64) -> String {
+    if v.is_nan() {
+        String::new()
+    } else {
+        format!("{v}")
+    }
+}
+
 /// `compare.csv`: one row per (scenario, algorithm), every column of both tables.
 pub fn csv(scenarios: &[String], per_scenario: &[Vec<Summary>]) -> String {
-    let mut s = String::from(
-        "scenario,algorithm,encoding,population,runs,feasible_runs,front_size_mean,hv_median,hv_mean,hv_std,hv_p_vs_nmopso,igd_mean,igd_std,sd_mean,sd_std",
-    );
+    let mut header: Vec<String> = "scenario,algorithm,encoding,population,runs,feasible_runs,front_size_mean,hv_median,hv_mean,hv_std,hv_p_vs_nmopso,igd_mean,igd_std,sd_mean,sd_std"
+        .split(',')
+        .map(String::from)
+        .collect();
     for f in ["f1", "f2", "f3", "f4"] {
         for k in ["max", "min", "mean", "std"] {
-            let _ = write!(s, ",{f}_{k}_mean,{f}_{k}_std");
+            header.extend([format!("{f}_{k}_mean"), format!("{f}_{k}_std")]);
         }
     }
     for f in ["f1", "f2", "f3", "f4", "f"] {
-        let _ = write!(s, ",best_{f}_mean,best_{f}_std");
+        header.extend([format!("best_{f}_mean"), format!("best_{f}_std")]);
     }
-    s.push_str(",evaluations_mean,seconds_mean\n");
-    let cell = |v: f64| {
-        if v.is_nan() {
-            String::new()
-        } else {
-            format!("{v}")
-        }
-    };
+    header.extend(["evaluations_mean".into(), "seconds_mean".into()]);
+    let mut rows = vec![header];
     for (name, sums) in scenarios.iter().zip(per_scenario) {
         for x in sums {
             let (hv_m, hv_s) = mean_std(&x.hypervolumes);
             let (igd_m, igd_s) = mean_std(&x.igd());
             let (sd_m, sd_s) = mean_std(&x.sd());
-            let _ = write!(
-                s,
-                "{name},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                x.algorithm.name(),
-                encoding_name(x.algorithm),
-                x.population,
-                x.runs,
-                x.feasible,
+            let mut row = vec![
+                name.clone(),
+                x.algorithm.name().to_string(),
+                encoding_name(x.algorithm).to_string(),
+                x.population.to_string(),
+                x.runs.to_string(),
+                x.feasible.to_string(),
                 cell(mean_std(&x.size()).0),
                 cell(median(&x.hypervolumes)),
                 cell(hv_m),
@@ -545,27 +561,26 @@ pub fn csv(scenarios: &[String], per_scenario: &[Vec<Summary>]) -> String {
                 cell(igd_m),
                 cell(igd_s),
                 cell(sd_m),
-                cell(sd_s)
-            );
+                cell(sd_s),
+            ];
             for i in 0..4 {
                 for k in 0..4 {
                     let (m, sd) = mean_std(&x.stat(i, k));
-                    let _ = write!(s, ",{},{}", cell(m), cell(sd));
+                    row.extend([cell(m), cell(sd)]);
                 }
             }
             for i in 0..5 {
                 let (m, sd) = mean_std(&x.best(i));
-                let _ = write!(s, ",{},{}", cell(m), cell(sd));
+                row.extend([cell(m), cell(sd)]);
             }
-            let _ = writeln!(
-                s,
-                ",{},{}",
+            row.extend([
                 cell(mean_std(&x.evaluations).0),
-                cell(mean_std(&x.seconds).0)
-            );
+                cell(mean_std(&x.seconds).0),
+            ]);
+            rows.push(row);
         }
     }
-    s
+    csv_text(&rows)
 }
 
 /// `runs.csv`: the metrics of every front.
@@ -574,51 +589,57 @@ pub fn runs_csv(
     outcomes: &[&Outcome],
     per_scenario: &[Vec<Summary>],
 ) -> String {
-    let mut s = String::from(
-        "scenario,algorithm,population,seed,front_size,hypervolume,igd,sd,evaluations,seconds,file\n",
-    );
+    let header =
+        "scenario,algorithm,population,seed,front_size,hypervolume,igd,sd,evaluations,seconds,file";
+    let mut rows = vec![header.split(',').map(String::from).collect::<Vec<_>>()];
     for (si, sums) in per_scenario.iter().enumerate() {
         for x in sums {
             let runs = outcomes
                 .iter()
                 .filter(|o| o.scenario == si && o.algorithm == x.algorithm);
             for (o, m) in runs.zip(&x.metrics) {
-                let _ = writeln!(
-                    s,
-                    "{},{},{},{},{},{},{},{},{},{},{}",
-                    scenarios[si],
-                    x.algorithm.name(),
-                    x.population,
-                    o.seed,
-                    m.size,
-                    m.hypervolume,
+                rows.push(vec![
+                    scenarios[si].clone(),
+                    x.algorithm.name().to_string(),
+                    x.population.to_string(),
+                    o.seed.to_string(),
+                    m.size.to_string(),
+                    m.hypervolume.to_string(),
                     if m.igd.is_finite() {
                         m.igd.to_string()
                     } else {
                         String::new()
                     },
-                    m.sd,
-                    o.evaluations,
-                    o.seconds,
-                    o.file.display()
-                );
+                    m.sd.to_string(),
+                    o.evaluations.to_string(),
+                    o.seconds.to_string(),
+                    o.file.display().to_string(),
+                ]);
             }
         }
     }
-    s
+    csv_text(&rows)
 }
 
 /// `convergence.csv`: the quartiles behind the pictures.
 pub fn convergence_csv(scenarios: &[String], per_scenario: &[Vec<Summary>]) -> String {
-    let mut s = String::from("scenario,algorithm,evaluations,hv_q1,hv_median,hv_q3\n");
+    let header = "scenario,algorithm,evaluations,hv_q1,hv_median,hv_q3";
+    let mut rows = vec![header.split(',').map(String::from).collect::<Vec<_>>()];
     for (name, sums) in scenarios.iter().zip(per_scenario) {
         for x in sums {
             for [e, q1, q2, q3] in &x.convergence {
-                let _ = writeln!(s, "{name},{},{e:.0},{q1},{q2},{q3}", x.algorithm.name());
+                rows.push(vec![
+                    name.clone(),
+                    x.algorithm.name().to_string(),
+                    format!("{e:.0}"),
+                    q1.to_string(),
+                    q2.to_string(),
+                    q3.to_string(),
+                ]);
             }
         }
     }
-    s
+    csv_text(&rows)
 }
 
 #[cfg(test)]

@@ -86,17 +86,21 @@ pub fn median(values: &mut [f64]) -> f64 {
     }
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
+/// The CSV text of `rows`: the `csv` crate quotes a field that holds a
+/// comma, a quote or a line break (RFC 4180), and ends each row with `\n`.
+fn csv_text(rows: &[Vec<String>]) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        w.write_record(row)
+            .expect("every row as wide as the header, written to memory");
     }
+    let bytes = w.into_inner().expect("a Vec takes every byte");
+    String::from_utf8(bytes).expect("the fields are text")
 }
 
 fn csv_value(v: &Value) -> String {
     match v {
-        Value::String(s) => csv_field(s),
+        Value::String(s) => s.clone(),
         Value::Null => String::new(),
         // A parameter read back as a float (kappa 1.0) is written as the
         // sweep file gave it (1): integral values print as integers.
@@ -106,7 +110,7 @@ fn csv_value(v: &Value) -> String {
         {
             format!("{}", n.as_f64().unwrap_or_default() as i64)
         }
-        v => csv_field(&v.to_string()),
+        v => v.to_string(),
     }
 }
 
@@ -236,7 +240,7 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
             .unwrap_or(Ordering::Equal)
     });
 
-    let mut header: Vec<String> = by.iter().map(|b| csv_field(b)).collect();
+    let mut header: Vec<String> = by.to_vec();
     header.extend(["runs".to_string(), "failed".to_string()]);
     for m in METRICS {
         header.extend([
@@ -245,7 +249,7 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
             format!("{m}_median"),
         ]);
     }
-    let mut csv = header.join(",") + "\n";
+    let mut rows = vec![header];
     for mut g in groups {
         let mut row: Vec<String> = g.key.iter().map(csv_value).collect();
         row.extend([g.runs.to_string(), g.failed.to_string()]);
@@ -261,9 +265,9 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
                 ]);
             }
         }
-        csv += &(row.join(",") + "\n");
+        rows.push(row);
     }
-    Ok((csv, merged))
+    Ok((csv_text(&rows), merged))
 }
 
 /// Where a summary goes: a file (written atomically) or stdout.
