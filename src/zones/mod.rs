@@ -1,0 +1,498 @@
+//! No-fly zones (SPEC section 1, "No-fly zones"): reading them from an RFC
+//! 7946 GeoJSON FeatureCollection in longitude / latitude, and the
+//! horizontal geometry F2 needs. A zone is a vertical prism of infinite
+//! height, like the paper's cylindrical threats: a polygon with holes, or a
+//! circle. Its term in F2 depends on `g`, the horizontal distance from a
+//! segment to the zone's boundary, 0 when the segment crosses the boundary
+//! or lies in the zone's filled area ([`Zone::gap`]).
+//!
+//! Zones are held in the planning frame (x, y in metres for `map` and
+//! `geo`), converted once at load by the caller's `to_frame`. Every check a
+//! file can fail names the feature by its index, so one bad polygon among
+//! hundreds is found at once; the input is capped ([`MAX_FEATURES`],
+//! [`MAX_VERTICES`], [`MAX_RING_VERTICES`]) so no file can make the
+//! planner's memory or time blow up.
+
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+mod read;
+#[cfg(test)]
+mod tests;
+
+pub use read::{load, parse};
+
+/// Most features a zone file may hold.
+pub const MAX_FEATURES: usize = 10_000;
+/// Most positions (ring vertices and points) a zone file may hold in all.
+pub const MAX_VERTICES: usize = 100_000;
+/// Most positions one ring may hold: its self-intersection check is
+/// quadratic in the worst case.
+pub const MAX_RING_VERTICES: usize = 10_000;
+/// Largest zone file read, bytes.
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+
+/// A no-fly zone in the planning frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Zone {
+    /// A polygon, `[x, y]` vertices: `rings[0]` is the outer ring, the
+    /// others are holes in it. Every ring is closed (its last vertex equals
+    /// its first), has at least three distinct vertices and does not cross
+    /// itself.
+    Polygon { rings: Vec<Vec<[f64; 2]>> },
+    /// A circle of `radius` around `(x, y)`: a cylinder like a threat. The
+    /// file's radius is metres, and so is every length of the `map` and
+    /// `geo` frames that zones are for.
+    Circle { x: f64, y: f64, radius: f64 },
+}
+
+/// An axis-aligned box `[x_min, x_max] x [y_min, y_max]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bbox {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+}
+
+impl Bbox {
+    /// True if the segment `a`-`b` (x, y only) may come within `reach` of
+    /// the box; false only when its own box is farther than that along x or
+    /// along y, so a false is never wrong.
+    #[inline]
+    pub fn near(&self, a: [f64; 3], b: [f64; 3], reach: f64) -> bool {
+        !((a[0] < self.x[0] - reach && b[0] < self.x[0] - reach)
+            || (a[0] > self.x[1] + reach && b[0] > self.x[1] + reach)
+            || (a[1] < self.y[0] - reach && b[1] < self.y[0] - reach)
+            || (a[1] > self.y[1] + reach && b[1] > self.y[1] + reach))
+    }
+}
+
+impl Zone {
+    /// The horizontal box that holds the zone (for a polygon, its outer
+    /// ring, which holds the holes).
+    pub fn bbox(&self) -> Bbox {
+        match self {
+            Zone::Circle { x, y, radius } => Bbox {
+                x: [x - radius, x + radius],
+                y: [y - radius, y + radius],
+            },
+            Zone::Polygon { rings } => {
+                let mut b = Bbox {
+                    x: [f64::INFINITY, f64::NEG_INFINITY],
+                    y: [f64::INFINITY, f64::NEG_INFINITY],
+                };
+                for p in rings.first().map_or(&[][..], |r| &r[..]) {
+                    b.x = [b.x[0].min(p[0]), b.x[1].max(p[0])];
+                    b.y = [b.y[0].min(p[1]), b.y[1].max(p[1])];
+                }
+                b
+            }
+        }
+    }
+
+    /// True if `(x, y)` is in the zone's filled area: inside the outer ring
+    /// and in no hole (a point on the boundary may go either way), or
+    /// within the circle.
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        match self {
+            Zone::Circle {
+                x: cx,
+                y: cy,
+                radius,
+            } => (x - cx).hypot(y - cy) <= *radius,
+            Zone::Polygon { rings } => match rings.split_first() {
+                Some((outer, holes)) => {
+                    ring_contains(outer, x, y) && !holes.iter().any(|h| ring_contains(h, x, y))
+                }
+                None => false,
+            },
+        }
+    }
+
+    /// Horizontal distance from the segment `a`-`b` (x, y only; z is
+    /// ignored, the zone has no top) to the zone's boundary: 0 if the
+    /// segment crosses or touches the boundary or lies in the filled area.
+    /// For a circle, the distance from its centre to the segment minus the
+    /// radius, floored at 0.
+    pub fn gap(&self, a: [f64; 3], b: [f64; 3]) -> f64 {
+        match self {
+            Zone::Circle { x, y, radius } => {
+                (distance_to_segment_squared([*x, *y], xy(a), xy(b)).sqrt() - radius).max(0.0)
+            }
+            Zone::Polygon { rings } => {
+                let (p, q) = (xy(a), xy(b));
+                let mut best = f64::INFINITY;
+                for ring in rings {
+                    for w in ring.windows(2) {
+                        let d2 = segment_distance_squared(p, q, w[0], w[1]);
+                        if d2 == 0.0 {
+                            return 0.0;
+                        }
+                        best = best.min(d2);
+                    }
+                }
+                // No boundary crossed or touched: the segment is wholly in
+                // the filled area or wholly out of it, and its start says which.
+                if self.contains(p[0], p[1]) {
+                    0.0
+                } else {
+                    best.sqrt()
+                }
+            }
+        }
+    }
+
+    /// Positions the zone holds (ring vertices, closing repeats included;
+    /// 1 for a circle).
+    pub fn vertices(&self) -> usize {
+        match self {
+            Zone::Circle { .. } => 1,
+            Zone::Polygon { rings } => rings.iter().map(Vec::len).sum(),
+        }
+    }
+}
+
+/// The zones of a problem with their boxes, computed once so F2's cull of
+/// far zones costs nothing per evaluation. Reads as a slice of [`Zone`];
+/// built from a `Vec<Zone>` only, so a box can never go stale.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ZoneSet {
+    zones: Vec<Zone>,
+    boxes: Vec<Bbox>,
+}
+
+impl ZoneSet {
+    pub fn new(zones: Vec<Zone>) -> ZoneSet {
+        let boxes = zones.iter().map(Zone::bbox).collect();
+        ZoneSet { zones, boxes }
+    }
+
+    /// Each zone with its box.
+    pub fn with_boxes(&self) -> impl Iterator<Item = (&Zone, &Bbox)> {
+        self.zones.iter().zip(&self.boxes)
+    }
+}
+
+impl From<Vec<Zone>> for ZoneSet {
+    fn from(zones: Vec<Zone>) -> ZoneSet {
+        ZoneSet::new(zones)
+    }
+}
+
+impl std::ops::Deref for ZoneSet {
+    type Target = [Zone];
+    fn deref(&self) -> &[Zone] {
+        &self.zones
+    }
+}
+
+/// The first zone (index and gap) that a UAV of `size` at `(x, y)` would be
+/// in or touch: gap at most `size`. A start or goal there makes every path
+/// infeasible, which a scenario reports as an error.
+pub fn first_blocking(zones: &[Zone], x: f64, y: f64, size: f64) -> Option<(usize, f64)> {
+    let p = [x, y, 0.0];
+    zones
+        .iter()
+        .enumerate()
+        .map(|(i, z)| (i, z.gap(p, p)))
+        .find(|&(_, g)| g <= size)
+}
+
+#[inline]
+fn xy(p: [f64; 3]) -> [f64; 2] {
+    [p[0], p[1]]
+}
+
+/// `(a - o) x (b - o)`: positive when `o`, `a`, `b` turn counter-clockwise.
+#[inline]
+fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+/// Squared distance from `p` to the segment `a`-`b`.
+#[inline]
+fn distance_to_segment_squared(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let (px, py) = (p[0] - a[0], p[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        ((px * dx + py * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (ex, ey) = (px - t * dx, py - t * dy);
+    ex * ex + ey * ey
+}
+
+/// True if the segments `p1`-`p2` and `q1`-`q2` cross at one point inside
+/// both (not at an end, not collinear).
+#[inline]
+fn properly_cross(p1: [f64; 2], p2: [f64; 2], q1: [f64; 2], q2: [f64; 2]) -> bool {
+    let opposite = |u: f64, v: f64| (u > 0.0 && v < 0.0) || (u < 0.0 && v > 0.0);
+    opposite(cross(q1, q2, p1), cross(q1, q2, p2)) && opposite(cross(p1, p2, q1), cross(p1, p2, q2))
+}
+
+/// True if `p` lies on the segment `a`-`b` (exactly collinear and within it).
+#[inline]
+fn on_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> bool {
+    cross(a, b, p) == 0.0
+        && p[0] >= a[0].min(b[0])
+        && p[0] <= a[0].max(b[0])
+        && p[1] >= a[1].min(b[1])
+        && p[1] <= a[1].max(b[1])
+}
+
+/// True if the segments have any point in common.
+fn touch(p1: [f64; 2], p2: [f64; 2], q1: [f64; 2], q2: [f64; 2]) -> bool {
+    properly_cross(p1, p2, q1, q2)
+        || on_segment(p1, q1, q2)
+        || on_segment(p2, q1, q2)
+        || on_segment(q1, p1, p2)
+        || on_segment(q2, p1, p2)
+}
+
+/// Distance between the segments `p1`-`p2` and `q1`-`q2`: 0 if they cross,
+/// else the shortest distance from an end of one to the other.
+pub fn segment_distance(p1: [f64; 2], p2: [f64; 2], q1: [f64; 2], q2: [f64; 2]) -> f64 {
+    segment_distance_squared(p1, p2, q1, q2).sqrt()
+}
+
+#[inline]
+fn segment_distance_squared(p1: [f64; 2], p2: [f64; 2], q1: [f64; 2], q2: [f64; 2]) -> f64 {
+    if properly_cross(p1, p2, q1, q2) {
+        return 0.0;
+    }
+    distance_to_segment_squared(p1, q1, q2)
+        .min(distance_to_segment_squared(p2, q1, q2))
+        .min(distance_to_segment_squared(q1, p1, p2))
+        .min(distance_to_segment_squared(q2, p1, p2))
+}
+
+/// Even-odd test of `(x, y)` against the closed ring.
+fn ring_contains(ring: &[[f64; 2]], x: f64, y: f64) -> bool {
+    let mut inside = false;
+    for w in ring.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if (a[1] > y) != (b[1] > y) {
+            let xi = a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+            if x < xi {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// True if `p` is on an edge of the closed ring.
+fn on_ring(ring: &[[f64; 2]], p: [f64; 2]) -> bool {
+    ring.windows(2).any(|w| on_segment(p, w[0], w[1]))
+}
+
+/// An edge of a polygon: its ring, its index in the ring, its ends.
+#[derive(Clone, Copy)]
+struct Edge {
+    ring: usize,
+    index: usize,
+    a: [f64; 2],
+    b: [f64; 2],
+}
+
+/// The first pair of edges (in a sweep over x) whose boxes overlap and that
+/// `hit` accepts. Only pairs overlapping in x are ever looked at, so a ring
+/// that does not double back over itself costs about n log n; the worst
+/// case stays quadratic, which [`MAX_RING_VERTICES`] bounds.
+fn find_pair(edges: &mut [Edge], hit: impl Fn(&Edge, &Edge) -> bool) -> Option<(Edge, Edge)> {
+    let lo = |e: &Edge| e.a[0].min(e.b[0]);
+    edges.sort_by(|e, f| lo(e).total_cmp(&lo(f)));
+    for (i, e) in edges.iter().enumerate() {
+        let x_hi = e.a[0].max(e.b[0]);
+        let (y_lo, y_hi) = (e.a[1].min(e.b[1]), e.a[1].max(e.b[1]));
+        for f in &edges[i + 1..] {
+            if lo(f) > x_hi {
+                break;
+            }
+            if f.a[1].max(f.b[1]) < y_lo || f.a[1].min(f.b[1]) > y_hi {
+                continue;
+            }
+            if hit(e, f) {
+                return Some((*e, *f));
+            }
+        }
+    }
+    None
+}
+
+/// Why the polygon `rings` (closed, consecutive repeats removed) is not a
+/// valid zone, naming the ring (its index in `rings`) at fault; None if it
+/// is one. Each ring needs three distinct vertices and an area and may not
+/// cross or touch itself; no two rings may cross; every hole must lie in
+/// the outer ring. (Holes inside other holes are not looked for.)
+fn polygon_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
+    for (r, ring) in rings.iter().enumerate() {
+        if ring.len() < 4 {
+            return Some((
+                r,
+                format!(
+                    "has {} distinct vertices; a ring needs at least 3",
+                    ring.len().saturating_sub(1)
+                ),
+            ));
+        }
+        if ring.windows(2).all(|w| cross(ring[0], w[0], w[1]) == 0.0) {
+            return Some((r, "has no area (its vertices are on one line)".into()));
+        }
+    }
+    let mut edges: Vec<Edge> = rings
+        .iter()
+        .enumerate()
+        .flat_map(|(r, ring)| {
+            ring.windows(2).enumerate().map(move |(k, w)| Edge {
+                ring: r,
+                index: k,
+                a: w[0],
+                b: w[1],
+            })
+        })
+        .collect();
+    let sides = |r: usize| rings[r].len() - 1;
+    let found = find_pair(&mut edges, |e, f| {
+        if e.ring != f.ring {
+            return properly_cross(e.a, e.b, f.a, f.b);
+        }
+        let (i, j) = (e.index.min(f.index), e.index.max(f.index));
+        let m = sides(e.ring);
+        if j == i + 1 || (i == 0 && j == m - 1) {
+            // Neighbours share a vertex; they overlap only if one turns
+            // straight back along the other (a spike).
+            // p ends where q starts (for i = 0, j = m - 1: edge m - 1 ends
+            // at vertex 0, where edge 0 starts).
+            let (p, q) = if e.b == f.a { (e, f) } else { (f, e) };
+            on_segment(p.a, q.a, q.b) || on_segment(q.b, p.a, p.b)
+        } else {
+            touch(e.a, e.b, f.a, f.b)
+        }
+    });
+    if let Some((e, f)) = found {
+        let (e, f) = if (e.ring, e.index) <= (f.ring, f.index) {
+            (e, f)
+        } else {
+            (f, e)
+        };
+        return Some(if e.ring == f.ring {
+            (
+                e.ring,
+                format!(
+                    "crosses itself: edge {} ({:?} to {:?}) meets edge {} ({:?} to {:?})",
+                    e.index, e.a, e.b, f.index, f.a, f.b
+                ),
+            )
+        } else {
+            (f.ring, format!("crosses ring {}", e.ring))
+        });
+    }
+    let outer = &rings[0];
+    for (r, hole) in rings.iter().enumerate().skip(1) {
+        // No crossing: the hole is wholly in or out, and a vertex of it off
+        // the outer ring says which.
+        let inside = match hole.iter().find(|&&p| !on_ring(outer, p)) {
+            Some(p) => ring_contains(outer, p[0], p[1]),
+            None => true,
+        };
+        if !inside {
+            return Some((r, "is a hole outside the outer ring".into()));
+        }
+    }
+    None
+}
+
+/// Check the polygons of a front file or of a program's own zones: each
+/// ring closed, finite, within `limit` of the origin, and the whole
+/// polygon valid as [`parse`] checks it; total vertices at most
+/// [`MAX_VERTICES`]. `field` names the list (`problem.zones`).
+pub fn check(zones: &[Zone], origin: &str, field: &str, limit: f64) -> Result<()> {
+    let mut total = 0usize;
+    for (i, z) in zones.iter().enumerate() {
+        let name = format!("{field}[{i}]");
+        total = total.saturating_add(z.vertices());
+        if total > MAX_VERTICES {
+            return Err(Error::field(
+                origin,
+                name,
+                format!("{} vertices", z.vertices()),
+                format!("the zones hold more than {MAX_VERTICES} vertices in all"),
+            ));
+        }
+        let sane = |v: f64| v.is_finite() && v.abs() <= limit;
+        match z {
+            Zone::Circle { x, y, radius } => {
+                if !(sane(*x) && sane(*y) && sane(*radius) && *radius > 0.0) {
+                    return Err(Error::field(
+                        origin,
+                        name,
+                        format!("circle ({x}, {y}) radius {radius}"),
+                        format!("must be finite, within +-{limit:e}, radius > 0"),
+                    ));
+                }
+            }
+            Zone::Polygon { rings } => check_polygon(rings, origin, &name, limit)?,
+        }
+    }
+    Ok(())
+}
+
+/// [`check`] of one polygon, `name` its field (`problem.zones[i]`).
+fn check_polygon(rings: &[Vec<[f64; 2]>], origin: &str, name: &str, limit: f64) -> Result<()> {
+    let sane = |v: f64| v.is_finite() && v.abs() <= limit;
+    if rings.is_empty() {
+        return Err(Error::field(
+            origin,
+            name,
+            "no rings",
+            "a polygon needs an outer ring",
+        ));
+    }
+    for (r, ring) in rings.iter().enumerate() {
+        let rname = format!("{name}.rings[{r}]");
+        if ring.len() > MAX_RING_VERTICES {
+            return Err(Error::field(
+                origin,
+                rname,
+                format!("{} vertices", ring.len()),
+                format!("a ring may hold at most {MAX_RING_VERTICES}"),
+            ));
+        }
+        if let Some(k) = ring.iter().position(|p| !(sane(p[0]) && sane(p[1]))) {
+            return Err(Error::field(
+                origin,
+                format!("{rname}[{k}]"),
+                format!("{:?}", ring[k]),
+                format!("must be finite and within +-{limit:e}"),
+            ));
+        }
+        if ring.len() < 4 || ring.first() != ring.last() {
+            return Err(Error::field(
+                origin,
+                rname,
+                format!("{} vertices", ring.len()),
+                "a ring must be closed (last vertex = first) with at least 4",
+            ));
+        }
+        if ring.windows(2).any(|w| w[0] == w[1]) {
+            return Err(Error::field(
+                origin,
+                rname,
+                format!("{} vertices", ring.len()),
+                "repeats a vertex in a row",
+            ));
+        }
+    }
+    if let Some((r, reason)) = polygon_problem(rings) {
+        return Err(Error::field(
+            origin,
+            format!("{name}.rings[{r}]"),
+            format!("{} vertices", rings[r].len()),
+            reason,
+        ));
+    }
+    Ok(())
+}
