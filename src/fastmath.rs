@@ -185,6 +185,25 @@ pub fn avx2() -> bool {
     })
 }
 
+/// A value that proves the AVX2 copies may run: only [`Avx2::detect`] makes
+/// one, and only where [`avx2`] holds (the CPU has AVX2, `NMOPSO_NO_AVX2` is
+/// not set). Code that holds one may call AVX2 intrinsics and
+/// `#[target_feature(enable = "avx2")]` functions, so its `unsafe` rests on
+/// the type, not on where it is called from. Zero-sized: it costs nothing
+/// to carry.
+#[cfg(target_arch = "x86_64")]
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Avx2(());
+
+#[cfg(target_arch = "x86_64")]
+impl Avx2 {
+    /// The token where [`avx2`] holds, None elsewhere.
+    #[inline]
+    pub(crate) fn detect() -> Option<Self> {
+        avx2().then_some(Avx2(()))
+    }
+}
+
 /// Ask the CPU to bring `value`'s cache line in, without waiting for it
 /// (no effect but time, and none off x86_64 or for `None`).
 #[inline(always)]

@@ -288,11 +288,11 @@ impl Encoding for NavEncoding {
     /// of `Frame`, in the same order, so the bits are the same.
     fn decode(&self, x: &[f64], out: &mut [Point]) {
         #[cfg(target_arch = "x86_64")]
-        if crate::fastmath::avx2() {
-            // SAFETY: the CPU has AVX2, checked just above.
-            return unsafe { self.chain_avx2(x, out) };
+        if let Some(avx2) = crate::fastmath::Avx2::detect() {
+            // SAFETY: the token proves the CPU has AVX2.
+            return unsafe { self.chain_avx2(avx2, x, out) };
         }
-        self.chain::<Frame>(x, out);
+        self.chain::<Frame>((), x, out);
     }
 }
 
@@ -300,14 +300,14 @@ impl NavEncoding {
     /// [`NavEncoding::chain`] with the frame in AVX2 registers.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn chain_avx2(&self, x: &[f64], out: &mut [Point]) {
-        self.chain::<Avx2Frame>(x, out);
+    fn chain_avx2(&self, avx2: crate::fastmath::Avx2, x: &[f64], out: &mut [Point]) {
+        self.chain::<Avx2Frame>(avx2, x, out);
     }
 
-    /// [`Encoding::decode`]'s chain, its frame an `F`.
+    /// [`Encoding::decode`]'s chain, its frame an `F` made with `token`.
     #[inline(always)]
-    fn chain<F: Moving>(&self, x: &[f64], out: &mut [Point]) {
-        let mut frame = F::start(&self.start_rotation, self.start, &self.bounds);
+    fn chain<F: Moving>(&self, token: F::Token, x: &[f64], out: &mut [Point]) {
+        let mut frame = F::start(token, &self.start_rotation, self.start, &self.bounds);
         // By blocks of nodes: the sines and cosines of the block's turns
         // and climbs first (independent of each other, so in vector lanes),
         // then the chain through them.
@@ -341,8 +341,15 @@ impl NavEncoding {
 /// The chain's moving frame: its rotation, its unclamped position, and the
 /// bounds its nodes are clamped into.
 trait Moving {
+    /// What making one takes: nothing, or proof that the CPU can run it.
+    type Token: Copy;
     /// The frame at the start.
-    fn start(rotation: &[[f64; 3]; 3], position: Point, bounds: &Bounds) -> Self;
+    fn start(
+        token: Self::Token,
+        rotation: &[[f64; 3]; 3],
+        position: Point,
+        bounds: &Bounds,
+    ) -> Self;
     /// Turn the frame by `turn`, move it `r` along its new first axis, and
     /// return the node: its position clamped into the bounds.
     fn advance(&mut self, turn: &[[f64; 3]; 3], r: f64) -> Point;
@@ -356,8 +363,10 @@ struct Frame {
 }
 
 impl Moving for Frame {
+    type Token = ();
+
     #[inline(always)]
-    fn start(rotation: &[[f64; 3]; 3], position: Point, bounds: &Bounds) -> Self {
+    fn start((): (), rotation: &[[f64; 3]; 3], position: Point, bounds: &Bounds) -> Self {
         Frame {
             rotation: *rotation,
             p: position,
@@ -386,10 +395,12 @@ impl Moving for Frame {
 /// each `(x, y, h)` in the low three of four lanes. Entry `(i, j)` of the
 /// product is `a_i0 b_0j + a_i1 b_1j + a_i2 b_2j` left to right, as
 /// [`product`] sums it; the clamp is `max` then `min` with the operands in
-/// the order that keeps NaN, as [`clamp`] does. Built only by
-/// [`NavEncoding::chain_avx2`], which runs only where the CPU has AVX2.
+/// the order that keeps NaN, as [`clamp`] does. Making one takes an
+/// [`Avx2`](crate::fastmath::Avx2) token, which it keeps: its intrinsics
+/// are sound because the token exists.
 #[cfg(target_arch = "x86_64")]
 struct Avx2Frame {
+    _avx2: crate::fastmath::Avx2,
     column: [std::arch::x86_64::__m256d; 3],
     p: std::arch::x86_64::__m256d,
     lower: std::arch::x86_64::__m256d,
@@ -398,14 +409,16 @@ struct Avx2Frame {
 
 #[cfg(target_arch = "x86_64")]
 impl Moving for Avx2Frame {
+    type Token = crate::fastmath::Avx2;
+
     #[inline(always)]
-    fn start(rotation: &[[f64; 3]; 3], p: Point, b: &Bounds) -> Self {
+    fn start(avx2: Self::Token, rotation: &[[f64; 3]; 3], p: Point, b: &Bounds) -> Self {
         use std::arch::x86_64::_mm256_set_pd;
         let r = rotation;
-        // SAFETY: only NavEncoding::chain_avx2 builds one, where the CPU
-        // has AVX2.
+        // SAFETY: the token proves the CPU has AVX2.
         unsafe {
             Avx2Frame {
+                _avx2: avx2,
                 column: std::array::from_fn(|j| _mm256_set_pd(0.0, r[2][j], r[1][j], r[0][j])),
                 p: _mm256_set_pd(0.0, p[2], p[1], p[0]),
                 lower: _mm256_set_pd(0.0, b.h[0], b.y[0], b.x[0]),
@@ -417,7 +430,7 @@ impl Moving for Avx2Frame {
     #[inline(always)]
     fn advance(&mut self, t: &[[f64; 3]; 3], r: f64) -> Point {
         use std::arch::x86_64::*;
-        // SAFETY: an Avx2Frame exists only where the CPU has AVX2 (above).
+        // SAFETY: the frame holds a token, which proves the CPU has AVX2.
         unsafe {
             let [a0, a1, a2] = self.column;
             let mut column = [a0; 3];
