@@ -680,21 +680,23 @@ pub fn geojson(front: &FrontFile, picked: usize, origin: &str) -> Result<Value> 
     for (i, s) in front.solutions.iter().enumerate() {
         let points = geo_points(s, origin, i)?;
         let coords: Vec<[f64; 3]> = points.iter().map(|g| [g[1], g[0], g[2]]).collect();
+        let mut properties = json!({
+            "kind": "path",
+            "index": i,
+            "picked": i == picked,
+            "max_turn_deg": s.max_turn_deg,
+            "max_climb_deg": s.max_climb_deg,
+            "min_clearance": s.min_clearance,
+            "max_agl": s.max_agl,
+            "agl": s.agl,
+        });
+        for (key, v) in crate::objective::keys().zip(s.objectives) {
+            properties[key.to_lowercase()] = json!(v);
+        }
         features.push(json!({
             "type": "Feature",
             "geometry": { "type": "LineString", "coordinates": coords },
-            "properties": {
-                "kind": "path",
-                "index": i,
-                "picked": i == picked,
-                "f1": s.objectives[0], "f2": s.objectives[1],
-                "f3": s.objectives[2], "f4": s.objectives[3],
-                "max_turn_deg": s.max_turn_deg,
-                "max_climb_deg": s.max_climb_deg,
-                "min_clearance": s.min_clearance,
-                "max_agl": s.max_agl,
-                "agl": s.agl,
-            }
+            "properties": properties,
         }));
     }
     let p = &front.problem;

@@ -148,7 +148,7 @@ impl Summary {
     /// Over the feasible runs: objective `i` of the best-F member (i = 4 is F).
     pub fn best(&self, i: usize) -> Vec<f64> {
         self.feasible_metrics()
-            .filter_map(|m| m.best.map(|b| if i < 4 { b[i] } else { weighted_sum(&b) }))
+            .filter_map(|m| m.best.map(|b| if i < b.len() { b[i] } else { weighted_sum(&b) }))
             .collect()
     }
     pub fn igd(&self) -> Vec<f64> {
@@ -536,12 +536,13 @@ pub fn csv(scenarios: &[String], per_scenario: &[Vec<Summary>]) -> String {
         .split(',')
         .map(String::from)
         .collect();
-    for f in ["f1", "f2", "f3", "f4"] {
+    let keys: Vec<String> = objective::keys().map(str::to_lowercase).collect();
+    for f in &keys {
         for k in ["max", "min", "mean", "std"] {
             header.extend([format!("{f}_{k}_mean"), format!("{f}_{k}_std")]);
         }
     }
-    for f in ["f1", "f2", "f3", "f4", "f"] {
+    for f in keys.iter().map(String::as_str).chain(["f"]) {
         header.extend([format!("best_{f}_mean"), format!("best_{f}_std")]);
     }
     header.extend(["evaluations_mean".into(), "seconds_mean".into()]);
@@ -568,13 +569,13 @@ pub fn csv(scenarios: &[String], per_scenario: &[Vec<Summary>]) -> String {
                 cell(sd_m),
                 cell(sd_s),
             ];
-            for i in 0..4 {
+            for i in 0..keys.len() {
                 for k in 0..4 {
                     let (m, sd) = mean_std(&x.stat(i, k));
                     row.extend([cell(m), cell(sd)]);
                 }
             }
-            for i in 0..5 {
+            for i in 0..=keys.len() {
                 let (m, sd) = mean_std(&x.best(i));
                 row.extend([cell(m), cell(sd)]);
             }
