@@ -1,4 +1,4 @@
-//! Sweeps on real engines: `tests/engines/run.sh` runs the README's GNU
+//! Sweeps on real engines: `tests/engines/run.sh` runs docs/sweeps.md's GNU
 //! parallel line and its Slurm array script (on a one-node cluster it starts
 //! and stops) against the binary cargo built, and checks that the merged
 //! shards equal the unsharded sweep run for run.

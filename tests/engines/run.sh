@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sweeps on real engines: GNU parallel on this host and a Slurm job array on
 # a one-node cluster that this script starts, each running the command that
-# README.md shows (taken from README.md between its HTML-comment markers, so
+# docs/sweeps.md shows (taken from it between its HTML-comment markers, so
 # the two cannot drift), each checked run for run against the unsharded sweep.
 #
 #   bash tests/engines/run.sh /path/to/nmopso
@@ -20,9 +20,10 @@ if [ $# -ne 1 ]; then
 fi
 bin=$(realpath "$1")
 [ -x "$bin" ] || { echo "not an executable: $1" >&2; exit 2; }
-readme=$(cd "$(dirname "$0")/../.." && pwd)/README.md
-[ -f "$readme" ] || { echo "README.md not found at $readme" >&2; exit 2; }
-# The README's lines call `nmopso`: the binary under test comes first on PATH.
+# The scripts live in docs/sweeps.md (the README links there).
+readme=$(cd "$(dirname "$0")/../.." && pwd)/docs/sweeps.md
+[ -f "$readme" ] || { echo "docs/sweeps.md not found at $readme" >&2; exit 2; }
+# The page's lines call `nmopso`: the binary under test comes first on PATH.
 PATH="$(dirname "$bin"):$PATH"
 export PATH
 unset NMOPSO_DATA_DIR RAYON_NUM_THREADS
@@ -113,7 +114,7 @@ trap cleanup EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
 
-# A block of README.md between <!-- NAME:begin --> and <!-- NAME:end -->,
+# A block of docs/sweeps.md between <!-- NAME:begin --> and <!-- NAME:end -->,
 # without its code fences.
 extract() {
   awk -v b="<!-- $1:begin -->" -v e="<!-- $1:end -->" '
@@ -178,14 +179,14 @@ log "unsharded, 1 worker (RAYON_NUM_THREADS=1): $runs runs in $wall s = $(rate $
 if ! command -v parallel >/dev/null; then
   skip "GNU parallel is not installed and could not be installed"
 else
-  line=$(extract gnu-parallel-local) || die "README.md has no gnu-parallel-local block"
-  case $line in *"parallel -j 2 "*) ;; *) die "README's GNU parallel line is not -j 2: $line" ;; esac
+  line=$(extract gnu-parallel-local) || die "docs/sweeps.md has no gnu-parallel-local block"
+  case $line in *"parallel -j 2 "*) ;; *) die "docs/sweeps.md's GNU parallel line is not -j 2: $line" ;; esac
   mkdir -p "$work/parallel/home"
   cp "$work/sweep.json" "$work/parallel/"
   touch "$work/parallel/home/will-cite" # no citation notice, nothing in ~/.parallel
   printf '%s\n' "$line" >"$work/parallel/run.sh"
   readme_line() ( cd "$work/parallel" && PARALLEL_HOME="$work/parallel/home" bash run.sh </dev/null )
-  timed readme_line || die "GNU parallel: the README's line failed"
+  timed readme_line || die "GNU parallel: docs/sweeps.md's line failed"
   check_merged "$work/parallel" "GNU parallel"
   log "GNU parallel -j 2, $shards shards: $runs runs in $wall s = $(rate $runs "$wall") runs/s ($cpu s of CPU); merged = unsharded, run for run"
 fi
@@ -302,15 +303,15 @@ wait_job() {
 if start_slurm; then
   s=$work/slurm
   jobs=$s/jobs
-  extract slurm-array-script >"$jobs/sweep.sbatch" || die "README.md has no slurm-array-script block"
-  head -n 1 "$jobs/sweep.sbatch" | grep -q '^#!' || die "README's Slurm script does not start with #!"
+  extract slurm-array-script >"$jobs/sweep.sbatch" || die "docs/sweeps.md has no slurm-array-script block"
+  head -n 1 "$jobs/sweep.sbatch" | grep -q '^#!' || die "docs/sweeps.md's Slurm script does not start with #!"
   cp "$work/sweep.json" "$jobs/"
   cd "$jobs"
-  # The README's script, 4 tasks of 1 CPU; its argument is the shard count.
+  # The page's script, 4 tasks of 1 CPU; its argument is the shard count.
   t0=$(date +%s.%N)
   job=$(sbatch --parsable --array=0-$((shards - 1)) --cpus-per-task=1 sweep.sbatch "$shards")
   job=${job%%;*}
-  log "Slurm: submitted the README's script as array job $job (--array=0-$((shards - 1)) --cpus-per-task=1)"
+  log "Slurm: submitted docs/sweeps.md's script as array job $job (--array=0-$((shards - 1)) --cpus-per-task=1)"
   # Kill one task partway: the first running task seen with some of its runs done.
   killed="" done_before=0 t_kill=$(date +%s)
   while [ -z "$killed" ]; do
