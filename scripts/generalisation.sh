@@ -4,10 +4,16 @@
 # every algorithm of the study on seeds 1..5 at the paper budget, then
 # the off-centre start and goal heights on christmas-1 and christmas-3.
 # Usage: scripts/generalisation.sh [OUT]   (default: generalisation/)
+# Env: NMOPSO (the binary, default nmopso on PATH); PER_CLASS (instances
+# kept per class, default 5), HARD_SEEDS (default 1..5) and HEIGHT_SEEDS
+# (default 1..10), smaller for a quick check of the script.
 # Takes about 10 minutes on 2 cores. Needs python3 (for the summary).
 set -euo pipefail
 out=${1:-generalisation}
 nmopso=${NMOPSO:-nmopso}
+per_class=${PER_CLASS:-5}
+hard_seeds=${HARD_SEEDS:-1..5}
+height_seeds=${HEIGHT_SEEDS:-1..10}
 mkdir -p "$out/hard" "$out/heights"
 # Four classes by k mod 4; each keeps its first five instances (k = c,
 # c + 4, ...) that the corridor search certifies solvable with the
@@ -23,7 +29,7 @@ for c in 0 1 2 3; do
   kept=0
   k=$c
   [ "$k" = 0 ] && k=4
-  while [ "$kept" -lt 5 ]; do
+  while [ "$kept" -lt "$per_class" ]; do
     mkdir -p "$out/try"
     # shellcheck disable=SC2086
     verdict=$("$nmopso" scenarios generate --seed "$k" --class rugged $opts \
@@ -39,7 +45,7 @@ for c in 0 1 2 3; do
     k=$((k + 4))
   done
 done
-"$nmopso" compare "$out"/hard/rugged-*.json --seeds 1..5 --quiet \
+"$nmopso" compare "$out"/hard/rugged-*.json --seeds "$hard_seeds" --quiet \
   --algorithms nmopso,nmopso-paper,ga,de,abc,nsga2,lattice --out "$out/hard-runs"
 # Start and goal off the band's centre (100..200 m), the paper's model.
 python3 - "$out/heights" <<'PY'
@@ -55,5 +61,5 @@ for base in ["christmas-1", "christmas-3"]:
         json.dump(t, open(f"{out}/{t['name']}.json", "w"), indent=1)
 PY
 "$nmopso" compare "$out"/heights/*.json christmas-1 christmas-2 christmas-3 christmas-4 \
-  --seeds 1..10 --quiet --algorithms nmopso,nmopso-paper --out "$out/heights-runs"
+  --seeds "$height_seeds" --quiet --algorithms nmopso,nmopso-paper --out "$out/heights-runs"
 echo "tables: $out/hard-runs/compare.md, $out/heights-runs/compare.md"
