@@ -2,7 +2,7 @@
 //! section 5, "Errors"): every bad scenario, parameter, DEM or output path must
 //! give exit code 2, exactly one line on stderr starting with `error:` that
 //! names the file and the field or value at fault, no panic, and no output
-//! file (nor a leftover `.<name>.<pid>.tmp`) behind. A few success cases
+//! file (nor a leftover `.<name>.<pid>.<random>.tmp`) behind. A few success cases
 //! (`plan` on the built-in `field`, `validate christmas-1`, `scenarios`) are
 //! here for contrast.
 //!
