@@ -238,146 +238,33 @@ pub fn geo_ground(
 ) -> Result<Ground> {
     let header = source.header()?;
     let (_, dem) = dem_proj(&header, "geo", origin, name)?;
-    let tm = geo::proj(&geo::tmerc(centre))?;
+    let local = Local {
+        header: &header,
+        dem,
+        tm: geo::proj(&geo::tmerc(centre))?,
+    };
     let fail = |reason: String| dem_error(origin, name, reason);
-    let (w, h) = (header.columns as f64, header.rows as f64);
-    // The footprint of the DEM's cell centres in the local frame, and the
-    // rectangle inside it: west and east sides bound x, south and north y.
-    let to_tm = |i: f64, j: f64| {
-        let [mx, my] = cell_centre(&header, i, j);
-        geo::convert(&dem, &tm, mx, my)
-    };
-    let mut inside = Rect {
-        x: [f64::NEG_INFINITY, f64::INFINITY],
-        y: [f64::NEG_INFINITY, f64::INFINITY],
-    };
-    for k in 0..=FOOTPRINT_POINTS {
-        let t = k as f64 / FOOTPRINT_POINTS as f64;
-        let west = to_tm(0.0, t * (h - 1.0)).map_err(&fail)?;
-        let east = to_tm(w - 1.0, t * (h - 1.0)).map_err(&fail)?;
-        let north = to_tm(t * (w - 1.0), 0.0).map_err(&fail)?;
-        let south = to_tm(t * (w - 1.0), h - 1.0).map_err(&fail)?;
-        inside.x = [inside.x[0].max(west[0]), inside.x[1].min(east[0])];
-        inside.y = [inside.y[0].max(south[1]), inside.y[1].min(north[1])];
-    }
+    let inside = local.footprint().map_err(&fail)?;
     let area = want.map_or(inside, |r| r.clip(inside));
     let spacing = match spacing {
         Some(s) => s,
-        None => {
-            // The DEM's cell at the centre, measured in the local frame.
-            let c = geo::convert(&tm, &dem, 0.0, 0.0).map_err(&fail)?;
-            let [sx, sy] = header.pixel_scale;
-            let east = geo::convert(&dem, &tm, c[0] + sx, c[1]).map_err(&fail)?;
-            let north = geo::convert(&dem, &tm, c[0], c[1] + sy).map_err(&fail)?;
-            let here = geo::convert(&dem, &tm, c[0], c[1]).map_err(&fail)?;
-            let d = |p: [f64; 2]| (p[0] - here[0]).hypot(p[1] - here[1]);
-            d(east).min(d(north))
-        }
+        None => local.centre_cell().map_err(&fail)?,
     };
     if !(spacing.is_finite() && spacing > 0.0) {
         return Err(fail(format!(
             "its cells measure {spacing} m in the local frame"
         )));
     }
-    let count = |len: f64| (len / spacing + 1e-9).floor() + 1.0;
-    let (columns, rows) = (count(area.x[1] - area.x[0]), count(area.y[1] - area.y[0]));
-    if !(columns >= 2.0 && rows >= 2.0) {
-        return Err(fail(format!(
-            "the planning area {} (in the local frame) is smaller than 2 x 2 samples {spacing:.3} m apart inside the DEM (whose footprint holds {})",
-            area.describe(),
-            inside.describe()
-        )));
-    }
-    if columns * rows > MAX_CELLS as f64 {
-        return Err(fail(format!(
-            "the planning area {} needs {columns} x {rows} samples {spacing:.3} m apart, more than the {MAX_CELLS} a ground grid may have; set a smaller `area.margin`",
-            area.describe()
-        )));
-    }
-    let (columns, rows) = (columns as usize, rows as usize);
-    let grid_origin = [area.x[0], area.y[1]];
-    let point = |i: f64, j: f64| [grid_origin[0] + i * spacing, grid_origin[1] - j * spacing];
-
-    // The DEM cells under the grid: its boundary in raster indices, grown by
-    // two cells for the bilinear neighbours and the curvature of the sides.
-    let to_raster = |p: [f64; 2]| -> std::result::Result<[f64; 2], String> {
-        let [mx, my] = geo::convert(&tm, &dem, p[0], p[1])?;
-        let [sx, sy] = header.pixel_scale;
-        let [e0, n0] = header.tiepoint;
-        Ok([(mx - e0) / sx - 0.5, (n0 - my) / sy - 0.5])
-    };
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    let last = [(columns - 1) as f64, (rows - 1) as f64];
-    for b in boundary([0.0, last[0]], [0.0, last[1]], FOOTPRINT_POINTS) {
-        let r = to_raster(point(b[0], b[1])).map_err(&fail)?;
-        for k in 0..2 {
-            lo[k] = lo[k].min(r[k]);
-            hi[k] = hi[k].max(r[k]);
-        }
-    }
-    let col0 = (lo[0].floor() - 2.0).max(0.0) as usize;
-    let row0 = (lo[1].floor() - 2.0).max(0.0) as usize;
-    let col1 = ((hi[0].ceil() + 2.0) as usize).min(header.columns - 1);
-    let row1 = ((hi[1].ceil() + 2.0) as usize).min(header.rows - 1);
-    if col1 <= col0 || row1 <= row0 {
-        return Err(fail(format!(
+    let grid = Samples::over(area, inside, spacing).map_err(&fail)?;
+    let window = local.window_under(&grid).map_err(&fail)?.ok_or_else(|| {
+        fail(format!(
             "the planning area {} is outside the DEM",
             area.describe()
-        )));
-    }
-    let window = Window {
-        col0,
-        row0,
-        columns: col1 - col0 + 1,
-        rows: row1 - row0 + 1,
-    };
+        ))
+    })?;
     let cells = source.read_window(window)?;
-    // The window as a raster in raster-index units (x = column, y = minus
-    // the row), whose bilinear lookup does the resampling.
-    let source_grid = Raster::new(
-        [col0 as f64, -(row0 as f64)],
-        [1.0, 1.0],
-        window.columns,
-        window.rows,
-        cells.heights().to_vec(),
-    )
-    .map_err(&fail)?;
-    // Where each sample falls in the DEM: projected exactly at every
-    // LATTICE-th sample (and the last) and bilinear in between, which the
-    // smooth projection allows (`lattice_matches_the_projection` bounds the
-    // error) at a small fraction of the cost of projecting each sample.
-    let lattice = |n: usize| -> Vec<usize> {
-        let mut at: Vec<usize> = (0..n).step_by(LATTICE).collect();
-        if at.last() != Some(&(n - 1)) {
-            at.push(n - 1);
-        }
-        at
-    };
-    let (li, lj) = (lattice(columns), lattice(rows));
-    let mut knots = Vec::with_capacity(li.len() * lj.len());
-    for &j in &lj {
-        for &i in &li {
-            knots.push(to_raster(point(i as f64, j as f64)).map_err(&fail)?);
-        }
-    }
-    let mut heights = Vec::with_capacity(columns * rows);
-    for j in 0..rows {
-        let b = (j / LATTICE).min(lj.len() - 2);
-        let tv = (j - lj[b]) as f64 / (lj[b + 1] - lj[b]) as f64;
-        for i in 0..columns {
-            let a = (i / LATTICE).min(li.len() - 2);
-            let tu = (i - li[a]) as f64 / (li[a + 1] - li[a]) as f64;
-            let k = |a: usize, b: usize| knots[b * li.len() + a];
-            let (p00, p10, p01, p11) = (k(a, b), k(a + 1, b), k(a, b + 1), k(a + 1, b + 1));
-            let uv: [f64; 2] = std::array::from_fn(|c| {
-                let north = p00[c] + tu * (p10[c] - p00[c]);
-                let south = p01[c] + tu * (p11[c] - p01[c]);
-                north + tv * (south - north)
-            });
-            heights.push(source_grid.height_at(uv[0], -uv[1]) as f32);
-        }
-    }
-    let raster = Raster::new(grid_origin, [spacing, spacing], columns, rows, heights)
+    let heights = local.resample(&grid, window, cells.heights()).map_err(&fail)?;
+    let raster = Raster::new(grid.origin, [spacing, spacing], grid.columns, grid.rows, heights)
         .map_err(&fail)?
         .with_name(name);
     Ok(Ground {
@@ -387,6 +274,190 @@ pub fn geo_ground(
             spacing,
         },
     })
+}
+
+/// A DEM seen from the local transverse Mercator of a `geo` frame.
+struct Local<'a> {
+    header: &'a Header,
+    /// The DEM's CRS.
+    dem: Proj,
+    /// The local frame's.
+    tm: Proj,
+}
+
+/// The `geo` frame's ground grid: `columns` x `rows` samples `spacing`
+/// metres apart from `origin`, its north-west corner.
+struct Samples {
+    origin: [f64; 2],
+    spacing: f64,
+    columns: usize,
+    rows: usize,
+}
+
+impl Samples {
+    /// The samples `spacing` apart that fit in `area` (inside the DEM's
+    /// footprint `inside`, which errors name); at least 2 x 2 and at most
+    /// [`MAX_CELLS`].
+    fn over(area: Rect, inside: Rect, spacing: f64) -> std::result::Result<Samples, String> {
+        let count = |len: f64| (len / spacing + 1e-9).floor() + 1.0;
+        let (columns, rows) = (count(area.x[1] - area.x[0]), count(area.y[1] - area.y[0]));
+        if !(columns >= 2.0 && rows >= 2.0) {
+            return Err(format!(
+                "the planning area {} (in the local frame) is smaller than 2 x 2 samples {spacing:.3} m apart inside the DEM (whose footprint holds {})",
+                area.describe(),
+                inside.describe()
+            ));
+        }
+        if columns * rows > MAX_CELLS as f64 {
+            return Err(format!(
+                "the planning area {} needs {columns} x {rows} samples {spacing:.3} m apart, more than the {MAX_CELLS} a ground grid may have; set a smaller `area.margin`",
+                area.describe()
+            ));
+        }
+        Ok(Samples {
+            origin: [area.x[0], area.y[1]],
+            spacing,
+            columns: columns as usize,
+            rows: rows as usize,
+        })
+    }
+
+    /// Sample `(i, j)` (column, row; fractions allowed) in the local frame.
+    fn point(&self, i: f64, j: f64) -> [f64; 2] {
+        [
+            self.origin[0] + i * self.spacing,
+            self.origin[1] - j * self.spacing,
+        ]
+    }
+}
+
+impl Local<'_> {
+    /// The centre of DEM cell `(i, j)` in the local frame.
+    fn to_tm(&self, i: f64, j: f64) -> std::result::Result<[f64; 2], String> {
+        let [mx, my] = cell_centre(self.header, i, j);
+        geo::convert(&self.dem, &self.tm, mx, my)
+    }
+
+    /// The local point `p` in raster indices of the DEM (column, row of
+    /// cell centres).
+    fn to_raster(&self, p: [f64; 2]) -> std::result::Result<[f64; 2], String> {
+        let [mx, my] = geo::convert(&self.tm, &self.dem, p[0], p[1])?;
+        let [sx, sy] = self.header.pixel_scale;
+        let [e0, n0] = self.header.tiepoint;
+        Ok([(mx - e0) / sx - 0.5, (n0 - my) / sy - 0.5])
+    }
+
+    /// The largest rectangle inside the footprint of the DEM's cell centres
+    /// in the local frame: its west and east sides bound x, south and north y.
+    fn footprint(&self) -> std::result::Result<Rect, String> {
+        let (w, h) = (self.header.columns as f64, self.header.rows as f64);
+        let mut inside = Rect {
+            x: [f64::NEG_INFINITY, f64::INFINITY],
+            y: [f64::NEG_INFINITY, f64::INFINITY],
+        };
+        for k in 0..=FOOTPRINT_POINTS {
+            let t = k as f64 / FOOTPRINT_POINTS as f64;
+            let west = self.to_tm(0.0, t * (h - 1.0))?;
+            let east = self.to_tm(w - 1.0, t * (h - 1.0))?;
+            let north = self.to_tm(t * (w - 1.0), 0.0)?;
+            let south = self.to_tm(t * (w - 1.0), h - 1.0)?;
+            inside.x = [inside.x[0].max(west[0]), inside.x[1].min(east[0])];
+            inside.y = [inside.y[0].max(south[1]), inside.y[1].min(north[1])];
+        }
+        Ok(inside)
+    }
+
+    /// The DEM's cell at the frame's centre, measured in the local frame
+    /// (its shorter side), metres.
+    fn centre_cell(&self) -> std::result::Result<f64, String> {
+        let c = geo::convert(&self.tm, &self.dem, 0.0, 0.0)?;
+        let [sx, sy] = self.header.pixel_scale;
+        let east = geo::convert(&self.dem, &self.tm, c[0] + sx, c[1])?;
+        let north = geo::convert(&self.dem, &self.tm, c[0], c[1] + sy)?;
+        let here = geo::convert(&self.dem, &self.tm, c[0], c[1])?;
+        let d = |p: [f64; 2]| (p[0] - here[0]).hypot(p[1] - here[1]);
+        Ok(d(east).min(d(north)))
+    }
+
+    /// The DEM cells under `grid`: its boundary in raster indices, grown by
+    /// two cells for the bilinear neighbours and the curvature of the
+    /// sides; None when that is outside the DEM.
+    fn window_under(&self, grid: &Samples) -> std::result::Result<Option<Window>, String> {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        let last = [(grid.columns - 1) as f64, (grid.rows - 1) as f64];
+        for b in boundary([0.0, last[0]], [0.0, last[1]], FOOTPRINT_POINTS) {
+            let r = self.to_raster(grid.point(b[0], b[1]))?;
+            for k in 0..2 {
+                lo[k] = lo[k].min(r[k]);
+                hi[k] = hi[k].max(r[k]);
+            }
+        }
+        let col0 = (lo[0].floor() - 2.0).max(0.0) as usize;
+        let row0 = (lo[1].floor() - 2.0).max(0.0) as usize;
+        let col1 = ((hi[0].ceil() + 2.0) as usize).min(self.header.columns - 1);
+        let row1 = ((hi[1].ceil() + 2.0) as usize).min(self.header.rows - 1);
+        Ok((col1 > col0 && row1 > row0).then_some(Window {
+            col0,
+            row0,
+            columns: col1 - col0 + 1,
+            rows: row1 - row0 + 1,
+        }))
+    }
+
+    /// The heights of `grid`'s samples, row by row from the north, resampled
+    /// bilinearly from `cells` (the DEM's `window`). Where each sample falls
+    /// in the DEM is projected exactly at every LATTICE-th sample (and the
+    /// last) and bilinear in between, which the smooth projection allows
+    /// (`lattice_matches_the_projection` bounds the error) at a small
+    /// fraction of the cost of projecting each sample.
+    fn resample(
+        &self,
+        grid: &Samples,
+        window: Window,
+        cells: &[f32],
+    ) -> std::result::Result<Vec<f32>, String> {
+        // The window as a raster in raster-index units (x = column, y = minus
+        // the row), whose bilinear lookup does the resampling.
+        let source = Raster::new(
+            [window.col0 as f64, -(window.row0 as f64)],
+            [1.0, 1.0],
+            window.columns,
+            window.rows,
+            cells.to_vec(),
+        )?;
+        let lattice = |n: usize| -> Vec<usize> {
+            let mut at: Vec<usize> = (0..n).step_by(LATTICE).collect();
+            if at.last() != Some(&(n - 1)) {
+                at.push(n - 1);
+            }
+            at
+        };
+        let (li, lj) = (lattice(grid.columns), lattice(grid.rows));
+        let mut knots = Vec::with_capacity(li.len() * lj.len());
+        for &j in &lj {
+            for &i in &li {
+                knots.push(self.to_raster(grid.point(i as f64, j as f64))?);
+            }
+        }
+        let mut heights = Vec::with_capacity(grid.columns * grid.rows);
+        for j in 0..grid.rows {
+            let b = (j / LATTICE).min(lj.len() - 2);
+            let tv = (j - lj[b]) as f64 / (lj[b + 1] - lj[b]) as f64;
+            for i in 0..grid.columns {
+                let a = (i / LATTICE).min(li.len() - 2);
+                let tu = (i - li[a]) as f64 / (li[a + 1] - li[a]) as f64;
+                let k = |a: usize, b: usize| knots[b * li.len() + a];
+                let (p00, p10, p01, p11) = (k(a, b), k(a + 1, b), k(a, b + 1), k(a + 1, b + 1));
+                let uv: [f64; 2] = std::array::from_fn(|c| {
+                    let north = p00[c] + tu * (p10[c] - p00[c]);
+                    let south = p01[c] + tu * (p11[c] - p01[c]);
+                    north + tv * (south - north)
+                });
+                heights.push(source.height_at(uv[0], -uv[1]) as f32);
+            }
+        }
+        Ok(heights)
+    }
 }
 
 #[cfg(test)]
