@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use nmopso::geo::{Geo, Georef};
+use nmopso::problem::Terrain;
+use nmopso::raster::Raster;
 use nmopso::scenario::Origin;
 use nmopso::terrain::{Dem, DemSource, Window};
 use serde_json::{Value, json};
@@ -187,22 +189,119 @@ fn bilinear(dem: &Dem, e: f64, n: f64) -> f64 {
         + b * ((1.0 - a) * h(i, j + 1) + a * h(i + 1, j + 1))
 }
 
-/// Lowest and highest height above the ground of `ground` along the
-/// polyline, sampled every `step` metres (ends included).
-fn agl_range(waypoints: &[[f64; 3]], step: f64, ground: impl Fn(f64, f64) -> f64) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for w in waypoints.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / step).ceil().max(1.0) as usize;
-        for k in 0..=n {
-            let t = k as f64 / n as f64;
-            let p: Vec<f64> = (0..3).map(|i| a[i] + t * (b[i] - a[i])).collect();
-            let agl = p[2] - ground(p[0], p[1]);
-            lo = lo.min(agl);
-            hi = hi.max(agl);
+/// The height of `ground`'s grid under frame point `(x, y)`, bilinear
+/// between its samples (sample (i, j) at `origin + (i dx, -j dy)`, clamped
+/// into the grid): written here from the grid's heights, not its
+/// `height_at`.
+fn grid_bilinear(ground: &Raster, x: f64, y: f64) -> f64 {
+    let ([x0, y0], [dx, dy]) = (ground.origin(), ground.spacing());
+    let (c, r) = (ground.columns(), ground.rows());
+    let u = ((x - x0) / dx).clamp(0.0, (c - 1) as f64);
+    let v = ((y0 - y) / dy).clamp(0.0, (r - 1) as f64);
+    let (i, j) = (
+        (u.floor() as usize).min(c - 2),
+        (v.floor() as usize).min(r - 2),
+    );
+    let (a, b) = (u - i as f64, v - j as f64);
+    let h = |i: usize, j: usize| f64::from(ground.heights()[j * c + i]);
+    (1.0 - b) * ((1.0 - a) * h(i, j) + a * h(i + 1, j))
+        + b * ((1.0 - a) * h(i, j + 1) + a * h(i + 1, j + 1))
+}
+
+/// Heights above `ground` along each segment of the polyline, at points
+/// `step` apart horizontally (ends included): per segment, `(s, agl)` with
+/// `s` the horizontal distance from the segment's start.
+fn profile(
+    waypoints: &[[f64; 3]],
+    step: f64,
+    ground: impl Fn(f64, f64) -> f64,
+) -> Vec<Vec<(f64, f64)>> {
+    waypoints
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let n = (len / step).ceil().max(1.0) as usize;
+            (0..=n)
+                .map(|k| {
+                    let t = k as f64 / n as f64;
+                    let p: Vec<f64> = (0..3).map(|i| a[i] + t * (b[i] - a[i])).collect();
+                    (t * len, p[2] - ground(p[0], p[1]))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Lowest and highest height above the ground over a profile.
+fn agl_range(profile: &[Vec<(f64, f64)>]) -> (f64, f64) {
+    let all = profile.iter().flatten().map(|&(_, agl)| agl);
+    let lo = all.clone().fold(f64::INFINITY, f64::min);
+    (lo, all.fold(f64::NEG_INFINITY, f64::max))
+}
+
+/// Where the band check of the `map` and `geo` frames cannot have passed.
+///
+/// SPEC ("Terrain check"): the check holds bilinear ground at most half a
+/// spacing apart along each segment, both ends included, to the band
+/// `lo..hi`, so every point of a segment is within `reach` (a quarter
+/// spacing) of a point held to it, and the ends are held. On a profile
+/// `step` apart (ten times finer than the planner's half spacing, or more),
+/// a point outside the band needs a point in the band within `reach + step`
+/// of it (the planner's point lies between two of ours), give or take how
+/// much the height above ground changes over one step there. The first
+/// point with none, `(segment, s, agl)`; None if every point has one.
+fn unheld(
+    profile: &[Vec<(f64, f64)>],
+    reach: f64,
+    step: f64,
+    lo: f64,
+    hi: f64,
+) -> Option<(usize, f64, f64)> {
+    const ROUNDING: f64 = 1e-6;
+    for (k, seg) in profile.iter().enumerate() {
+        let n = seg.len() - 1;
+        for end in [seg[0], seg[n]] {
+            if end.1 < lo - ROUNDING || end.1 > hi + ROUNDING {
+                return Some((k, end.0, end.1));
+            }
+        }
+        let slack = |j: usize| {
+            let here = seg[j].1;
+            let before = if j > 0 {
+                (seg[j - 1].1 - here).abs()
+            } else {
+                0.0
+            };
+            let after = if j < n {
+                (seg[j + 1].1 - here).abs()
+            } else {
+                0.0
+            };
+            before.max(after) + ROUNDING
+        };
+        // Points are `seg[n].0 / n` apart: those within reach + step of
+        // point i are at most `m` from it.
+        let m = if n > 0 && seg[n].0 > 0.0 {
+            ((reach + step) / (seg[n].0 / n as f64)).ceil() as usize
+        } else {
+            n
+        };
+        for (i, &(s, agl)) in seg.iter().enumerate() {
+            if (lo..=hi).contains(&agl) {
+                continue;
+            }
+            let near = i.saturating_sub(m)..=(i + m).min(n);
+            let held = near.into_iter().any(|j| {
+                let (sj, aj) = seg[j];
+                (sj - s).abs() <= reach + step && aj >= lo - slack(j) && aj <= hi + slack(j)
+            });
+            if !held {
+                return Some((k, s, agl));
+            }
         }
     }
-    (lo, hi)
+    None
 }
 
 #[test]
@@ -252,13 +351,18 @@ fn a_map_frame_plan_is_in_metres_and_keeps_the_band_along_its_segments() {
             .iter()
             .map(point)
             .collect();
-        // Half-cell steps as the planner takes, from this file's sampler:
-        // the same band, up to rounding.
-        let (lo, hi) = agl_range(&w, 2.5, |e, n| bilinear(&dem, e, n));
-        assert!(
-            lo >= 30.0 - 1e-6 && hi <= 120.0 + 1e-6,
-            "solution {i}: {lo} .. {hi} m AGL"
-        );
+        // This file's sampler every 0.25 m, a twentieth of the 5 m cell
+        // (ten times finer than the planner's half cell): no point farther
+        // than the planner's half-cell sampling allows from a point in the
+        // band.
+        let heights = profile(&w, 0.25, |e, n| bilinear(&dem, e, n));
+        let (lo, hi) = agl_range(&heights);
+        if let Some((k, at, agl)) = unheld(&heights, 1.25, 0.25, 30.0, 120.0) {
+            panic!(
+                "solution {i}: segment {k}, {at:.2} m along, {agl:.3} m above ground \
+                 with no point in 30..120 m within 1.5 m (range {lo:.3} .. {hi:.3})"
+            );
+        }
         assert!(
             (f(&s["min_clearance"]) - lo).abs() < 0.5,
             "solution {i}: {} vs {lo}",
@@ -416,6 +520,17 @@ fn christmas_geo_plans_a_flyable_front() {
     // latitude / longitude along each segment (over 2 km the straight line
     // of the local frame and of lat/lon part by well under a millimetre).
     let dem = DemSource::BuiltIn("ChristmasGeo.tif").read().unwrap();
+    let ground = match nmopso::scenario::Source::load("christmas-geo")
+        .unwrap()
+        .problem(None, None)
+        .unwrap()
+        .terrain
+    {
+        Terrain::Raster(r) => r,
+        other => panic!("christmas-geo's ground is not a raster: {other:?}"),
+    };
+    let spacing = ground.spacing()[0].min(ground.spacing()[1]);
+    assert!((4.9..5.0).contains(&spacing), "{spacing}");
     let solutions = front["solutions"].as_array().unwrap();
     assert!(!solutions.is_empty());
     for (i, s) in solutions.iter().enumerate() {
@@ -425,9 +540,11 @@ fn christmas_geo_plans_a_flyable_front() {
             "start {:?}",
             geo[0]
         );
-        // Steps of 2e-5 degrees, about 2.2 m, under half the 5 m cell.
+        // Steps of 2e-6 degrees, about 0.22 m, a twentieth of the 4.97 m
+        // cell (ten times finer than the planner's half cell).
         let lon_lat: Vec<[f64; 3]> = geo.iter().map(|g| [g[1], g[0], g[2]]).collect();
-        let (lo, hi) = agl_range(&lon_lat, 2e-5, |lon, lat| bilinear(&dem, lon, lat));
+        let direct = profile(&lon_lat, 2e-6, |lon, lat| bilinear(&dem, lon, lat));
+        let (lo, hi) = agl_range(&direct);
         // The planner's ground is the DEM resampled once into the local
         // frame, a second bilinear interpolation: on this DEM it departs
         // from the direct one by well under 2 m.
@@ -441,6 +558,19 @@ fn christmas_geo_plans_a_flyable_front() {
             .iter()
             .map(point)
             .collect();
+        // The planner's own ground grid, interpolated here, every
+        // twentieth of its spacing: no point farther than its half-spacing
+        // sampling allows from a point in the band.
+        let step = spacing / 20.0;
+        let heights = profile(&w, step, |x, y| grid_bilinear(&ground, x, y));
+        let (lo, hi) = agl_range(&heights);
+        if let Some((k, at, agl)) = unheld(&heights, spacing / 4.0, step, 30.0, 120.0) {
+            panic!(
+                "solution {i}: segment {k}, {at:.2} m along, {agl:.3} m above the planner's \
+                 ground with no point in 30..120 m within {:.2} m (range {lo:.3} .. {hi:.3})",
+                spacing / 4.0 + step
+            );
+        }
         for t in p["threats"].as_array().unwrap() {
             let (c, r) = ([f(&t["x"]), f(&t["y"])], f(&t["radius"]));
             for seg in w.windows(2) {
