@@ -102,6 +102,33 @@ fn a_tall_cell_on_the_line_is_infeasible_along_segments_only() {
 }
 
 #[test]
+fn a_tall_cell_on_the_last_leg_into_the_goal_is_infeasible_too() {
+    // The same level path at 50 m from (2, 5) by (10, 5) to (18, 5), the
+    // 40 m cell now at column 14, row 5 (x 13.5..14.5), on the leg into
+    // the goal: 10 m above it there, below the band's 30; the last node and
+    // the goal are at 50 m.
+    let node = [10.0, 5.0, 50.0];
+    let nodes = flat_with_tall_cell((14, 5), TerrainCheck::Nodes, [2.0, 5.0], [18.0, 5.0]);
+    let segments = flat_with_tall_cell((14, 5), TerrainCheck::Segments, [2.0, 5.0], [18.0, 5.0]);
+    assert!(evaluate(&nodes, node).iter().all(|f| f.is_finite()));
+    let f = evaluate(&segments, node);
+    assert_eq!(f[2], f64::INFINITY, "the last leg is not checked: {f:?}");
+    // The walk here agrees: 10 m at the lowest, on the second segment only.
+    let Terrain::Dem(dem) = &segments.terrain else {
+        panic!("a grid problem")
+    };
+    let waypoints = [[2.0, 5.0, 50.0], [10.0, 5.0, 50.0], [18.0, 5.0, 50.0]];
+    assert_eq!(exact_clearance(dem, &waypoints[..2]), (50.0, 50.0));
+    assert_eq!(exact_clearance(dem, &waypoints[1..]), (10.0, 50.0));
+    let c = segments
+        .terrain
+        .path_clearance(&waypoints)
+        .expect("two segments");
+    assert_eq!((c.low.clearance, c.low.segment), (10.0, 1));
+    assert_eq!(c.low.point, [13.5, 5.0, 50.0]);
+}
+
+#[test]
 fn a_segment_through_a_cell_corner_meets_that_cell() {
     // Cells are closed squares: the diagonal through (5.5, 5.5), the top
     // left corner of the tall cell (6, 5) (x 5.5..6.5, y 4.5..5.5), touches
@@ -160,6 +187,87 @@ fn sampled_clearance(dem: &Dem, waypoints: &[[f64; 3]]) -> (f64, f64) {
     (lo, hi)
 }
 
+/// The cells (0-based column, row) whose closed squares hold grid point
+/// `(x, y)`: cell `(c, r)` (1-based) covers `x` in `[c - 0.5, c + 0.5]`,
+/// `y` in `[r - 0.5, r + 0.5]`, the edge cells reaching out to infinity;
+/// a point on a boundary is in the cells on both sides (SPEC section 1,
+/// `round` half away from zero, and the closed squares of the segment
+/// check).
+fn cells_at(dem: &Dem, x: f64, y: f64) -> Vec<(usize, usize)> {
+    let axis = |v: f64, n: usize| -> Vec<usize> {
+        let clamp = |k: f64| (k.clamp(1.0, n as f64) as usize) - 1;
+        if (v - 0.5).fract() == 0.0 {
+            // On the boundary between cells v - 0.5 and v + 0.5.
+            vec![clamp(v - 0.5), clamp(v + 0.5)]
+        } else {
+            vec![clamp(v.round())]
+        }
+    };
+    let mut out = Vec::new();
+    for c in axis(x, dem.columns()) {
+        for r in axis(y, dem.rows()) {
+            if !out.contains(&(c, r)) {
+                out.push((c, r));
+            }
+        }
+    }
+    out
+}
+
+/// Lowest and highest height above ground of a polyline `[x, y, z_abs]`
+/// over every cell each segment crosses or touches, exactly: the segment
+/// is cut where it crosses a cell boundary (`x` or `y` half an integer);
+/// over each piece it is above one cell (two along a boundary), its
+/// altitude linear, so its extremes there are at the piece's ends; a cell
+/// met at one point only (a corner) is checked at that point. Written here
+/// from the raster's cells, not the planner's walk.
+fn exact_clearance(dem: &Dem, waypoints: &[[f64; 3]]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for w in waypoints.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let at = |t: f64| -> [f64; 3] {
+            if t == 1.0 {
+                return b;
+            }
+            [0, 1, 2].map(|i| a[i] + t * (b[i] - a[i]))
+        };
+        // Parameters where the segment crosses x = k + 0.5 or y = k + 0.5.
+        let mut cuts = vec![0.0, 1.0];
+        for i in 0..2 {
+            let (p, q) = (a[i].min(b[i]), a[i].max(b[i]));
+            if q > p {
+                let mut k = (p - 0.5).floor() + 1.0;
+                while k + 0.5 < q {
+                    cuts.push((k + 0.5 - a[i]) / (b[i] - a[i]));
+                    k += 1.0;
+                }
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        let mut take = |p: [f64; 3], cells: &[(usize, usize)]| {
+            for &(c, r) in cells {
+                let h = p[2] - f64::from(dem.sample(c, r).expect("inside"));
+                lo = lo.min(h);
+                hi = hi.max(h);
+            }
+        };
+        for t in &cuts {
+            let p = at(*t);
+            take(p, &cells_at(dem, p[0], p[1]));
+        }
+        for pair in cuts.windows(2) {
+            let (t0, t1) = (pair[0], pair[1]);
+            if t1 > t0 {
+                let m = at(0.5 * (t0 + t1));
+                let cells = cells_at(dem, m[0], m[1]);
+                take(at(t0), &cells);
+                take(at(t1), &cells);
+            }
+        }
+    }
+    (lo, hi)
+}
+
 /// christmas-3 with the band 30..120 m above ground and start and goal at
 /// 60 m, checked as `check` says.
 fn low_christmas_3(check: TerrainCheck) -> Problem {
@@ -210,14 +318,21 @@ fn every_segments_front_path_over_christmas_3_stays_in_the_band() {
         let mut out = 0;
         let mut lowest = f64::INFINITY;
         for (i, s) in front.solutions.iter().enumerate() {
-            let (lo, hi) = sampled_clearance(&dem, &s.waypoints);
+            let (lo, hi) = exact_clearance(&dem, &s.waypoints);
             lowest = lowest.min(lo);
             let (min, _, max, _) = s.clearance().expect("recorded");
-            // The sampler sees a subset of the points the walk checks
-            // exactly: never lower or higher than what was recorded.
+            // The walk here and the planner's are both exact: the same
+            // extremes, up to the rounding of the crossing points.
             assert!(
-                lo >= min - 1e-9 && hi <= max + 1e-9,
+                (lo - min).abs() < 1e-6 && (hi - max).abs() < 1e-6,
                 "{i}: {lo} {hi} vs {min} {max}"
+            );
+            // A sampler 16 times per cell crossed sees a subset of the
+            // points the exact walk does: never lower or higher.
+            let (slo, shi) = sampled_clearance(&dem, &s.waypoints);
+            assert!(
+                slo >= lo - 1e-9 && shi <= hi + 1e-9,
+                "{i}: sampled {slo} {shi} vs exact {lo} {hi}"
             );
             if lo < 30.0 - 1e-9 || hi > 120.0 + 1e-9 {
                 out += 1;
@@ -316,6 +431,13 @@ fn front_files_record_the_check_and_the_clearances_and_readers_check_them() {
             .collect();
         let (lo, hi) = sampled_clearance(&dem, &w);
         assert!(lo >= f(&s["min_clearance"]) - 1e-9 && hi <= f(&s["max_agl"]) + 1e-9);
+        let (lo, hi) = exact_clearance(&dem, &w);
+        assert!(
+            (lo - f(&s["min_clearance"])).abs() < 1e-6 && (hi - f(&s["max_agl"])).abs() < 1e-6,
+            "exact {lo} {hi} vs recorded {} {}",
+            s["min_clearance"],
+            s["max_agl"]
+        );
     }
 
     // Readers: a file without the four fields (an older one) reads; one
