@@ -3,18 +3,26 @@
 //! and one-tall-cell problems (a path through a threat by a known depth, a
 //! short segment, a node below the band, above it, under the ground, a
 //! no-fly zone, a segment over a tall cell), and, on Christmas Island, zero
-//! exactly for the paths `evaluate` calls feasible.
+//! exactly for the paths `evaluate` calls feasible: random ones, a planned
+//! segments-mode front's and those moved a little, a minimum of each kind
+//! in each terrain check.
 
 use nmopso::cartesian::CartesianEncoding;
-use nmopso::optim::Evaluator;
+use nmopso::front::FrontFile;
 use nmopso::optim::baseline::random_position;
+use nmopso::optim::{Algorithm, Evaluator, run_algorithm};
+use nmopso::params::Params;
 use nmopso::pareto::feasible;
-use nmopso::path::{Bounds, Encoding, Point};
+use nmopso::path::{Bounds, Encoding, NavEncoding, Point};
 use nmopso::problem::{Frame, Problem, Terrain, TerrainCheck, Threat};
+use nmopso::run::Budget;
 use nmopso::scenario::Source;
 use nmopso::terrain::Dem;
-use nmopso::violation::violation;
+use nmopso::violation::{
+    node_excess, segment_excess, shortness, threat_depth, violation, zone_depth,
+};
 use nmopso::zones::Zone;
+use rand::Rng;
 use std::path::Path;
 
 /// Flat ground at 0, map 0..100 x 0..100, band 10..50 above ground, start
@@ -222,14 +230,77 @@ fn a_segment_over_a_tall_cell_violates_by_its_lowest_point() {
     assert_eq!(v, 0.0);
 }
 
+/// The violation's terms (`nmopso::violation`'s, each taken on its own, not
+/// through `violation`, which returns 0 for a feasible cost before looking
+/// at any): threats, zones, short segments, nodes out of the band, and the
+/// band along the segments.
+fn terms(p: &Problem, nodes: &[Point], abs: &[[f64; 3]]) -> [f64; 5] {
+    [
+        threat_depth(p, abs),
+        zone_depth(p, abs),
+        shortness(abs, p.r_min),
+        node_excess(p, nodes),
+        if p.terrain_check == TerrainCheck::Segments {
+            segment_excess(p, abs)
+        } else {
+            0.0
+        },
+    ]
+}
+
+/// The interior nodes `(x, y, h)` of a segments-mode front over `problem`
+/// (NMOPSO, seed 3, a short run): paths the planner calls feasible, as
+/// Cartesian decision vectors.
+fn planned(problem: &Problem) -> Vec<Vec<f64>> {
+    let params = Params {
+        particles: 60,
+        iterations: 60,
+        ..Params::default()
+    };
+    let encoding = NavEncoding::for_problem(problem, &params);
+    let eval = Evaluator {
+        problem,
+        encoding: &encoding,
+    };
+    let done = run_algorithm(
+        Algorithm::Nmopso,
+        eval,
+        &params,
+        3,
+        Budget::Evaluations,
+        |_, _| {},
+    )
+    .expect("a feasible front");
+    let front = FrontFile::new(problem, &encoding, 3, Budget::Evaluations, &done);
+    front
+        .solutions
+        .iter()
+        .map(|s| {
+            let n = s.waypoints.len() - 2;
+            (1..=n)
+                .flat_map(|k| [s.waypoints[k][0], s.waypoints[k][1], s.agl[k]])
+                .collect()
+        })
+        .collect()
+}
+
 #[test]
 fn violation_is_zero_exactly_for_the_paths_evaluate_calls_feasible() {
-    // Random Cartesian paths over christmas-3, both terrain checks, through
-    // the evaluator's entry point. Both kinds occur at the nodes; along the
-    // segments no random path is feasible (the hand-worked cases above
-    // have feasible ones).
+    // Over christmas-3, both terrain checks, through the evaluator's entry
+    // point: random Cartesian paths (both kinds occur at the nodes; along
+    // the segments no random path is feasible), the paths of a front
+    // planned with the segments check (feasible in both modes), and those
+    // paths moved a little (some kept feasible, some pushed out of the band
+    // along their segments only). A feasible path has every term 0; an
+    // infeasible one has one above 0, and its violation is above 0.
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
     let source = Source::load("christmas-3").unwrap();
+    let segments_problem = source
+        .problem(Some(&data), None)
+        .unwrap()
+        .with_terrain_check(TerrainCheck::Segments);
+    let front = planned(&segments_problem);
+    assert!(front.len() >= 10, "a front of {}", front.len());
     for check in [TerrainCheck::Nodes, TerrainCheck::Segments] {
         let problem = source
             .problem(Some(&data), None)
@@ -243,20 +314,68 @@ fn violation_is_zero_exactly_for_the_paths_evaluate_calls_feasible() {
         };
         let mut scratch = nmopso::problem::Scratch::new(enc.nodes());
         let mut rng = nmopso::optim::stream(11, 0, 0);
-        let (mut good, mut bad) = (0, 0);
-        for _ in 0..3000 {
-            let x = random_position(&eval, &mut rng);
-            let cost = eval.cost(&x, &mut scratch);
-            let v = eval.violation(&x, &cost, &mut scratch);
+        let mut paths: Vec<(&str, Vec<f64>)> = (0..3000)
+            .map(|_| ("random", random_position(&eval, &mut rng)))
+            .collect();
+        for x in &front {
+            paths.push(("planned", x.clone()));
+            for _ in 0..20 {
+                // Up to 3 cells and 3 m off, node by node.
+                let moved = x
+                    .iter()
+                    .map(|v| v + 6.0 * (rng.random::<f64>() - 0.5))
+                    .collect();
+                paths.push(("moved", moved));
+            }
+        }
+        let (mut good, mut bad, mut only_segments) = (0, 0, 0);
+        let mut planned_good = 0;
+        for (kind, x) in &paths {
+            let cost = eval.cost(x, &mut scratch);
+            let v = eval.violation(x, &cost, &mut scratch);
+            let mut nodes = vec![[0.0; 3]; enc.nodes()];
+            enc.decode(x, &mut nodes);
+            let mut abs = Vec::new();
+            problem.absolute_path(&nodes, &mut abs);
+            let t = terms(&problem, &nodes, &abs);
             if feasible(&cost) {
                 assert_eq!(v, 0.0);
+                assert_eq!(t, [0.0; 5], "{check:?} {kind} path feasible, yet {t:?}");
                 good += 1;
+                planned_good += usize::from(*kind == "planned");
             } else {
                 assert!(v > 0.0 && v.is_finite(), "{cost:?} {v}");
+                assert!(
+                    t.iter().any(|&d| d > 0.0),
+                    "{check:?} {kind} path infeasible ({cost:?}), yet every term is 0"
+                );
+                if t[..4] == [0.0; 4] {
+                    // Out of the band between its nodes only: the violation
+                    // is the segments' excess.
+                    assert_eq!(v, t[4], "{check:?} {kind}");
+                    only_segments += 1;
+                }
                 bad += 1;
             }
         }
-        let both = check == TerrainCheck::Segments || good > 0;
-        assert!(both && bad > 0, "{check:?}: {good} feasible, {bad} not");
+        eprintln!(
+            "{check:?}: {good} feasible ({planned_good} planned), {bad} not, \
+             {only_segments} of them along the segments only"
+        );
+        // Every planned path is feasible under either check, and the
+        // feasible half is not vacuous in either mode.
+        assert_eq!(planned_good, front.len(), "{check:?}");
+        assert!(
+            good >= 100 && bad >= 100,
+            "{check:?}: {good} feasible, {bad} not"
+        );
+        if check == TerrainCheck::Segments {
+            assert!(
+                only_segments >= 20,
+                "{only_segments} out along the segments only"
+            );
+        } else {
+            assert_eq!(only_segments, 0);
+        }
     }
 }
