@@ -87,6 +87,45 @@ fn front_corpus() {
     replay("front");
 }
 
+/// The front target's promise can fail: the corpus holds fronts the reader
+/// accepts (so the promise is checked on real files, not never), each keeps
+/// it, and the same front with one node moved just beyond the map's size
+/// from the map (worked out here from the file's `problem.map`) breaks it.
+#[test]
+fn the_front_target_checks_the_nodes_of_the_fronts_it_accepts() {
+    let mut accepted = 0;
+    for file in inputs("corpus", "front") {
+        let Ok(mut f) = nmopso::front::FrontFile::read(&file) else {
+            continue;
+        };
+        accepted += 1;
+        assert_eq!(front::nodes_near_map(&f), Ok(()), "{}", file.display());
+        let [[x0, x1], [y0, y1]] = f.problem.map;
+        let last = f.solutions.len() - 1;
+        let k = f.solutions[last].waypoints.len() - 1;
+        for p in [
+            [x1 + (x1 - x0) * 1.001, y0, 0.0],
+            [x0, y0 - (y1 - y0) * 1.001, 0.0],
+            [x0, y0, f64::NAN],
+        ] {
+            let mut g = f.clone();
+            g.solutions[last].waypoints[k] = p;
+            let e = front::nodes_near_map(&g).unwrap_err();
+            assert!(
+                e.contains(&format!("solutions[{last}].waypoints[{k}]")),
+                "{e}"
+            );
+        }
+        // Exactly the map's size beyond the map is still near.
+        f.solutions[last].waypoints[k] = [x1 + (x1 - x0), y0 - (y1 - y0), 0.0];
+        assert_eq!(front::nodes_near_map(&f), Ok(()));
+    }
+    assert!(
+        accepted >= 3,
+        "only {accepted} front corpus files are accepted"
+    );
+}
+
 #[test]
 fn geotiff_corpus() {
     replay("geotiff");
