@@ -240,6 +240,81 @@ fn agl_range(profile: &[Vec<(f64, f64)>]) -> (f64, f64) {
     (lo, all.fold(f64::NEG_INFINITY, f64::max))
 }
 
+/// How much the height above ground changes over one step of the profile
+/// at point `j` of segment `seg` (the larger of its two neighbours'), plus
+/// rounding: how far a point between ours can be from ours.
+fn slack(seg: &[(f64, f64)], j: usize) -> f64 {
+    let here = seg[j].1;
+    let before = if j > 0 {
+        (seg[j - 1].1 - here).abs()
+    } else {
+        0.0
+    };
+    let after = if j + 1 < seg.len() {
+        (seg[j + 1].1 - here).abs()
+    } else {
+        0.0
+    };
+    before.max(after) + 1e-6
+}
+
+/// The recorded lowest and highest heights above ground of a path (front
+/// file's `min_clearance`, `max_agl`) against its profile: SPEC's samples
+/// at most half a spacing apart put one within `reach` (a quarter
+/// spacing) of the profile's lowest point, so the recorded lowest is at
+/// most the highest of the profile within `reach + step` of it, and at
+/// least the profile's lowest (either give or take one step's change);
+/// the same, mirrored, for the highest. Err says which bound fails.
+fn recorded_is_sampled(
+    profile: &[Vec<(f64, f64)>],
+    min: f64,
+    max: f64,
+    reach: f64,
+    step: f64,
+) -> Result<(), String> {
+    let points = || {
+        profile
+            .iter()
+            .enumerate()
+            .flat_map(|(k, seg)| (0..seg.len()).map(move |j| (k, j)))
+    };
+    let agl = |(k, j): (usize, usize)| profile[k][j].1;
+    let below = |(k, j): (usize, usize)| agl((k, j)) - slack(&profile[k], j);
+    let above = |(k, j): (usize, usize)| agl((k, j)) + slack(&profile[k], j);
+    let lowest = points().min_by(|&p, &q| agl(p).total_cmp(&agl(q))).unwrap();
+    let highest = points().max_by(|&p, &q| agl(p).total_cmp(&agl(q))).unwrap();
+    // The points of `(k, i)`'s segment within reach + step of it.
+    let near = |(k, i): (usize, usize)| {
+        let seg = &profile[k];
+        (0..seg.len())
+            .filter(move |&j| (seg[j].0 - seg[i].0).abs() <= reach + step)
+            .map(move |j| (k, j))
+    };
+    let floor = points().map(below).fold(f64::INFINITY, f64::min);
+    let ceiling = points().map(above).fold(f64::NEG_INFINITY, f64::max);
+    let low_cap = near(lowest).map(above).fold(f64::NEG_INFINITY, f64::max);
+    let high_floor = near(highest).map(below).fold(f64::INFINITY, f64::min);
+    let at = |(k, j): (usize, usize)| {
+        format!(
+            "{:.3} m on segment {k}, {:.2} m along",
+            profile[k][j].1, profile[k][j].0
+        )
+    };
+    if !(floor..=low_cap).contains(&min) {
+        return Err(format!(
+            "recorded lowest {min:.3} m not in {floor:.3} .. {low_cap:.3} (the profile's lowest: {})",
+            at(lowest)
+        ));
+    }
+    if !(high_floor..=ceiling).contains(&max) {
+        return Err(format!(
+            "recorded highest {max:.3} m not in {high_floor:.3} .. {ceiling:.3} (the profile's highest: {})",
+            at(highest)
+        ));
+    }
+    Ok(())
+}
+
 /// Where the band check of the `map` and `geo` frames cannot have passed.
 ///
 /// SPEC ("Terrain check"): the check holds bilinear ground at most half a
@@ -266,20 +341,6 @@ fn unheld(
                 return Some((k, end.0, end.1));
             }
         }
-        let slack = |j: usize| {
-            let here = seg[j].1;
-            let before = if j > 0 {
-                (seg[j - 1].1 - here).abs()
-            } else {
-                0.0
-            };
-            let after = if j < n {
-                (seg[j + 1].1 - here).abs()
-            } else {
-                0.0
-            };
-            before.max(after) + ROUNDING
-        };
         // Points are `seg[n].0 / n` apart: those within reach + step of
         // point i are at most `m` from it.
         let m = if n > 0 && seg[n].0 > 0.0 {
@@ -294,7 +355,9 @@ fn unheld(
             let near = i.saturating_sub(m)..=(i + m).min(n);
             let held = near.into_iter().any(|j| {
                 let (sj, aj) = seg[j];
-                (sj - s).abs() <= reach + step && aj >= lo - slack(j) && aj <= hi + slack(j)
+                (sj - s).abs() <= reach + step
+                    && aj >= lo - slack(seg, j)
+                    && aj <= hi + slack(seg, j)
             });
             if !held {
                 return Some((k, s, agl));
@@ -368,6 +431,10 @@ fn a_map_frame_plan_is_in_metres_and_keeps_the_band_along_its_segments() {
             "solution {i}: {} vs {lo}",
             s["min_clearance"]
         );
+        let (min, max) = (f(&s["min_clearance"]), f(&s["max_agl"]));
+        if let Err(e) = recorded_is_sampled(&heights, min, max, 1.25, 0.25) {
+            panic!("solution {i}: {e}");
+        }
         // Threats cleared by the UAV size, horizontally.
         for t in p["threats"].as_array().unwrap() {
             let (c, r) = ([f(&t["x"]), f(&t["y"])], f(&t["radius"]));
@@ -570,6 +637,10 @@ fn christmas_geo_plans_a_flyable_front() {
                  ground with no point in 30..120 m within {:.2} m (range {lo:.3} .. {hi:.3})",
                 spacing / 4.0 + step
             );
+        }
+        let (min, max) = (f(&s["min_clearance"]), f(&s["max_agl"]));
+        if let Err(e) = recorded_is_sampled(&heights, min, max, spacing / 4.0, step) {
+            panic!("solution {i}: {e}");
         }
         for t in p["threats"].as_array().unwrap() {
             let (c, r) = ([f(&t["x"]), f(&t["y"])], f(&t["radius"]));
