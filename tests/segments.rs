@@ -102,6 +102,37 @@ fn a_tall_cell_on_the_line_is_infeasible_along_segments_only() {
 }
 
 #[test]
+fn a_segment_descending_over_a_tall_cell_leaves_the_band_where_it_leaves_the_cell() {
+    // Start (2, 5) at 78 m, node (10, 5) and goal (18, 5) at 62 m over
+    // flat ground: the first segment descends 2 m per cell, z = 71 - 2 (x
+    // - 5.5). Over the 40 m cell at column 6 (x 5.5..6.5) it is 31 m up
+    // where it enters (in the band) and 29 m where it leaves (1 m below
+    // it); the next cell is flat ground, 69 m below. Only the cell's far
+    // edge is out of the band.
+    let node = [10.0, 5.0, 62.0];
+    let mut p = flat_with_tall_cell((6, 5), TerrainCheck::Segments, [2.0, 5.0], [18.0, 5.0]);
+    p.start[2] = 78.0;
+    p.goal[2] = 62.0;
+    let f = evaluate(&p, node);
+    assert_eq!(f[2], f64::INFINITY, "29 m over the cell's far edge: {f:?}");
+    let Terrain::Dem(dem) = &p.terrain else {
+        panic!("a grid problem")
+    };
+    let waypoints = [[2.0, 5.0, 78.0], [10.0, 5.0, 62.0], [18.0, 5.0, 62.0]];
+    let (lo, _) = exact_clearance(dem, &waypoints);
+    assert!((lo - 29.0).abs() < 1e-12, "{lo}");
+    let c = p.terrain.path_clearance(&waypoints).expect("two segments");
+    assert!((c.low.clearance - 29.0).abs() < 1e-12, "{:?}", c.low);
+    assert_eq!(c.low.segment, 0);
+    // 2 m higher all along: 31 m at the far edge, feasible.
+    let mut q = p.clone();
+    q.start[2] = 80.0;
+    q.goal[2] = 64.0;
+    let f = evaluate(&q, [10.0, 5.0, 64.0]);
+    assert!(f.iter().all(|v| v.is_finite()), "{f:?}");
+}
+
+#[test]
 fn a_tall_cell_on_the_last_leg_into_the_goal_is_infeasible_too() {
     // The same level path at 50 m from (2, 5) by (10, 5) to (18, 5), the
     // 40 m cell now at column 14, row 5 (x 13.5..14.5), on the leg into
