@@ -365,6 +365,12 @@ fn every_segments_front_path_over_christmas_3_stays_in_the_band() {
                 slo >= lo - 1e-9 && shi <= hi + 1e-9,
                 "{i}: sampled {slo} {shi} vs exact {lo} {hi}"
             );
+            // And so never lower or higher than what the planner's walk
+            // recorded.
+            assert!(
+                slo >= min - 1e-9 && shi <= max + 1e-9,
+                "{i}: sampled {slo} {shi} vs recorded {min} {max}"
+            );
             if lo < 30.0 - 1e-9 || hi > 120.0 + 1e-9 {
                 out += 1;
             }
