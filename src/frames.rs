@@ -263,10 +263,18 @@ pub fn geo_ground(
         ))
     })?;
     let cells = source.read_window(window)?;
-    let heights = local.resample(&grid, window, cells.heights()).map_err(&fail)?;
-    let raster = Raster::new(grid.origin, [spacing, spacing], grid.columns, grid.rows, heights)
-        .map_err(&fail)?
-        .with_name(name);
+    let heights = local
+        .resample(&grid, window, cells.heights())
+        .map_err(&fail)?;
+    let raster = Raster::new(
+        grid.origin,
+        [spacing, spacing],
+        grid.columns,
+        grid.rows,
+        heights,
+    )
+    .map_err(&fail)?
+    .with_name(name);
     Ok(Ground {
         raster,
         georef: Georef::Geo {

@@ -303,25 +303,7 @@ impl FrontFile {
         let value: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
         let origin = path.display().to_string();
-        match value.get("format") {
-            Some(serde_json::Value::String(f)) if f == FORMAT => {}
-            Some(other) => {
-                return Err(Error::field(
-                    origin,
-                    "format",
-                    other,
-                    format!("not a front file this version reads (expected \"{FORMAT}\")"),
-                ));
-            }
-            None => {
-                return Err(Error::field(
-                    origin,
-                    "format",
-                    "(missing)",
-                    format!("not a front file (expected \"{FORMAT}\")"),
-                ));
-            }
-        }
+        check_format(&value, &origin)?;
         let front: FrontFile = serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
         if front.solutions.is_empty() {
             return Err(Error::field(
@@ -331,33 +313,27 @@ impl FrontFile {
                 "the front is empty",
             ));
         }
-        let [[x0, x1], [y0, y1]] = front.problem.map;
-        let sane = |v: f64| v.is_finite() && v.abs() <= MAX_COORDINATE;
-        if ![x0, x1, y0, y1].into_iter().all(sane) || x1 <= x0 || y1 <= y0 {
-            return Err(Error::field(
-                origin,
-                "problem.map",
-                format!("[[{x0}, {x1}], [{y0}, {y1}]]"),
-                format!("must be finite, within +-{MAX_COORDINATE:e}, with max > min"),
-            ));
-        }
         // Every value a reader draws or exports is checked against the
         // problem's own bounds, so a tampered file is an error, not a hang.
-        let (w, h) = (x1 - x0, y1 - y0);
-        let inside = |p: [f64; 3]| {
-            (x0 - w..=x1 + w).contains(&p[0])
-                && (y0 - h..=y1 + h).contains(&p[1])
-                && p[2].is_finite()
-                && p[2].abs() <= MAX_ALTITUDE
-        };
+        let map = Near::of(front.problem.map, &origin)?;
+        front.check_problem(&map, &origin)?;
+        for i in 0..front.solutions.len() {
+            front.check_solution(i, &map, &origin)?;
+        }
+        Ok(front)
+    }
+
+    /// The problem's sizes, start, goal, threats and zones, against `map`.
+    fn check_problem(&self, map: &Near, origin: &str) -> Result<()> {
         let bad = |field: String, value: String, reason: &str| {
-            Err(Error::field(&origin, field, value, reason))
+            Err(Error::field(origin, field, value, reason))
         };
+        let size = map.w.max(map.h);
         for (field, v) in [
-            ("problem.uav_size", front.problem.uav_size),
-            ("problem.danger_distance", front.problem.danger_distance),
+            ("problem.uav_size", self.problem.uav_size),
+            ("problem.danger_distance", self.problem.danger_distance),
         ] {
-            if !(sane(v) && v >= 0.0 && v <= w.max(h)) {
+            if !(sane(v) && v >= 0.0 && v <= size) {
                 return bad(
                     field.into(),
                     v.to_string(),
@@ -366,10 +342,10 @@ impl FrontFile {
             }
         }
         for (field, p) in [
-            ("problem.start", front.problem.start),
-            ("problem.goal", front.problem.goal),
+            ("problem.start", self.problem.start),
+            ("problem.goal", self.problem.goal),
         ] {
-            if !inside(p) {
+            if !map.inside(p) {
                 return bad(
                     field.into(),
                     format!("{p:?}"),
@@ -377,12 +353,12 @@ impl FrontFile {
                 );
             }
         }
-        crate::params::check_threat_count(front.problem.threats.len(), &origin, "problem.threats")?;
-        for (i, t) in front.problem.threats.iter().enumerate() {
-            if !(inside([t.x, t.y, 0.0])
+        crate::params::check_threat_count(self.problem.threats.len(), origin, "problem.threats")?;
+        for (i, t) in self.problem.threats.iter().enumerate() {
+            if !(map.inside([t.x, t.y, 0.0])
                 && sane(t.radius)
                 && t.radius >= 0.0
-                && t.radius <= w.max(h))
+                && t.radius <= size)
             {
                 return bad(
                     format!("problem.threats[{i}]"),
@@ -395,62 +371,127 @@ impl FrontFile {
         // describe a whole region, and every zone of it is recorded (and
         // fenced on export). Finite coordinates, valid rings and the
         // vertex cap are what keep a tampered file from hanging a reader.
-        zones::check(
-            &front.problem.zones,
-            &origin,
-            "problem.zones",
-            MAX_COORDINATE,
-        )?;
-        for (i, s) in front.solutions.iter().enumerate() {
-            let n = s.waypoints.len();
-            if n < 2 || s.agl.len() != n || s.geo.as_ref().is_some_and(|g| g.len() != n) {
-                return bad(
-                    format!("solutions[{i}]"),
-                    format!("{n} waypoints"),
-                    "needs at least 2 waypoints and one `agl` (and `geo`) entry for each",
-                );
-            }
-            if let Some(j) = s.waypoints.iter().position(|&p| !inside(p)) {
-                return bad(
-                    format!("solutions[{i}].waypoints[{j}]"),
-                    format!("{:?}", s.waypoints[j]),
-                    "must lie near the map (within its size of it), altitude finite",
-                );
-            }
-            if let Some(j) = s
-                .agl
-                .iter()
-                .position(|a| !(a.is_finite() && a.abs() <= MAX_ALTITUDE))
-            {
-                return bad(
-                    format!("solutions[{i}].agl[{j}]"),
-                    s.agl[j].to_string(),
-                    "must be finite",
-                );
-            }
-            if let Some(g) = &s.geo
-                && let Some(j) = g.iter().position(|p| {
-                    !((-90.0..=90.0).contains(&p[0])
-                        && (-180.0..=180.0).contains(&p[1])
-                        && p[2].abs() <= MAX_ALTITUDE)
-                })
-            {
-                return bad(
-                    format!("solutions[{i}].geo[{j}]"),
-                    format!("{:?}", g[j]),
-                    "must be a latitude, longitude and finite altitude",
-                );
-            }
-            if let Some(k) = s.objectives.iter().position(|o| !o.is_finite()) {
-                return bad(
-                    format!("solutions[{i}].objectives[{k}]"),
-                    s.objectives[k].to_string(),
-                    "must be finite",
-                );
-            }
-            check_clearance(&front, i, &origin)?;
+        zones::check(&self.problem.zones, origin, "problem.zones", MAX_COORDINATE)
+    }
+
+    /// Solution `i`'s waypoints, heights, latitudes, objectives and
+    /// clearance fields.
+    fn check_solution(&self, i: usize, map: &Near, origin: &str) -> Result<()> {
+        let bad = |field: String, value: String, reason: &str| {
+            Err(Error::field(origin, field, value, reason))
+        };
+        let s = &self.solutions[i];
+        let n = s.waypoints.len();
+        if n < 2 || s.agl.len() != n || s.geo.as_ref().is_some_and(|g| g.len() != n) {
+            return bad(
+                format!("solutions[{i}]"),
+                format!("{n} waypoints"),
+                "needs at least 2 waypoints and one `agl` (and `geo`) entry for each",
+            );
         }
-        Ok(front)
+        if let Some(j) = s.waypoints.iter().position(|&p| !map.inside(p)) {
+            return bad(
+                format!("solutions[{i}].waypoints[{j}]"),
+                format!("{:?}", s.waypoints[j]),
+                "must lie near the map (within its size of it), altitude finite",
+            );
+        }
+        if let Some(j) = s
+            .agl
+            .iter()
+            .position(|a| !(a.is_finite() && a.abs() <= MAX_ALTITUDE))
+        {
+            return bad(
+                format!("solutions[{i}].agl[{j}]"),
+                s.agl[j].to_string(),
+                "must be finite",
+            );
+        }
+        if let Some(g) = &s.geo
+            && let Some(j) = g.iter().position(|p| {
+                !((-90.0..=90.0).contains(&p[0])
+                    && (-180.0..=180.0).contains(&p[1])
+                    && p[2].abs() <= MAX_ALTITUDE)
+            })
+        {
+            return bad(
+                format!("solutions[{i}].geo[{j}]"),
+                format!("{:?}", g[j]),
+                "must be a latitude, longitude and finite altitude",
+            );
+        }
+        if let Some(k) = s.objectives.iter().position(|o| !o.is_finite()) {
+            return bad(
+                format!("solutions[{i}].objectives[{k}]"),
+                s.objectives[k].to_string(),
+                "must be finite",
+            );
+        }
+        check_clearance(self, i, origin)
+    }
+}
+
+/// A front file's `format`: [`FORMAT`], or an error naming what it is.
+fn check_format(value: &serde_json::Value, origin: &str) -> Result<()> {
+    match value.get("format") {
+        Some(serde_json::Value::String(f)) if f == FORMAT => Ok(()),
+        Some(other) => Err(Error::field(
+            origin,
+            "format",
+            other,
+            format!("not a front file this version reads (expected \"{FORMAT}\")"),
+        )),
+        None => Err(Error::field(
+            origin,
+            "format",
+            "(missing)",
+            format!("not a front file (expected \"{FORMAT}\")"),
+        )),
+    }
+}
+
+/// A coordinate a reader can draw: finite and within [`MAX_COORDINATE`].
+fn sane(v: f64) -> bool {
+    v.is_finite() && v.abs() <= MAX_COORDINATE
+}
+
+/// A front's map grown by its own size on every side: where its points
+/// may lie.
+struct Near {
+    x: [f64; 2],
+    y: [f64; 2],
+    /// The map's width and height.
+    w: f64,
+    h: f64,
+}
+
+impl Near {
+    /// The `problem.map` field, checked.
+    fn of(map: [[f64; 2]; 2], origin: &str) -> Result<Near> {
+        let [[x0, x1], [y0, y1]] = map;
+        if ![x0, x1, y0, y1].into_iter().all(sane) || x1 <= x0 || y1 <= y0 {
+            return Err(Error::field(
+                origin,
+                "problem.map",
+                format!("[[{x0}, {x1}], [{y0}, {y1}]]"),
+                format!("must be finite, within +-{MAX_COORDINATE:e}, with max > min"),
+            ));
+        }
+        let (w, h) = (x1 - x0, y1 - y0);
+        Ok(Near {
+            x: [x0 - w, x1 + w],
+            y: [y0 - h, y1 + h],
+            w,
+            h,
+        })
+    }
+
+    /// Whether `p` lies near the map, its altitude finite.
+    fn inside(&self, p: [f64; 3]) -> bool {
+        (self.x[0]..=self.x[1]).contains(&p[0])
+            && (self.y[0]..=self.y[1]).contains(&p[1])
+            && p[2].is_finite()
+            && p[2].abs() <= MAX_ALTITUDE
     }
 }
 

@@ -96,7 +96,12 @@ fn reference(problem: &Problem, nodes: &[Point]) -> [f64; 4] {
     // The objective set, each evaluated on its own, gives the same bits
     // (before the segments check, which is the problem's, not an objective's).
     let each = objective::evaluate_each(&problem.inputs(nodes, &abs));
-    let nodes_only = [f1, f2, altitude_cost(nodes.iter().map(|p| p[2]), h_min, h_max), f[3]];
+    let nodes_only = [
+        f1,
+        f2,
+        altitude_cost(nodes.iter().map(|p| p[2]), h_min, h_max),
+        f[3],
+    ];
     assert_eq!(bits(each), bits(nodes_only), "the objective set differs");
     f
 }

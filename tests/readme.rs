@@ -82,9 +82,13 @@ fn parse(name: &str, text: &str) -> (Vec<Vec<Example>>, Vec<String>) {
             example.expected.pop();
         }
         if let Some(last) = example.expected.last()
-            && let Some(n) = last.strip_prefix("[exit ").and_then(|r| r.strip_suffix(']'))
+            && let Some(n) = last
+                .strip_prefix("[exit ")
+                .and_then(|r| r.strip_suffix(']'))
         {
-            example.exit = n.parse().unwrap_or_else(|_| panic!("{}: bad `{last}`", example.place));
+            example.exit = n
+                .parse()
+                .unwrap_or_else(|_| panic!("{}: bad `{last}`", example.place));
             example.expected.pop();
             while example.expected.last().is_some_and(|l| l.is_empty()) {
                 example.expected.pop();
@@ -143,7 +147,11 @@ fn output_lines(stdout: &[u8], stderr: &[u8]) -> Vec<String> {
 
 /// Runs every console block of `path`; returns the number of commands run.
 fn check_file(path: &Path) -> usize {
-    let name = path.strip_prefix(env!("CARGO_MANIFEST_DIR")).unwrap_or(path).display().to_string();
+    let name = path
+        .strip_prefix(env!("CARGO_MANIFEST_DIR"))
+        .unwrap_or(path)
+        .display()
+        .to_string();
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{name}: {e}"));
     let (blocks, strays) = parse(&name, &text);
     assert!(
@@ -189,7 +197,12 @@ fn check_file(path: &Path) -> usize {
             }
         }
     }
-    assert!(failures.is_empty(), "{} example(s) differ:\n\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} example(s) differ:\n\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
     run
 }
 
@@ -201,7 +214,10 @@ fn the_readme_shows_what_the_binary_prints() {
     // console blocks (or their convention) must not pass by having none.
     assert!(run >= 10, "README.md has only {run} checked commands");
     let text = std::fs::read_to_string(&readme).unwrap();
-    assert!(text.contains("$ nmopso plan christmas-3 --seed 7"), "the plan example is gone");
+    assert!(
+        text.contains("$ nmopso plan christmas-3 --seed 7"),
+        "the plan example is gone"
+    );
 }
 
 #[test]
@@ -222,12 +238,21 @@ fn the_docs_pages_show_what_the_binary_prints() {
 #[test]
 fn the_matching_rules() {
     let l = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-    assert!(line_matches("front: 50 solutions, ... s", "front: 50 solutions, 0.061 s"));
-    assert!(!line_matches("front: 50 solutions, ... s", "front: 49 solutions, 0.061 s"));
+    assert!(line_matches(
+        "front: 50 solutions, ... s",
+        "front: 50 solutions, 0.061 s"
+    ));
+    assert!(!line_matches(
+        "front: 50 solutions, ... s",
+        "front: 49 solutions, 0.061 s"
+    ));
     assert!(line_matches("a...b...c", "a-b-c"));
     assert!(!line_matches("a...b...c", "a-c"));
     assert!(!line_matches("ab...ba", "aba"));
-    assert!(lines_match(&l(&["a", "...", "d"]), &l(&["a", "b", "c", "d"])));
+    assert!(lines_match(
+        &l(&["a", "...", "d"]),
+        &l(&["a", "b", "c", "d"])
+    ));
     assert!(lines_match(&l(&["a", "...", "b"]), &l(&["a", "b"])));
     assert!(!lines_match(&l(&["a", "b"]), &l(&["a", "b", "c"])));
     assert!(!lines_match(&l(&["a"]), &l(&[])));

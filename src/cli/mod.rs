@@ -100,12 +100,8 @@ pub struct PlanArgs {
 }
 
 fn parse_algorithm(s: &str) -> std::result::Result<Algorithm, String> {
-    Algorithm::from_name(s).ok_or_else(|| {
-        format!(
-            "`{s}`: unknown algorithm; valid: {}",
-            Algorithm::names()
-        )
-    })
+    Algorithm::from_name(s)
+        .ok_or_else(|| format!("`{s}`: unknown algorithm; valid: {}", Algorithm::names()))
 }
 
 #[derive(Debug, Args)]

@@ -9,9 +9,9 @@
 use super::ranksum::rank_sum;
 use super::{Algorithm, Budget, CHECKPOINTS, Outcome};
 use crate::metrics::{self, HV_REFERENCE, SD_DIVISIONS};
+use crate::objective;
 use crate::optim::baseline::weighted_sum;
 use crate::pareto::dominates;
-use crate::objective;
 use crate::problem::Objectives;
 use std::fmt::Write;
 
@@ -148,7 +148,10 @@ impl Summary {
     /// Over the feasible runs: objective `i` of the best-F member (i = 4 is F).
     pub fn best(&self, i: usize) -> Vec<f64> {
         self.feasible_metrics()
-            .filter_map(|m| m.best.map(|b| if i < b.len() { b[i] } else { weighted_sum(&b) }))
+            .filter_map(|m| {
+                m.best
+                    .map(|b| if i < b.len() { b[i] } else { weighted_sum(&b) })
+            })
             .collect()
     }
     pub fn igd(&self) -> Vec<f64> {

@@ -37,4 +37,3 @@ pub fn altitude_cost(heights: impl ExactSizeIterator<Item = f64>, h_min: f64, h_
     }
     sum / n as f64
 }
-

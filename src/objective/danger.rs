@@ -156,4 +156,3 @@ pub fn threat_and_zone_cost(
     }
     sum / ((threats.len() + zones.len()) * segments) as f64
 }
-

@@ -36,4 +36,3 @@ pub fn path_length_cost(abs: &[[f64; 3]], r_min: f64) -> f64 {
         _ => 0.0,
     }
 }
-

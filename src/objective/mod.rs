@@ -92,9 +92,7 @@ pub(crate) fn norm(a: [f64; 3]) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
-
 #[inline]
 pub(crate) fn is_zero(v: [f64; 3]) -> bool {
     v == [0.0; 3]
 }
-

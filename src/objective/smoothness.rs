@@ -87,4 +87,3 @@ pub fn smoothness_cost(abs: &[[f64; 3]]) -> f64 {
     }
     sum / (n as f64 * std::f64::consts::PI)
 }
-

@@ -11,15 +11,15 @@
 //! Each phase's candidates are drawn from the colony as it was at the start
 //! of the phase and evaluated together, in parallel.
 
+use super::algorithm::{Spec, to_settings};
 use super::baseline::best_path_accessors;
 use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, random_position, scores,
     violations,
 };
-use super::algorithm::{Spec, to_settings};
-use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
+use crate::params::Params;
 use crate::pareto::{cumulative, roulette};
 use crate::problem::Objectives;
 use rand::Rng;

@@ -67,8 +67,7 @@ pub fn equal_plan((per_iteration, init): (f64, f64), p: &Params, budget: Budget)
             expected_evaluations: (init + per_iteration * p.iterations as f64).round() as u64,
         },
         Budget::Evaluations => Plan {
-            iterations: ((target as f64 - init).max(0.0) / per_iteration.max(1.0)).ceil()
-                as usize,
+            iterations: ((target as f64 - init).max(0.0) / per_iteration.max(1.0)).ceil() as usize,
             max_evaluations: target,
             expected_evaluations: target,
         },
@@ -326,17 +325,13 @@ mod tests {
         };
         // NMOPSO keeps its 3 iterations; PSO gets ceil((53 - 10) / 10) = 5.
         assert_eq!(
-            Algorithm::Nmopso.plan(&p, Budget::Evaluations)
-                .iterations,
+            Algorithm::Nmopso.plan(&p, Budget::Evaluations).iterations,
             3
         );
         let pso = Algorithm::Pso.plan(&p, Budget::Evaluations);
         assert_eq!((pso.iterations, pso.max_evaluations), (5, 53));
         // ABC starts with 5 sources, then 10 calls a cycle: ceil(48 / 10) = 5.
-        assert_eq!(
-            Algorithm::Abc.plan(&p, Budget::Evaluations).iterations,
-            5
-        );
+        assert_eq!(Algorithm::Abc.plan(&p, Budget::Evaluations).iterations, 5);
         // Equal iterations: everyone 3, no cap.
         let it = Algorithm::Nsga2.plan(&p, Budget::Iterations);
         assert_eq!((it.iterations, it.max_evaluations), (3, u64::MAX));

@@ -6,14 +6,14 @@
 //! infeasible by degree of constraint violation, feasible first). The best
 //! is tracked apart and only ever holds a feasible path.
 
+use super::algorithm::{Spec, to_settings};
 use super::baseline::best_path_accessors;
 use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
 };
-use super::algorithm::{Spec, to_settings};
-use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
+use crate::params::Params;
 use rand::Rng;
 use serde::Serialize;
 

@@ -8,14 +8,14 @@
 //! their degree of constraint violation, every feasible before every
 //! infeasible.
 
+use super::algorithm::{Spec, to_settings};
 use super::baseline::best_path_accessors;
 use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, tournament, violations,
 };
-use super::algorithm::{Spec, to_settings};
-use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
+use crate::params::Params;
 use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::Serialize;

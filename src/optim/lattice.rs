@@ -4,13 +4,13 @@
 //! path (least F1), a single-objective answer; it has no iterations.
 
 use super::algorithm::Spec;
-use crate::run::{Budget, Plan};
-use serde_json::{Map, Value};
 use super::{Evaluator, Optimizer};
 use crate::corridor;
 use crate::params::Params;
 use crate::pareto::{Member, feasible};
+use crate::run::{Budget, Plan};
 use crate::{Error, Result};
+use serde_json::{Map, Value};
 
 /// The lattice planner over one evaluator.
 pub struct Lattice<'a> {

@@ -9,15 +9,15 @@
 //! infeasible ones compare by degree of violation ([`crate::violation`]);
 //! the repository holds feasible members only.
 
+use super::algorithm::{Spec, to_settings};
 use super::baseline::{
     ARCHIVE_STREAM, SHARED_STREAM, evaluate_scored, initial_population, violations,
 };
 use super::nmopso::{keep_new, mutation_rate};
 use super::pso::{mirrored_move, velocity, velocity_limits};
-use super::algorithm::{Spec, to_settings};
-use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
+use crate::params::Params;
 use crate::pareto::{Member, Repository};
 use crate::problem::Objectives;
 use rand::Rng;
@@ -287,11 +287,19 @@ impl MopsoSpec {
 
 impl Spec for MopsoSpec {
     fn name(&self) -> &'static str {
-        if self.navigation { "mopso-nav" } else { "mopso" }
+        if self.navigation {
+            "mopso-nav"
+        } else {
+            "mopso"
+        }
     }
 
     fn label(&self) -> &'static str {
-        if self.navigation { "MOPSO (nav)" } else { "MOPSO" }
+        if self.navigation {
+            "MOPSO (nav)"
+        } else {
+            "MOPSO"
+        }
     }
 
     fn multi_objective(&self) -> bool {

@@ -12,13 +12,13 @@
 //! ascending violation. The front is the feasible first rank, one member
 //! per objective vector.
 
+use super::algorithm::{Spec, to_settings};
 use super::baseline::{
     SHARED_STREAM, evaluate_scored, initial_population, polynomial_mutation, violations,
 };
-use super::algorithm::{Spec, to_settings};
-use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
+use crate::params::Params;
 use crate::pareto::{Member, dominates, feasible};
 use crate::problem::Objectives;
 use rand::Rng;
@@ -472,8 +472,7 @@ impl Spec for Nsga2Spec {
 
     /// `population` if given, else [`NSGA2_POPULATION`] (or `particles` if fewer).
     fn population(&self, p: &Params) -> usize {
-        p.population
-            .unwrap_or(NSGA2_POPULATION.min(p.particles))
+        p.population.unwrap_or(NSGA2_POPULATION.min(p.particles))
     }
 
     fn settings(&self, p: &Params) -> serde_json::Map<String, serde_json::Value> {

@@ -6,13 +6,13 @@
 //! member of its most crowded box. Variation is SBX and polynomial mutation
 //! (real-coded, as the paper's baselines are).
 
+use super::algorithm::{Spec, to_settings};
 use super::baseline::{
     ARCHIVE_STREAM, SHARED_STREAM, evaluate_all, initial_population, polynomial_mutation, sbx,
 };
-use super::algorithm::{Spec, to_settings};
-use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
+use crate::params::Params;
 use crate::pareto::{Cell, Grid, Member, group_by_cell, insert_non_dominated};
 use crate::problem::Objectives;
 use rand::Rng;

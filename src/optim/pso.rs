@@ -8,15 +8,15 @@
 //! Its velocity rule ([`velocity_limits`], [`velocity`], [`mirrored_move`])
 //! is the one NMOPSO, MOPSO and theta-PSO move by.
 
+use super::algorithm::{Spec, to_settings};
 use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
 };
 use super::baseline::{best_path_accessors, update_personal_bests};
-use super::algorithm::{Spec, to_settings};
-use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::fastmath::clamp;
+use crate::params::Params;
 use crate::path::Encoding;
 use rand::Rng;
 use serde::Serialize;

@@ -7,14 +7,14 @@
 //! kept Deb's way ([`super::baseline::Score`]: feasible by F, infeasible by
 //! degree of constraint violation, feasible first).
 
+use super::algorithm::{Spec, to_settings};
 use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
 };
 use super::baseline::{best_path_accessors, update_personal_bests};
-use super::algorithm::{Spec, to_settings};
-use crate::params::Params;
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
+use crate::params::Params;
 use rand::Rng;
 use serde::Serialize;
 

@@ -8,16 +8,16 @@
 //! ([`super::baseline::Score`]: feasible by F, infeasible by degree of
 //! constraint violation, feasible first).
 
+use super::algorithm::{Spec, to_settings};
 use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
 };
 use super::baseline::{best_path_accessors, update_personal_bests};
-use super::pso::{PsoParams, mirrored_move, velocity};
-use super::algorithm::{Spec, to_settings};
 use super::pso::PsoSpec;
-use crate::params::Params;
+use super::pso::{PsoParams, mirrored_move, velocity};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
+use crate::params::Params;
 use crate::problem::Objectives;
 use std::f64::consts::FRAC_PI_2;
 

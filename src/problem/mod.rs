@@ -5,18 +5,16 @@
 //! caller-owned [`Scratch`].
 
 use crate::clearance::{GroundStep, SegmentClearance};
+pub use crate::objective::altitude::altitude_cost;
+pub use crate::objective::danger::{distance_to_segment, threat_and_zone_cost, threat_cost};
+pub use crate::objective::length::path_length_cost;
+use crate::objective::smoothness::{TURNS, add_turns, turn_arguments};
+pub use crate::objective::smoothness::{angle_between, smoothness_cost};
+use crate::objective::{Inputs, is_zero, norm, sub};
 use crate::path::{NavEncoding, segment_limits};
 use crate::raster::Raster;
 use crate::terrain::Dem;
 use crate::types::Georef;
-pub use crate::objective::altitude::altitude_cost;
-pub use crate::objective::danger::{
-    distance_to_segment, threat_and_zone_cost, threat_cost,
-};
-pub use crate::objective::length::path_length_cost;
-pub use crate::objective::smoothness::{angle_between, smoothness_cost};
-use crate::objective::smoothness::{TURNS, add_turns, turn_arguments};
-use crate::objective::{Inputs, is_zero, norm, sub};
 pub use crate::types::{Bounds, Frame, Objectives, Point, Threat};
 use crate::zones::{Zone, ZoneSet};
 

@@ -40,7 +40,6 @@ const TOP_MARGINS: (u32, u32, u32, u32) = (80, 150, 50, 60);
 /// Where on the colour ramp flat ground sits.
 const FLAT_SHADE: f64 = 0.3;
 
-
 type DrawResult<DB> =
     std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 

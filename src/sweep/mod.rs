@@ -304,10 +304,7 @@ impl Sweep {
                     o,
                     format!("algorithms[{i}]"),
                     a,
-                    format!(
-                        "unknown algorithm; known: {}",
-                        Algorithm::names()
-                    ),
+                    format!("unknown algorithm; known: {}", Algorithm::names()),
                 ));
             }
         }

@@ -111,6 +111,11 @@ impl Spec for NmopsoSpec {
     }
 
     fn build<'a>(&self, eval: Evaluator<'a>, p: &Params, seed: u64) -> Box<dyn Optimizer + 'a> {
-        Box::new(Nmopso::with_variant(eval, &self.params(p), self.variant, seed))
+        Box::new(Nmopso::with_variant(
+            eval,
+            &self.params(p),
+            self.variant,
+            seed,
+        ))
     }
 }
