@@ -117,6 +117,16 @@ fn csv_value(v: &Value) -> String {
 /// Read `files`, group their runs by the fields `by` and return the CSV table
 /// (header `by..., runs, failed, <metric>_mean, <metric>_std, <metric>_median ...`).
 pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
+    check_by(by)?;
+    // Every distinct run first, then the groups in run-id order: the sums
+    // behind the means are then made in one order whatever the order of
+    // the lines and files, and the CSV is the same bytes.
+    let (runs, merged) = read_runs(files, by)?;
+    Ok((table(by, groups(&runs)), merged))
+}
+
+/// Every `--by` field is a run field or a parameter.
+fn check_by(by: &[String]) -> Result<()> {
     let known: Vec<String> = RUN_FIELDS
         .iter()
         .map(|s| s.to_string())
@@ -132,9 +142,12 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
             ));
         }
     }
-    // Every distinct run first, then the groups in run-id order: the sums
-    // behind the means are then made in one order whatever the order of
-    // the lines and files, and the CSV is the same bytes.
+    Ok(())
+}
+
+/// The distinct runs of `files` by run id, keyed by the `by` fields, and
+/// what merging them met (duplicates, torn last lines).
+fn read_runs(files: &[PathBuf], by: &[String]) -> Result<(HashMap<String, Run>, Merged)> {
     let mut runs: HashMap<String, Run> = HashMap::new();
     let mut merged = Merged {
         runs: 0,
@@ -204,6 +217,12 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
             merged.torn.push(file.clone());
         }
     }
+    Ok((runs, merged))
+}
+
+/// The runs grouped by their key, in run-id order within a group, the
+/// groups sorted by key.
+fn groups(runs: &HashMap<String, Run>) -> Vec<Group> {
     let mut ids: Vec<&String> = runs.keys().collect();
     ids.sort_unstable();
     let mut index: HashMap<String, usize> = HashMap::new();
@@ -239,7 +258,11 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
             .find(|o| o.is_ne())
             .unwrap_or(Ordering::Equal)
     });
+    groups
+}
 
+/// The summary CSV: a row per group, each metric's mean, std and median.
+fn table(by: &[String], groups: Vec<Group>) -> String {
     let mut header: Vec<String> = by.to_vec();
     header.extend(["runs".to_string(), "failed".to_string()]);
     for m in METRICS {
@@ -267,7 +290,7 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
         }
         rows.push(row);
     }
-    Ok((csv_text(&rows), merged))
+    csv_text(&rows)
 }
 
 /// Where a summary goes: a file (written atomically) or stdout.
