@@ -112,19 +112,10 @@ fn cell_centre(h: &Header, i: f64, j: f64) -> [f64; 2] {
     [e0 + (i + 0.5) * sx, n0 - (j + 0.5) * sy]
 }
 
-/// The `map` frame's ground: the DEM's cells whose centres lie in `want`
-/// (bounds in the DEM's CRS; `None`: the whole DEM).
-///
-/// Errors: a DEM without a CRS, in a geographic CRS or one not in metres;
-/// an area holding fewer than 2 x 2 cell centres.
-pub fn map_ground(
-    source: &DemSource,
-    name: &str,
-    want: Option<Rect>,
-    origin: &str,
-) -> Result<Ground> {
-    let header = source.header()?;
-    let (epsg, proj) = dem_proj(&header, "map", origin, name)?;
+/// The EPSG code of the DEM's CRS, which frame `map` needs projected and
+/// in metres.
+fn metric_crs(header: &Header, origin: &str, name: &str) -> Result<u32> {
+    let (epsg, proj) = dem_proj(header, "map", origin, name)?;
     if header.geographic || proj.is_latlong() {
         return Err(dem_error(
             origin,
@@ -144,6 +135,22 @@ pub fn map_ground(
             ),
         ));
     }
+    Ok(epsg)
+}
+
+/// The `map` frame's ground: the DEM's cells whose centres lie in `want`
+/// (bounds in the DEM's CRS; `None`: the whole DEM).
+///
+/// Errors: a DEM without a CRS, in a geographic CRS or one not in metres;
+/// an area holding fewer than 2 x 2 cell centres.
+pub fn map_ground(
+    source: &DemSource,
+    name: &str,
+    want: Option<Rect>,
+    origin: &str,
+) -> Result<Ground> {
+    let header = source.header()?;
+    let epsg = metric_crs(&header, origin, name)?;
     let (w, h) = (header.columns, header.rows);
     let [sx, sy] = header.pixel_scale;
     let [e0, n0] = header.tiepoint;

@@ -4,6 +4,7 @@
 
 use crate::geo::{Geo, Georef};
 use crate::metrics::{self, FrontMetrics};
+use crate::pareto::Member;
 use crate::path::{Encoding, Point};
 use crate::problem::{
     Extreme, Frame, Objectives, Problem, Terrain, TerrainCheck, Threat, max_turn_and_climb,
@@ -197,35 +198,7 @@ impl FrontFile {
         let solutions = run
             .members
             .par_iter()
-            .map(|m| {
-                let mut nodes = vec![[0.0; 3]; encoding.nodes()];
-                encoding.decode(&m.position, &mut nodes);
-                let chain: Vec<Point> = std::iter::once(problem.start)
-                    .chain(nodes.iter().copied())
-                    .chain(std::iter::once(problem.goal))
-                    .collect();
-                let (max_turn_deg, max_climb_deg) = max_turn_and_climb(&chain);
-                let waypoints: Vec<[f64; 3]> = chain.iter().map(|&p| problem.absolute(p)).collect();
-                let clearance = problem.terrain.path_clearance(&waypoints);
-                SolutionRecord {
-                    objectives: m.cost,
-                    nav: (encoding.name() == "nav").then(|| {
-                        m.position
-                            .chunks_exact(3)
-                            .map(|c| [c[0], c[1], c[2]])
-                            .collect()
-                    }),
-                    waypoints,
-                    agl: chain.iter().map(|p| p[2]).collect(),
-                    max_turn_deg,
-                    max_climb_deg,
-                    min_clearance: clearance.map(|c| c.low.clearance),
-                    lowest: clearance.map(|c| c.low.into()),
-                    max_agl: clearance.map(|c| c.high.clearance),
-                    highest: clearance.map(|c| c.high.into()),
-                    geo: None,
-                }
-            })
+            .map(|m| SolutionRecord::of(problem, encoding, m))
             .collect();
         let costs: Vec<Objectives> = run.members.iter().map(|m| m.cost).collect();
         FrontFile {
@@ -495,6 +468,41 @@ impl Near {
     }
 }
 
+impl SolutionRecord {
+    /// The record of `member`: its waypoints decoded by `encoding`, their
+    /// heights, turns and climbs, and the clearance along its segments.
+    fn of(problem: &Problem, encoding: &dyn Encoding, member: &Member) -> SolutionRecord {
+        let mut nodes = vec![[0.0; 3]; encoding.nodes()];
+        encoding.decode(&member.position, &mut nodes);
+        let chain: Vec<Point> = std::iter::once(problem.start)
+            .chain(nodes.iter().copied())
+            .chain(std::iter::once(problem.goal))
+            .collect();
+        let (max_turn_deg, max_climb_deg) = max_turn_and_climb(&chain);
+        let waypoints: Vec<[f64; 3]> = chain.iter().map(|&p| problem.absolute(p)).collect();
+        let clearance = problem.terrain.path_clearance(&waypoints);
+        SolutionRecord {
+            objectives: member.cost,
+            nav: (encoding.name() == "nav").then(|| {
+                member
+                    .position
+                    .chunks_exact(3)
+                    .map(|c| [c[0], c[1], c[2]])
+                    .collect()
+            }),
+            waypoints,
+            agl: chain.iter().map(|p| p[2]).collect(),
+            max_turn_deg,
+            max_climb_deg,
+            min_clearance: clearance.map(|c| c.low.clearance),
+            lowest: clearance.map(|c| c.low.into()),
+            max_agl: clearance.map(|c| c.high.clearance),
+            highest: clearance.map(|c| c.high.into()),
+            geo: None,
+        }
+    }
+}
+
 /// The clearance fields of solution `i`: all four or none (a file from
 /// before them), finite, ordered, consistent with the waypoints' own
 /// heights above ground (points of the polyline) and, for a front checked
@@ -519,29 +527,9 @@ fn check_clearance(front: &FrontFile, i: usize, origin: &str) -> Result<()> {
             _ => Ok(()),
         };
     };
-    let segments = s.waypoints.len() - 1;
     for (name, p) in [("lowest", lowest), ("highest", highest)] {
-        if p.segment >= segments || !p.point.iter().all(|v| v.is_finite()) {
-            return Err(Error::field(
-                origin,
-                field(name),
-                format!("segment {} at {:?}", p.segment, p.point),
-                format!("must be a finite point on one of the {segments} segments"),
-            ));
-        }
-        let (a, b) = (s.waypoints[p.segment], s.waypoints[p.segment + 1]);
-        let within = (0..3).all(|k| {
-            let slack = HEIGHT_SLACK * (1.0 + a[k].abs().max(b[k].abs()));
-            p.point[k] >= a[k].min(b[k]) - slack && p.point[k] <= a[k].max(b[k]) + slack
-        });
-        if !within {
-            return Err(Error::field(
-                origin,
-                field(name),
-                format!("{:?}", p.point),
-                format!("is not on segment {} of the path", p.segment),
-            ));
-        }
+        check_on_path(&s.waypoints, &p)
+            .map_err(|(value, reason)| Error::field(origin, field(name), value, reason))?;
     }
     let (node_min, node_max) = s
         .agl
@@ -579,6 +567,33 @@ fn check_clearance(front: &FrontFile, i: usize, origin: &str) -> Result<()> {
                 "leaves the altitude band {} .. {} of a front checked along its segments",
                 p.altitude_min, p.altitude_max
             ),
+        ));
+    }
+    Ok(())
+}
+
+/// `p` is a finite point on one of the segments of `waypoints`; else the
+/// value and the reason of the error.
+fn check_on_path(
+    waypoints: &[[f64; 3]],
+    p: &PointRecord,
+) -> std::result::Result<(), (String, String)> {
+    let segments = waypoints.len() - 1;
+    if p.segment >= segments || !p.point.iter().all(|v| v.is_finite()) {
+        return Err((
+            format!("segment {} at {:?}", p.segment, p.point),
+            format!("must be a finite point on one of the {segments} segments"),
+        ));
+    }
+    let (a, b) = (waypoints[p.segment], waypoints[p.segment + 1]);
+    let within = (0..3).all(|k| {
+        let slack = HEIGHT_SLACK * (1.0 + a[k].abs().max(b[k].abs()));
+        p.point[k] >= a[k].min(b[k]) - slack && p.point[k] <= a[k].max(b[k]) + slack
+    });
+    if !within {
+        return Err((
+            format!("{:?}", p.point),
+            format!("is not on segment {} of the path", p.segment),
         ));
     }
     Ok(())
