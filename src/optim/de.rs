@@ -52,7 +52,6 @@ pub fn three_others(n: usize, target: usize, rng: &mut impl Rng) -> [usize; 3] {
 }
 
 /// The DE/rand/1/bin trial of `target` from the members `r`.
-#[allow(clippy::too_many_arguments)]
 pub fn trial(
     target: &[f64],
     r: [&[f64]; 3],

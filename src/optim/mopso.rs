@@ -13,7 +13,7 @@ use super::baseline::{
     ARCHIVE_STREAM, SHARED_STREAM, evaluate_scored, initial_population, violations,
 };
 use super::nmopso::{keep_new, mutation_rate};
-use super::pso::{mirrored_move, velocity, velocity_limits};
+use super::pso::{Coefficients, mirrored_move, velocity, velocity_limits};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::pareto::{Member, Repository};
@@ -177,6 +177,11 @@ impl Optimizer for Mopso<'_> {
         let mut rng = stream(self.seed, phase, SHARED_STREAM);
         let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
         let p = &self.params;
+        let pulls = Coefficients {
+            w: self.w,
+            c1: p.c1,
+            c2: p.c2,
+        };
         for i in 0..self.x.len() {
             let leader = self
                 .repository
@@ -185,13 +190,11 @@ impl Optimizer for Mopso<'_> {
             for k in 0..self.x[i].len() {
                 let (x, pbest) = (self.x[i][k], self.best_x[i][k]);
                 let v = velocity(
-                    self.w,
+                    pulls,
                     self.v[i][k],
                     x,
                     pbest,
                     leader[k],
-                    p.c1,
-                    p.c2,
                     self.vmax[k],
                     &mut rng,
                 );

@@ -8,7 +8,7 @@
 use super::baseline::{
     ARCHIVE_STREAM, evaluate_all, initial_population, no_feasible_start, violations,
 };
-use super::pso::{mirrored_move, velocity_from, velocity_limits};
+use super::pso::{Coefficients, mirrored_move, velocity_from, velocity_limits};
 use super::xoshiro::uniforms_in_lanes;
 use super::{Evaluator, Optimizer, Stream, stream};
 use crate::corridor;
@@ -572,7 +572,7 @@ fn fly_lanes(block: Block, w: f64, c1: f64, c2: f64) {
     let state = x.iter_mut().zip(v.iter_mut());
     let targets = best.iter().zip(leader).zip(r);
     for (((x, v), ((&best, &lead), &r)), ((&vmax, &lo), &hi)) in state.zip(targets).zip(bounds) {
-        let step = velocity_from(w, *v, *x, best, lead, c1, c2, vmax, r);
+        let step = velocity_from(Coefficients { w, c1, c2 }, *v, *x, best, lead, vmax, r);
         *v = mirrored_move(x, step, lo, hi);
     }
 }

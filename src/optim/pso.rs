@@ -54,41 +54,45 @@ pub fn velocity_limits(encoding: &dyn Encoding, fraction: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The coefficients of the velocity rule: inertia `w`, and the pulls `c1`
+/// towards the particle's best and `c2` towards the global best (or leader).
+#[derive(Debug, Clone, Copy)]
+pub struct Coefficients {
+    pub w: f64,
+    pub c1: f64,
+    pub c2: f64,
+}
+
 /// Velocity of one component, eq. (MOPSO2) of NMOPSO and the rule of the
 /// whole PSO family: `w v + c1 r1 (pbest - x) + c2 r2 (gbest - x)` with
 /// fresh `r1`, `r2` uniform in [0, 1) (drawn in that order), clamped to
 /// `+- vmax`.
-#[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn velocity(
-    w: f64,
+    k: Coefficients,
     v: f64,
     x: f64,
     pbest: f64,
     gbest: f64,
-    c1: f64,
-    c2: f64,
     vmax: f64,
     rng: &mut impl Rng,
 ) -> f64 {
     let (r1, r2): (f64, f64) = (rng.random(), rng.random());
-    velocity_from(w, v, x, pbest, gbest, c1, c2, vmax, [r1, r2])
+    velocity_from(k, v, x, pbest, gbest, vmax, [r1, r2])
 }
 
 /// [`velocity`] with its uniforms `[r1, r2]` already drawn.
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn velocity_from(
-    w: f64,
+    k: Coefficients,
     v: f64,
     x: f64,
     pbest: f64,
     gbest: f64,
-    c1: f64,
-    c2: f64,
     vmax: f64,
     [r1, r2]: [f64; 2],
 ) -> f64 {
+    let Coefficients { w, c1, c2 } = k;
     clamp(
         w * v + c1 * r1 * (pbest - x) + c2 * r2 * (gbest - x),
         -vmax,
@@ -164,18 +168,21 @@ impl Optimizer for Pso<'_> {
         let mut rng = stream(self.seed, t as u64 + 1, SHARED_STREAM);
         let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
         let p = &self.params;
+        let pulls = Coefficients {
+            w: self.w,
+            c1: p.c1,
+            c2: p.c2,
+        };
         for i in 0..self.x.len() {
             let gbest = self.best.position().unwrap_or(&self.best_x[i]);
             for k in 0..self.x[i].len() {
                 let x = self.x[i][k];
                 let v = velocity(
-                    self.w,
+                    pulls,
                     self.v[i][k],
                     x,
                     self.best_x[i][k],
                     gbest[k],
-                    p.c1,
-                    p.c2,
                     self.vmax[k],
                     &mut rng,
                 );
@@ -242,12 +249,17 @@ mod tests {
         let mut rng = stream(1, 1, 1);
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for _ in 0..10_000 {
-            let v = velocity(0.5, 1.0, 0.0, 1.0, 2.0, 1.5, 1.5, 10.0, &mut rng);
+            let k = Coefficients {
+                w: 0.5,
+                c1: 1.5,
+                c2: 1.5,
+            };
+            let v = velocity(k, 1.0, 0.0, 1.0, 2.0, 10.0, &mut rng);
             assert!((0.5..5.0).contains(&v));
             lo = lo.min(v);
             hi = hi.max(v);
             // The same with vmax 1 is clamped.
-            assert!(velocity(0.5, 1.0, 0.0, 1.0, 2.0, 1.5, 1.5, 1.0, &mut rng) <= 1.0);
+            assert!(velocity(k, 1.0, 0.0, 1.0, 2.0, 1.0, &mut rng) <= 1.0);
         }
         assert!(lo < 0.6 && hi > 4.5);
     }

@@ -37,19 +37,23 @@ impl Default for QpsoParams {
     }
 }
 
+/// The bests one component moves by: the particle's own (`pbest`), the
+/// global one (`gbest`), and the mean of all particles' bests (`mbest`).
+#[derive(Debug, Clone, Copy)]
+pub struct Bests {
+    pub pbest: f64,
+    pub gbest: f64,
+    pub mbest: f64,
+}
+
 /// One QPSO component update, clamped into `[lo, hi]`.
-#[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn quantum_move(
-    x: f64,
-    pbest: f64,
-    gbest: f64,
-    mbest: f64,
-    beta: f64,
-    lo: f64,
-    hi: f64,
-    rng: &mut impl Rng,
-) -> f64 {
+pub fn quantum_move(x: f64, bests: Bests, beta: f64, lo: f64, hi: f64, rng: &mut impl Rng) -> f64 {
+    let Bests {
+        pbest,
+        gbest,
+        mbest,
+    } = bests;
     let phi: f64 = rng.random();
     let attractor = phi * pbest + (1.0 - phi) * gbest;
     // u in (0, 1]: ln(1/u) finite.
@@ -126,16 +130,13 @@ impl Optimizer for Qpso<'_> {
         for i in 0..self.x.len() {
             let gbest = self.best.position().unwrap_or(&self.best_x[i]);
             for k in 0..self.x[i].len() {
-                self.x[i][k] = quantum_move(
-                    self.x[i][k],
-                    self.best_x[i][k],
-                    gbest[k],
-                    mbest[k],
-                    beta,
-                    lower[k],
-                    upper[k],
-                    &mut rng,
-                );
+                let bests = Bests {
+                    pbest: self.best_x[i][k],
+                    gbest: gbest[k],
+                    mbest: mbest[k],
+                };
+                self.x[i][k] =
+                    quantum_move(self.x[i][k], bests, beta, lower[k], upper[k], &mut rng);
             }
         }
         let (cost, violation) = evaluate_scored(&self.eval, &self.x);
@@ -152,6 +153,14 @@ impl Optimizer for Qpso<'_> {
 mod tests {
     use super::*;
 
+    fn bests(pbest: f64, gbest: f64, mbest: f64) -> Bests {
+        Bests {
+            pbest,
+            gbest,
+            mbest,
+        }
+    }
+
     #[test]
     fn quantum_move_jumps_an_exponential_distance_from_the_attractor() {
         // pbest = gbest = 0 makes the attractor 0; |y| = beta |mbest - x| E
@@ -161,7 +170,7 @@ mod tests {
         let n = 200_000;
         let (mut sum, mut far) = (0.0, 0usize);
         for _ in 0..n {
-            let y = quantum_move(1.0, 0.0, 0.0, 3.0, 0.75, -1e9, 1e9, &mut rng);
+            let y = quantum_move(1.0, bests(0.0, 0.0, 3.0), 0.75, -1e9, 1e9, &mut rng);
             sum += y.abs();
             far += usize::from(y.abs() > 1.5);
         }
@@ -173,10 +182,10 @@ mod tests {
     fn quantum_move_stays_in_bounds_and_collapses_when_mbest_is_x() {
         let mut rng = stream(3, 0, 0);
         for _ in 0..10_000 {
-            let y = quantum_move(0.5, 0.2, 0.9, -40.0, 1.0, 0.0, 1.0, &mut rng);
+            let y = quantum_move(0.5, bests(0.2, 0.9, -40.0), 1.0, 0.0, 1.0, &mut rng);
             assert!((0.0..=1.0).contains(&y));
             // mbest = x: no jump, y on the segment between pbest and gbest.
-            let y = quantum_move(0.5, 0.2, 0.9, 0.5, 1.0, 0.0, 1.0, &mut rng);
+            let y = quantum_move(0.5, bests(0.2, 0.9, 0.5), 1.0, 0.0, 1.0, &mut rng);
             assert!((0.2..=0.9).contains(&y));
         }
     }

@@ -12,7 +12,7 @@ use super::baseline::{
     Best, SHARED_STREAM, Score, evaluate_scored, initial_population, scores, violations,
 };
 use super::baseline::{best_path_accessors, update_personal_bests};
-use super::pso::{PsoParams, mirrored_move, velocity};
+use super::pso::{Coefficients, PsoParams, mirrored_move, velocity};
 use super::{Evaluator, Optimizer, stream};
 use crate::Result;
 use crate::problem::Objectives;
@@ -118,18 +118,21 @@ impl Optimizer for ThetaPso<'_> {
         let (lower, upper) = (self.eval.encoding.lower(), self.eval.encoding.upper());
         let p = &self.params;
         let vmax = p.velocity_limit * 2.0 * FRAC_PI_2;
+        let pulls = Coefficients {
+            w: self.w,
+            c1: p.c1,
+            c2: p.c2,
+        };
         for i in 0..self.theta.len() {
             let global = self.global_theta.as_deref().unwrap_or(&self.best_theta[i]);
             for k in 0..self.theta[i].len() {
                 let th = self.theta[i][k];
                 let v = velocity(
-                    self.w,
+                    pulls,
                     self.v[i][k],
                     th,
                     self.best_theta[i][k],
                     global[k],
-                    p.c1,
-                    p.c2,
                     vmax,
                     &mut rng,
                 );

@@ -94,7 +94,7 @@ fn fly_is_velocity_and_mirrored_move_component_by_component() {
     // same bits as the baselines' move, velocity (drawing r1, r2) then
     // mirrored_move, one component at a time from a copy of the same
     // stream, and the same draws used.
-    use crate::optim::pso::velocity;
+    use crate::optim::pso::{Coefficients, velocity};
     let n = 70;
     let mut setup = stream(3, 0, 0);
     let mut uniform = |lo: f64, hi: f64| lo + (hi - lo) * setup.random::<f64>();
@@ -134,13 +134,11 @@ fn fly_is_velocity_and_mirrored_move_component_by_component() {
     for k in 0..n {
         let (w, c1, c2) = (shared.w, shared.c1, shared.c2);
         let step = velocity(
-            w,
+            Coefficients { w, c1, c2 },
             v2[k],
             x2[k],
             best[k],
             leader[k],
-            c1,
-            c2,
             vmax[k],
             &mut reference,
         );
