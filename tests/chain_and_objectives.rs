@@ -3,7 +3,7 @@
 
 use nmopso::path::{Bounds, Encoding, NavEncoding, Point, segment_limits};
 use nmopso::problem::{
-    Frame, Problem, Terrain, Threat, altitude_cost, distance_to_segment, max_turn_and_climb,
+    Frame, Problem, Spec, Terrain, Threat, altitude_cost, distance_to_segment, max_turn_and_climb,
     path_length_cost, smoothness_cost, threat_cost,
 };
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_6, PI};
@@ -281,22 +281,22 @@ fn evaluate_combines_the_four_on_flat_ground() {
         y: [-50.0, 50.0],
         h: [5.0, 15.0],
     };
-    let problem = Problem::new(
-        "t".into(),
-        Frame::Local,
-        Terrain::Flat(7.0),
-        vec![Threat {
+    let problem = Problem::new(Spec {
+        name: "t".into(),
+        frame: Frame::Local,
+        terrain: Terrain::Flat(7.0),
+        threats: vec![Threat {
             x: 20.0,
             y: -10.0,
             radius: 2.0,
         }],
-        [0.0, 0.0, 10.0],
-        [40.0, 0.0, 10.0],
+        start: [0.0, 0.0, 10.0],
+        goal: [40.0, 0.0, 10.0],
         bounds,
-        1,
-        1.0,
-        10.0,
-    );
+        nodes: 1,
+        uav_size: 1.0,
+        danger_distance: 10.0,
+    });
     // r_max = 3 * 40 / 1 = 120, r_min = 13.33: both legs are longer.
     let mut abs = Vec::new();
     let f = problem.evaluate(&[[20.0, 15.0, 10.0]], &mut abs);

@@ -10,29 +10,29 @@ use common::distance_to_segment as distance;
 use nmopso::corridor::{Constraint, search};
 use nmopso::params::Params;
 use nmopso::path::{Bounds, Encoding, NavEncoding, Point};
-use nmopso::problem::{Frame, Problem, Terrain, TerrainCheck, Threat};
+use nmopso::problem::{Frame, Problem, Spec, Terrain, TerrainCheck, Threat};
 use rand::{Rng, SeedableRng};
 use std::process::Command;
 
 /// Flat ground at 0, map 0..200 x 0..200, band 10..50, start (10, 10) and
 /// goal (190, 190) at 30 m, 10 nodes; UAV size 1, danger 10.
 fn flat(threats: Vec<Threat>, check: TerrainCheck) -> Problem {
-    Problem::new(
-        "flat".into(),
-        Frame::Local,
-        Terrain::Flat(0.0),
+    Problem::new(Spec {
+        name: "flat".into(),
+        frame: Frame::Local,
+        terrain: Terrain::Flat(0.0),
         threats,
-        [10.0, 10.0, 30.0],
-        [190.0, 190.0, 30.0],
-        Bounds {
+        start: [10.0, 10.0, 30.0],
+        goal: [190.0, 190.0, 30.0],
+        bounds: Bounds {
             x: [0.0, 200.0],
             y: [0.0, 200.0],
             h: [10.0, 50.0],
         },
-        10,
-        1.0,
-        10.0,
-    )
+        nodes: 10,
+        uav_size: 1.0,
+        danger_distance: 10.0,
+    })
     .with_terrain_check(check)
 }
 

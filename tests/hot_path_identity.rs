@@ -14,8 +14,8 @@ use nmopso::fastmath::sin_cos;
 use nmopso::optim::stream;
 use nmopso::path::{Bounds, Encoding, NavEncoding, Point};
 use nmopso::problem::{
-    Frame, Problem, Terrain, TerrainCheck, Threat, altitude_cost, angle_between, path_length_cost,
-    smoothness_cost, threat_cost,
+    Frame, Problem, Spec, Terrain, TerrainCheck, Threat, altitude_cost, angle_between,
+    path_length_cost, smoothness_cost, threat_cost,
 };
 use nmopso::scenario::Source;
 use rand::Rng;
@@ -248,18 +248,18 @@ fn threats_at_the_edge_of_the_cull_give_the_reference_value() {
                 radius: 5.0,
             },
         ];
-        let problem = Problem::new(
-            "edge".into(),
-            Frame::Local,
-            Terrain::Flat(0.0),
+        let problem = Problem::new(Spec {
+            name: "edge".into(),
+            frame: Frame::Local,
+            terrain: Terrain::Flat(0.0),
             threats,
-            [0.0, 0.0, 150.0],
-            [100.0, 0.0, 150.0],
+            start: [0.0, 0.0, 150.0],
+            goal: [100.0, 0.0, 150.0],
             bounds,
-            1,
-            1.0,
-            10.0,
-        );
+            nodes: 1,
+            uav_size: 1.0,
+            danger_distance: 10.0,
+        });
         let mut abs = Vec::new();
         let fast = problem.evaluate(&abs_nodes, &mut abs);
         assert_eq!(

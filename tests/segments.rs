@@ -11,7 +11,7 @@ use nmopso::front::FrontFile;
 use nmopso::optim::{Algorithm, Evaluator, run_algorithm};
 use nmopso::params::Params;
 use nmopso::path::{Bounds, NavEncoding};
-use nmopso::problem::{Frame, Problem, Terrain, TerrainCheck};
+use nmopso::problem::{Frame, Problem, Spec, Terrain, TerrainCheck};
 use nmopso::run::Budget;
 use nmopso::scenario::Source;
 use nmopso::terrain::Dem;
@@ -44,18 +44,18 @@ fn flat_with_tall_cell(
         y: [1.0, rows as f64],
         h: [30.0, 120.0],
     };
-    Problem::new(
-        "tall-cell".into(),
-        Frame::Grid,
-        Terrain::Dem(dem),
-        vec![],
-        [start[0], start[1], 50.0],
-        [goal[0], goal[1], 50.0],
+    Problem::new(Spec {
+        name: "tall-cell".into(),
+        frame: Frame::Grid,
+        terrain: Terrain::Dem(dem),
+        threats: vec![],
+        start: [start[0], start[1], 50.0],
+        goal: [goal[0], goal[1], 50.0],
         bounds,
-        1,
-        1.0,
-        10.0,
-    )
+        nodes: 1,
+        uav_size: 1.0,
+        danger_distance: 10.0,
+    })
     .with_terrain_check(check)
 }
 

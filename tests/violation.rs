@@ -10,7 +10,7 @@ use nmopso::optim::Evaluator;
 use nmopso::optim::baseline::random_position;
 use nmopso::pareto::feasible;
 use nmopso::path::{Bounds, Encoding, Point};
-use nmopso::problem::{Frame, Problem, Terrain, TerrainCheck, Threat};
+use nmopso::problem::{Frame, Problem, Spec, Terrain, TerrainCheck, Threat};
 use nmopso::scenario::Source;
 use nmopso::terrain::Dem;
 use nmopso::violation::violation;
@@ -21,22 +21,22 @@ use std::path::Path;
 /// (0, 50) and goal (100, 50) at 30 m, one interior node: r_max = 3 * 100
 /// / 1 = 300, r_min = r_max / 9 = 33.33..; UAV size 1, danger 10.
 fn flat(threats: Vec<Threat>, check: TerrainCheck) -> Problem {
-    Problem::new(
-        "flat".into(),
-        Frame::Local,
-        Terrain::Flat(0.0),
+    Problem::new(Spec {
+        name: "flat".into(),
+        frame: Frame::Local,
+        terrain: Terrain::Flat(0.0),
         threats,
-        [0.0, 50.0, 30.0],
-        [100.0, 50.0, 30.0],
-        Bounds {
+        start: [0.0, 50.0, 30.0],
+        goal: [100.0, 50.0, 30.0],
+        bounds: Bounds {
             x: [0.0, 100.0],
             y: [0.0, 100.0],
             h: [10.0, 50.0],
         },
-        1,
-        1.0,
-        10.0,
-    )
+        nodes: 1,
+        uav_size: 1.0,
+        danger_distance: 10.0,
+    })
     .with_terrain_check(check)
 }
 
@@ -196,22 +196,22 @@ fn a_segment_over_a_tall_cell_violates_by_its_lowest_point() {
     heights[4 * 20 + 5] = 40.0;
     let dem = Dem::from_heights(20, 10, heights, [5.0, 5.0], [0.0, 0.0]);
     let p = |check| {
-        Problem::new(
-            "tall-cell".into(),
-            Frame::Grid,
-            Terrain::Dem(dem.clone()),
-            vec![],
-            [2.0, 5.0, 50.0],
-            [18.0, 5.0, 50.0],
-            Bounds {
+        Problem::new(Spec {
+            name: "tall-cell".into(),
+            frame: Frame::Grid,
+            terrain: Terrain::Dem(dem.clone()),
+            threats: vec![],
+            start: [2.0, 5.0, 50.0],
+            goal: [18.0, 5.0, 50.0],
+            bounds: Bounds {
                 x: [1.0, 20.0],
                 y: [1.0, 10.0],
                 h: [30.0, 120.0],
             },
-            1,
-            1.0,
-            10.0,
-        )
+            nodes: 1,
+            uav_size: 1.0,
+            danger_distance: 10.0,
+        })
         .with_terrain_check(check)
     };
     let (cost, v) = measure(&p(TerrainCheck::Segments), [10.0, 5.0, 50.0]);

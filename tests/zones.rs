@@ -5,7 +5,7 @@
 
 use nmopso::optim::stream;
 use nmopso::path::{Bounds, Point};
-use nmopso::problem::{Frame, Problem, Terrain, Threat, threat_and_zone_cost, threat_cost};
+use nmopso::problem::{Frame, Problem, Spec, Terrain, Threat, threat_and_zone_cost, threat_cost};
 use nmopso::zones::{Zone, ZoneSet};
 use rand::Rng;
 
@@ -81,22 +81,22 @@ fn a_path_through_a_hole_pays_only_for_the_hole_s_edge() {
 }
 
 fn problem(threats: Vec<Threat>) -> Problem {
-    Problem::new(
-        "zones".into(),
-        Frame::Local,
-        Terrain::Flat(20.0),
+    Problem::new(Spec {
+        name: "zones".into(),
+        frame: Frame::Local,
+        terrain: Terrain::Flat(20.0),
         threats,
-        [10.0, 10.0, 150.0],
-        [390.0, 290.0, 150.0],
-        Bounds {
+        start: [10.0, 10.0, 150.0],
+        goal: [390.0, 290.0, 150.0],
+        bounds: Bounds {
             x: [0.0, 400.0],
             y: [0.0, 300.0],
             h: [100.0, 200.0],
         },
-        6,
-        D,
-        S,
-    )
+        nodes: 6,
+        uav_size: D,
+        danger_distance: S,
+    })
 }
 
 /// Three cylinders 50 to 60 off the straight line from start to goal.

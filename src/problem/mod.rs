@@ -222,6 +222,27 @@ pub struct Problem {
     pub zones: ZoneSet,
 }
 
+/// What [`Problem::new`] assembles a problem from: its fields that do not
+/// follow from others and have no default.
+#[derive(Debug, Clone)]
+pub struct Spec {
+    pub name: String,
+    pub frame: Frame,
+    pub terrain: Terrain,
+    pub threats: Vec<Threat>,
+    /// `(x, y, h)`, h above ground.
+    pub start: Point,
+    /// `(x, y, h)`, h above ground.
+    pub goal: Point,
+    pub bounds: Bounds,
+    /// Number of interior nodes.
+    pub nodes: usize,
+    /// UAV size D, frame units.
+    pub uav_size: f64,
+    /// Danger distance S, frame units.
+    pub danger_distance: f64,
+}
+
 /// Buffers reused across evaluations so the hot path never allocates.
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
@@ -241,22 +262,22 @@ impl Scratch {
 }
 
 impl Problem {
-    /// Assemble a problem; `r_min` and `r_max` follow from start, goal and
-    /// nodes. The terrain check is the default, along the segments
-    /// ([`Problem::with_terrain_check`] changes it).
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        name: String,
-        frame: Frame,
-        terrain: Terrain,
-        threats: Vec<Threat>,
-        start: Point,
-        goal: Point,
-        bounds: Bounds,
-        nodes: usize,
-        uav_size: f64,
-        danger_distance: f64,
-    ) -> Self {
+    /// Assemble a problem from `spec`; `r_min` and `r_max` follow from
+    /// start, goal and nodes. The terrain check is the default, along the
+    /// segments ([`Problem::with_terrain_check`] changes it).
+    pub fn new(spec: Spec) -> Self {
+        let Spec {
+            name,
+            frame,
+            terrain,
+            threats,
+            start,
+            goal,
+            bounds,
+            nodes,
+            uav_size,
+            danger_distance,
+        } = spec;
         let [r_min, r_max] = segment_limits(start, goal, nodes);
         Problem {
             name,

@@ -5,7 +5,7 @@
 use crate::frames::{self, Rect};
 use crate::geo::{Geo, Georef};
 use crate::path::Bounds;
-use crate::problem::{Frame, Problem, Terrain, TerrainCheck, Threat};
+use crate::problem::{Frame, Problem, Spec, Terrain, TerrainCheck, Threat};
 use crate::terrain;
 pub use crate::types::Origin;
 use crate::zones::{self, Zone};
@@ -313,18 +313,18 @@ impl Source {
             y: placed.area.y,
             h: [s.altitude.min, s.altitude.max],
         };
-        let problem = Problem::new(
-            s.name.clone(),
-            s.frame,
-            placed.terrain,
-            placed.threats,
-            placed.start,
-            placed.goal,
+        let problem = Problem::new(Spec {
+            name: s.name.clone(),
+            frame: s.frame,
+            terrain: placed.terrain,
+            threats: placed.threats,
+            start: placed.start,
+            goal: placed.goal,
             bounds,
-            nodes.unwrap_or(s.nodes),
-            s.uav.size,
-            s.uav.danger_distance,
-        )
+            nodes: nodes.unwrap_or(s.nodes),
+            uav_size: s.uav.size,
+            danger_distance: s.uav.danger_distance,
+        })
         .with_terrain_check(s.terrain_check)
         .with_zones(placed.zones);
         Ok(match placed.georef {
