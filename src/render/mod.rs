@@ -166,6 +166,15 @@ fn profile_data(s: &Scene) -> ProfileData {
     ProfileData { ground, at, lowest }
 }
 
+/// The side profile's chart: distance along the path against altitude.
+type ProfileChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The side profile of the picked path: the altitude band over the ground
+/// under it, the path's altitude, and its lowest point above ground.
 fn profile<DB: DrawingBackend>(
     s: &Scene,
     root: &DrawingArea<DB, Shift>,
@@ -181,6 +190,23 @@ fn profile<DB: DrawingBackend>(
         .map(|(&d, w)| (d, w[2]))
         .collect();
     let length = at.last().copied().unwrap_or(1.0).max(1e-9);
+    let (g_min, top) = profile_heights(p.altitude_max, &ground, &alt);
+    let mut chart = profile_chart(s, root, length, (g_min, top))?;
+    draw_band_and_ground(&mut chart, s, ground, g_min)?;
+    draw_path_altitude(&mut chart, alt, lowest)?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    root.present()
+}
+
+/// The profile's altitude range: from the lowest ground (or sea level) to
+/// the band's top or the highest waypoint, whichever is higher, plus 8 %.
+fn profile_heights(altitude_max: f64, ground: &[(f64, f64)], alt: &[(f64, f64)]) -> (f64, f64) {
     let g_min = ground
         .iter()
         .map(|g| g.1)
@@ -188,11 +214,21 @@ fn profile<DB: DrawingBackend>(
         .min(0.0);
     let top = ground
         .iter()
-        .map(|g| g.1 + p.altitude_max)
+        .map(|g| g.1 + altitude_max)
         .chain(alt.iter().map(|a| a.1))
         .fold(f64::NEG_INFINITY, f64::max);
-    let top = top + 0.08 * (top - g_min);
-    let o = sol.objectives;
+    (g_min, top + 0.08 * (top - g_min))
+}
+
+/// The profile's caption (the path and its objectives) and axes, over
+/// `0..length` and the altitudes `g_min..top`.
+fn profile_chart<'a, DB: DrawingBackend>(
+    s: &Scene,
+    root: &'a DrawingArea<DB, Shift>,
+    length: f64,
+    (g_min, top): (f64, f64),
+) -> std::result::Result<ProfileChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let o = s.front.solutions[s.picked].objectives;
     let mut chart = ChartBuilder::on(root)
         .caption(
             format!(
@@ -212,6 +248,18 @@ fn profile<DB: DrawingBackend>(
         .label_style(("sans-serif", 13))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
+    Ok(chart)
+}
+
+/// The altitude band above the `ground` and the ground itself down to
+/// `g_min`, each with its legend entry.
+fn draw_band_and_ground<DB: DrawingBackend>(
+    chart: &mut ProfileChart<'_, DB>,
+    s: &Scene,
+    ground: Vec<(f64, f64)>,
+    g_min: f64,
+) -> DrawResult<DB> {
+    let p = &s.front.problem;
     let band: Vec<(f64, f64)> = ground
         .iter()
         .map(|g| (g.0, g.1 + p.altitude_max))
@@ -230,6 +278,16 @@ fn profile<DB: DrawingBackend>(
         .draw_series(AreaSeries::new(ground, g_min, brown.mix(0.7)).border_style(brown))?
         .label("ground")
         .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], brown.filled()));
+    Ok(())
+}
+
+/// The path's altitude `alt` at its waypoints, and a cross at its
+/// `lowest` point (distance, altitude, clearance), each with its legend entry.
+fn draw_path_altitude<DB: DrawingBackend>(
+    chart: &mut ProfileChart<'_, DB>,
+    alt: Vec<(f64, f64)>,
+    lowest: Option<(f64, f64, f64)>,
+) -> DrawResult<DB> {
     let blue = RGBColor(20, 60, 230);
     chart
         .draw_series(LineSeries::new(alt.clone(), blue.stroke_width(3)))?
@@ -243,14 +301,7 @@ fn profile<DB: DrawingBackend>(
             .label(format!("lowest point: {clearance:.1} m above ground"))
             .legend(move |(x, y)| Cross::new((x + 8, y), 5, red.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
-    root.present()
+    Ok(())
 }
 
 /// An axis range around `lo..hi` with a margin, never empty.

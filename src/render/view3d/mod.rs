@@ -176,13 +176,14 @@ pub fn view3d_size(s: &Scene) -> (u32, u32) {
     (w, height.round() as u32)
 }
 
+/// Where the scene sits in a picture of `w` by `h` pixels, and the mesh
+/// it is drawn with (`cell` > 1, SVG: coarser).
 fn layout(s: &Scene, cell: u32, (w, h): (u32, u32)) -> Layout {
     let p = &s.front.problem;
-    let scale = super::frame_scale(s.terrain);
     let mut world = World {
         x: p.map[0],
         y: p.map[1],
-        scale,
+        scale: super::frame_scale(s.terrain),
         grid: s.grid(),
         floor: 0.0,
         exaggeration: 1.0,
@@ -191,52 +192,16 @@ fn layout(s: &Scene, cell: u32, (w, h): (u32, u32)) -> Layout {
     let quads = if cell > 1 { MESH_QUADS_SVG } else { MESH_QUADS };
     let mesh = Mesh::new(s, extent, quads);
     // The box from the PNG's mesh whatever is drawn, so PNG and SVG agree.
-    let (g_lo, g_hi) = if quads == MESH_QUADS {
+    let ground = if quads == MESH_QUADS {
         mesh.range()
     } else {
         Mesh::new(s, extent, MESH_QUADS).range()
     };
-    let (mut lo, mut hi) = (g_lo, g_hi);
-    for z in s
-        .front
-        .solutions
-        .iter()
-        .flat_map(|sol| sol.waypoints.iter().map(|w| w[2]))
-        .chain([p.start[2], p.goal[2]])
-    {
-        lo = lo.min(z);
-        hi = hi.max(z);
-    }
-    if !(lo.is_finite() && hi.is_finite()) {
-        (lo, hi) = (0.0, 1.0);
-    }
-    let long = extent[0].max(extent[1]);
-    let relief = hi - lo;
-    let exaggeration = if relief > 1e-9 * long.max(1.0) {
-        round_factor(RELIEF_TARGET * long / relief)
-    } else {
-        1.0
-    };
-    // Headroom above the highest path, and never an empty height axis.
-    let top = hi + (0.05 * relief).max(0.02 * long / exaggeration).max(1e-6);
+    let (lo, hi) = altitude_span(s, ground);
+    let (exaggeration, top) = vertical_scale(extent, lo, hi);
     world.floor = lo;
     world.exaggeration = exaggeration;
-    let ztop = (top - lo) * exaggeration;
-    let [ew, en] = extent;
-    let mut corners: Vec<[f64; 3]> = [0.0, ew]
-        .into_iter()
-        .flat_map(|e| [0.0, en].into_iter().map(move |n| (e, n)))
-        .flat_map(|(e, n)| [[e, n, 0.0], [e, n, ztop]])
-        .collect();
-    // Cylinders may stand out of the map.
-    for t in &p.threats {
-        let c = world.point(t.x, t.y, lo);
-        let (rx, ry) = (t.radius * scale[0], t.radius * scale[1]);
-        for (dx, dy) in [(rx, 0.0), (-rx, 0.0), (0.0, ry), (0.0, -ry)] {
-            corners.push([c[0] + dx, c[1] + dy, 0.0]);
-            corners.push([c[0] + dx, c[1] + dy, ztop]);
-        }
-    }
+    let corners = fit_points(s, &world, top);
     let mut cam = Camera::new();
     let (ml, mt, mr, mb) = SCENE_MARGINS;
     let span = cam.fit(
@@ -256,6 +221,65 @@ fn layout(s: &Scene, cell: u32, (w, h): (u32, u32)) -> Layout {
         span,
         colour_range: height_range(s.terrain),
     }
+}
+
+/// The altitudes the box spans: the `ground`'s range, the paths', start's
+/// and goal's (0..1 if none is finite).
+fn altitude_span(s: &Scene, (g_lo, g_hi): (f64, f64)) -> (f64, f64) {
+    let p = &s.front.problem;
+    let (mut lo, mut hi) = (g_lo, g_hi);
+    for z in s
+        .front
+        .solutions
+        .iter()
+        .flat_map(|sol| sol.waypoints.iter().map(|w| w[2]))
+        .chain([p.start[2], p.goal[2]])
+    {
+        lo = lo.min(z);
+        hi = hi.max(z);
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        (lo, hi) = (0.0, 1.0);
+    }
+    (lo, hi)
+}
+
+/// The vertical exaggeration that gives altitudes `lo..hi` over a map of
+/// `extent` about [`RELIEF_TARGET`] of its length, and the box's top.
+fn vertical_scale(extent: [f64; 2], lo: f64, hi: f64) -> (f64, f64) {
+    let long = extent[0].max(extent[1]);
+    let relief = hi - lo;
+    let exaggeration = if relief > 1e-9 * long.max(1.0) {
+        round_factor(RELIEF_TARGET * long / relief)
+    } else {
+        1.0
+    };
+    // Headroom above the highest path, and never an empty height axis.
+    let top = hi + (0.05 * relief).max(0.02 * long / exaggeration).max(1e-6);
+    (exaggeration, top)
+}
+
+/// The scene points the camera must fit in the picture: the box up to
+/// `top`, and the threat cylinders (which may stand out of the map).
+fn fit_points(s: &Scene, world: &World, top: f64) -> Vec<[f64; 3]> {
+    let p = &s.front.problem;
+    let (lo, scale) = (world.floor, world.scale);
+    let ztop = (top - lo) * world.exaggeration;
+    let [ew, en] = world.extent();
+    let mut corners: Vec<[f64; 3]> = [0.0, ew]
+        .into_iter()
+        .flat_map(|e| [0.0, en].into_iter().map(move |n| (e, n)))
+        .flat_map(|(e, n)| [[e, n, 0.0], [e, n, ztop]])
+        .collect();
+    for t in &p.threats {
+        let c = world.point(t.x, t.y, lo);
+        let (rx, ry) = (t.radius * scale[0], t.radius * scale[1]);
+        for (dx, dy) in [(rx, 0.0), (-rx, 0.0), (0.0, ry), (0.0, -ry)] {
+            corners.push([c[0] + dx, c[1] + dy, 0.0]);
+            corners.push([c[0] + dx, c[1] + dy, ztop]);
+        }
+    }
+    corners
 }
 
 /// The 3D view of the scene; `cell` > 1 (SVG) draws a coarser mesh.

@@ -2,7 +2,7 @@
 //! ticks and titles, the side panel, the legend and the start and goal
 //! markers.
 
-use super::camera::{dot, round_px};
+use super::camera::{Camera, dot, round_px};
 use super::{
     GOAL_COLOUR, Layout, OTHERS, PANEL_WIDTH, PICKED, START_COLOUR, THREAT, TITLE_HEIGHT, ZONE,
     axis_ticks, tick_label, ticks,
@@ -83,135 +83,103 @@ fn title_offset(ticks: &[f64], o: (f64, f64)) -> f64 {
     16.0 + along + 14.0
 }
 
-/// Tick marks and labels along the floor's two near edges and the height
-/// axis at the leftmost corner, and the axis titles.
-pub(super) fn axes<DB: DrawingBackend>(
-    s: &Scene,
-    l: &Layout,
+/// The label anchor for text pushed out along the screen direction `o`:
+/// the side of the text nearest its tick.
+fn label_pos(o: (f64, f64)) -> Pos {
+    let h = if o.0 > 0.3 {
+        HPos::Left
+    } else if o.0 < -0.3 {
+        HPos::Right
+    } else {
+        HPos::Center
+    };
+    let v = if o.1 > 0.3 {
+        VPos::Top
+    } else if o.1 < -0.3 {
+        VPos::Bottom
+    } else {
+        VPos::Center
+    };
+    Pos::new(h, v)
+}
+
+/// Screen direction of the scene direction `v`, unit length.
+fn screen_dir(cam: &Camera, v: [f64; 3]) -> (f64, f64) {
+    let (a, b) = (cam.px([0.0, 0.0, 0.0]), cam.px(v));
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let d = dx.hypot(dy).max(1e-12);
+    (dx / d, dy / d)
+}
+
+/// Length on screen, in pixels, of the scene segment `a`-`b`.
+fn screen_length(cam: &Camera, a: [f64; 3], b: [f64; 3]) -> f64 {
+    let (p, q) = (cam.px(a), cam.px(b));
+    (q.0 - p.0).hypot(q.1 - p.1)
+}
+
+/// One of the floor's two near axes as drawn: its edge (scene points), its
+/// ticks (frame values) and their scene points, the screen direction its
+/// labels go out in, and its title.
+struct FloorAxis<'a> {
+    edge: [[f64; 3]; 2],
+    ticks: &'a [f64],
+    points: Vec<[f64; 3]>,
+    out: (f64, f64),
+    name: &'a str,
+}
+
+/// The colour of the axes' lines and tick marks.
+const AXIS_EDGE: RGBColor = RGBColor(90, 90, 95);
+
+/// A floor axis: the edge, a tick mark and label at each tick, and the
+/// title beside the edge's middle past the labels (none without ticks).
+fn floor_axis<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
+    cam: &Camera,
+    axis: &FloorAxis,
 ) -> DrawResult<DB> {
-    let p = &s.front.problem;
-    let [[x0, x1], [y0, y1]] = p.map;
-    let [ew, en] = l.world.extent();
-    let cam = &l.cam;
     let label = ("sans-serif", 13).into_font().color(&BLACK);
     let title = ("sans-serif", 15).into_font().color(&BLACK);
-    let edge = RGBColor(90, 90, 95);
-    // The near edge along x is the south one if the camera is south.
-    let south_near = cam.toward[1] < 0.0;
-    let west_near = cam.toward[0] < 0.0;
-    let n_edge = if south_near { 0.0 } else { en };
-    let e_edge = if west_near { 0.0 } else { ew };
-    let out_n = if south_near { -1.0 } else { 1.0 };
-    let out_e = if west_near { -1.0 } else { 1.0 };
-    // Screen direction of a world direction, unit length.
-    let dir = |v: [f64; 3]| {
-        let (a, b) = (cam.px([0.0, 0.0, 0.0]), cam.px(v));
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let d = dx.hypot(dy).max(1e-12);
-        (dx / d, dy / d)
-    };
-    let grid = l.world.grid;
-    let (x_name, y_name) = if grid {
-        ("x (column, pixels)", "y (row, pixels)")
-    } else {
-        ("x east (m)", "y north (m)")
-    };
-    // x axis.
-    let ox = dir([0.0, out_n, 0.0]);
+    let [a, b] = axis.edge;
+    let o = axis.out;
     root.draw(&PathElement::new(
-        vec![cam.pixel([0.0, n_edge, 0.0]), cam.pixel([ew, n_edge, 0.0])],
-        edge.stroke_width(1),
+        vec![cam.pixel(a), cam.pixel(b)],
+        AXIS_EDGE.stroke_width(1),
     ))?;
-    let pos = |o: (f64, f64)| {
-        let h = if o.0 > 0.3 {
-            HPos::Left
-        } else if o.0 < -0.3 {
-            HPos::Right
-        } else {
-            HPos::Center
-        };
-        let v = if o.1 > 0.3 {
-            VPos::Top
-        } else if o.1 < -0.3 {
-            VPos::Bottom
-        } else {
-            VPos::Center
-        };
-        Pos::new(h, v)
-    };
-    let frame_y_of_n = |n: f64| {
-        if grid {
-            y1 - n / l.world.scale[1]
-        } else {
-            y0 + n / l.world.scale[1]
-        }
-    };
-    let n_y = frame_y_of_n(n_edge);
-    let length = |a: [f64; 3], b: [f64; 3]| {
-        let (p, q) = (cam.px(a), cam.px(b));
-        (q.0 - p.0).hypot(q.1 - p.1)
-    };
-    let x_ticks = axis_ticks(x0, x1, 5, length([0.0, 0.0, 0.0], [ew, 0.0, 0.0]), 60.0);
-    let y_ticks = axis_ticks(y0, y1, 5, length([0.0, 0.0, 0.0], [0.0, en, 0.0]), 60.0);
-    for &x in &x_ticks {
-        let a = l.world.point(x, n_y, l.world.floor);
-        let (px, py) = cam.px(a);
+    for (&t, &at) in axis.ticks.iter().zip(&axis.points) {
+        let (px, py) = cam.px(at);
         root.draw(&PathElement::new(
             vec![
                 (round_px(px), round_px(py)),
-                (round_px(px + 6.0 * ox.0), round_px(py + 6.0 * ox.1)),
+                (round_px(px + 6.0 * o.0), round_px(py + 6.0 * o.1)),
             ],
-            edge.stroke_width(1),
+            AXIS_EDGE.stroke_width(1),
         ))?;
         root.draw_text(
-            &tick_label(x),
-            &label.clone().pos(pos(ox)),
-            (round_px(px + 10.0 * ox.0), round_px(py + 10.0 * ox.1)),
+            &tick_label(t),
+            &label.clone().pos(label_pos(o)),
+            (round_px(px + 10.0 * o.0), round_px(py + 10.0 * o.1)),
         )?;
     }
-    let mid = cam.px([ew / 2.0, n_edge, 0.0]);
-    let off = title_offset(&x_ticks, ox);
-    if !x_ticks.is_empty() {
+    let mid = cam.px([(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, 0.0]);
+    let off = title_offset(axis.ticks, o);
+    if !axis.ticks.is_empty() {
         root.draw_text(
-            x_name,
-            &title.clone().pos(pos(ox)),
-            (round_px(mid.0 + off * ox.0), round_px(mid.1 + off * ox.1)),
+            axis.name,
+            &title.pos(label_pos(o)),
+            (round_px(mid.0 + off * o.0), round_px(mid.1 + off * o.1)),
         )?;
     }
-    // y axis.
-    let oy = dir([out_e, 0.0, 0.0]);
-    root.draw(&PathElement::new(
-        vec![cam.pixel([e_edge, 0.0, 0.0]), cam.pixel([e_edge, en, 0.0])],
-        edge.stroke_width(1),
-    ))?;
-    let e_x = x0 + e_edge / l.world.scale[0];
-    for &y in &y_ticks {
-        let a = l.world.point(e_x, y, l.world.floor);
-        let (px, py) = cam.px(a);
-        root.draw(&PathElement::new(
-            vec![
-                (round_px(px), round_px(py)),
-                (round_px(px + 6.0 * oy.0), round_px(py + 6.0 * oy.1)),
-            ],
-            edge.stroke_width(1),
-        ))?;
-        root.draw_text(
-            &tick_label(y),
-            &label.clone().pos(pos(oy)),
-            (round_px(px + 10.0 * oy.0), round_px(py + 10.0 * oy.1)),
-        )?;
-    }
-    let mid = cam.px([e_edge, en / 2.0, 0.0]);
-    let off = title_offset(&y_ticks, oy);
-    if !y_ticks.is_empty() {
-        root.draw_text(
-            y_name,
-            &title.clone().pos(pos(oy)),
-            (round_px(mid.0 + off * oy.0), round_px(mid.1 + off * oy.1)),
-        )?;
-    }
-    // Height axis at the leftmost floor corner.
+    Ok(())
+}
+
+/// The height axis at the floor corner leftmost on screen: its line, tick
+/// marks and labels, and its title above the top.
+fn height_axis<DB: DrawingBackend>(l: &Layout, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+    let cam = &l.cam;
+    let [ew, en] = l.world.extent();
+    let label = ("sans-serif", 13).into_font().color(&BLACK);
+    let title = ("sans-serif", 15).into_font().color(&BLACK);
     let corners = [[0.0, 0.0], [ew, 0.0], [0.0, en], [ew, en]];
     let left = corners
         .into_iter()
@@ -227,7 +195,7 @@ pub(super) fn axes<DB: DrawingBackend>(
             cam.pixel([left[0], left[1], 0.0]),
             cam.pixel([left[0], left[1], zt]),
         ],
-        edge.stroke_width(1),
+        AXIS_EDGE.stroke_width(1),
     ))?;
     for z in z_ticks(l) {
         let zz = (z - l.world.floor) * l.world.exaggeration;
@@ -237,7 +205,7 @@ pub(super) fn axes<DB: DrawingBackend>(
                 (round_px(px), round_px(py)),
                 (round_px(px - 6.0), round_px(py)),
             ],
-            edge.stroke_width(1),
+            AXIS_EDGE.stroke_width(1),
         ))?;
         root.draw_text(
             &tick_label(z),
@@ -252,6 +220,65 @@ pub(super) fn axes<DB: DrawingBackend>(
         (round_px(px), round_px(py - 12.0)),
     )?;
     Ok(())
+}
+
+/// Tick marks and labels along the floor's two near edges and the height
+/// axis at the leftmost corner, and the axis titles.
+pub(super) fn axes<DB: DrawingBackend>(
+    s: &Scene,
+    l: &Layout,
+    root: &DrawingArea<DB, Shift>,
+) -> DrawResult<DB> {
+    let p = &s.front.problem;
+    let [[x0, x1], [y0, y1]] = p.map;
+    let [ew, en] = l.world.extent();
+    let cam = &l.cam;
+    let (grid, floor, scale) = (l.world.grid, l.world.floor, l.world.scale);
+    // The near edge along x is the south one if the camera is south.
+    let south_near = cam.toward[1] < 0.0;
+    let west_near = cam.toward[0] < 0.0;
+    let n_edge = if south_near { 0.0 } else { en };
+    let e_edge = if west_near { 0.0 } else { ew };
+    let out_n = if south_near { -1.0 } else { 1.0 };
+    let out_e = if west_near { -1.0 } else { 1.0 };
+    let (x_name, y_name) = if grid {
+        ("x (column, pixels)", "y (row, pixels)")
+    } else {
+        ("x east (m)", "y north (m)")
+    };
+    let origin = [0.0, 0.0, 0.0];
+    let x_ticks = axis_ticks(x0, x1, 5, screen_length(cam, origin, [ew, 0.0, 0.0]), 60.0);
+    let y_ticks = axis_ticks(y0, y1, 5, screen_length(cam, origin, [0.0, en, 0.0]), 60.0);
+    // The frame coordinates of the near edges.
+    let n_y = if grid {
+        y1 - n_edge / scale[1]
+    } else {
+        y0 + n_edge / scale[1]
+    };
+    let e_x = x0 + e_edge / scale[0];
+    let x_axis = FloorAxis {
+        edge: [[0.0, n_edge, 0.0], [ew, n_edge, 0.0]],
+        ticks: &x_ticks,
+        points: x_ticks
+            .iter()
+            .map(|&x| l.world.point(x, n_y, floor))
+            .collect(),
+        out: screen_dir(cam, [0.0, out_n, 0.0]),
+        name: x_name,
+    };
+    floor_axis(root, cam, &x_axis)?;
+    let y_axis = FloorAxis {
+        edge: [[e_edge, 0.0, 0.0], [e_edge, en, 0.0]],
+        ticks: &y_ticks,
+        points: y_ticks
+            .iter()
+            .map(|&y| l.world.point(e_x, y, floor))
+            .collect(),
+        out: screen_dir(cam, [out_e, 0.0, 0.0]),
+        name: y_name,
+    };
+    floor_axis(root, cam, &y_axis)?;
+    height_axis(l, root)
 }
 
 /// The colour bar and the legend in the right panel.

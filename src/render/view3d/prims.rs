@@ -18,13 +18,36 @@ fn ground_colour(s: &Scene, h: f64, (lo, hi): (f64, f64), factor: f64) -> RGBCol
     }
 }
 
+/// The scene point of mesh node `(i, j)`.
+fn mesh_point(l: &Layout, i: usize, j: usize) -> [f64; 3] {
+    let m = &l.mesh;
+    let (x, y) = m.node_xy(i, j);
+    l.world.point(x, y, m.node(i, j))
+}
+
+/// The centre of the quad `q`, the mean of its corners.
+fn quad_centre(q: &[[f64; 3]; 4]) -> [f64; 3] {
+    std::array::from_fn(|k| q.iter().map(|p| p[k]).sum::<f64>() / 4.0)
+}
+
 /// Terrain faces and the two walls of the block that face the camera.
 pub(super) fn terrain_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
+    terrain_faces(s, l, out);
+    // The block's sides on the camera's side: the map's edges where the
+    // outward normal points towards the camera.
     let m = &l.mesh;
-    let node = |i: usize, j: usize| {
-        let (x, y) = m.node_xy(i, j);
-        l.world.point(x, y, m.node(i, j))
-    };
+    // Which frame row is south: grid rows grow southwards.
+    let (south, north) = if l.world.grid { (m.ny, 0) } else { (0, m.ny) };
+    block_side(l, [(0, south), (m.nx, south)], [0.0, -1.0, 0.0], out);
+    block_side(l, [(0, north), (m.nx, north)], [0.0, 1.0, 0.0], out);
+    block_side(l, [(0, 0), (0, m.ny)], [-1.0, 0.0, 0.0], out);
+    block_side(l, [(m.nx, 0), (m.nx, m.ny)], [1.0, 0.0, 0.0], out);
+}
+
+/// One lit quad per mesh cell, coloured by its mean height.
+fn terrain_faces(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
+    let m = &l.mesh;
+    let node = |i: usize, j: usize| mesh_point(l, i, j);
     for j in 0..m.ny {
         for i in 0..m.nx {
             let q = [
@@ -43,62 +66,56 @@ pub(super) fn terrain_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
             let h =
                 (m.node(i, j) + m.node(i + 1, j) + m.node(i + 1, j + 1) + m.node(i, j + 1)) / 4.0;
             let colour = ground_colour(s, h, l.colour_range, light_factor(n));
-            let centre = std::array::from_fn(|k| q.iter().map(|p| p[k]).sum::<f64>() / 4.0);
             let pts: Vec<(f64, f64)> = q.iter().map(|&p| l.cam.px(p)).collect();
             out.push(Prim {
-                depth: l.cam.depth(centre),
+                depth: l.cam.depth(quad_centre(&q)),
                 shape: Shape::Polygon(grown(&pts, 0.6), colour.to_rgba()),
             });
         }
     }
-    // The block's sides on the camera's side: the map's edges where the
-    // outward normal points towards the camera.
+}
+
+/// The block's wall under the mesh edge from node `ends[0]` to `ends[1]`
+/// (a row or a column), one quad per cell, if its `outward` normal faces
+/// the camera; shaded by how squarely it does.
+fn block_side(l: &Layout, ends: [(usize, usize); 2], outward: [f64; 3], out: &mut Vec<Prim>) {
     let wall = RGBColor(150, 130, 105);
-    let mut side = |ends: [(usize, usize); 2], outward: [f64; 3]| {
-        let facing = dot(outward, l.cam.toward);
-        if facing <= 0.0 {
-            return;
-        }
-        let [(i0, j0), (i1, j1)] = ends;
-        let steps = (i1.abs_diff(i0)).max(j1.abs_diff(j0));
-        for k in 0..steps {
-            let at = |k: usize| {
-                let f = |a: usize, b: usize| {
-                    if b >= a { a + k } else { a - k }
-                };
-                (
-                    if i0 == i1 { i0 } else { f(i0, i1) },
-                    if j0 == j1 { j0 } else { f(j0, j1) },
-                )
+    let facing = dot(outward, l.cam.toward);
+    if facing <= 0.0 {
+        return;
+    }
+    let [(i0, j0), (i1, j1)] = ends;
+    let steps = (i1.abs_diff(i0)).max(j1.abs_diff(j0));
+    for k in 0..steps {
+        let at = |k: usize| {
+            let f = |a: usize, b: usize| {
+                if b >= a { a + k } else { a - k }
             };
-            let (a, b) = (at(k), at(k + 1));
-            let (pa, pb) = (node(a.0, a.1), node(b.0, b.1));
-            let q = [pa, pb, [pb[0], pb[1], 0.0], [pa[0], pa[1], 0.0]];
-            let centre = std::array::from_fn(|c| q.iter().map(|p| p[c]).sum::<f64>() / 4.0);
-            let pts: Vec<(f64, f64)> = q.iter().map(|&p| l.cam.px(p)).collect();
-            out.push(Prim {
-                depth: l.cam.depth(centre),
-                shape: Shape::Polygon(
-                    grown(&pts, 0.6),
-                    rgb(
-                        [
-                            f64::from(wall.0) / 255.0,
-                            f64::from(wall.1) / 255.0,
-                            f64::from(wall.2) / 255.0,
-                        ],
-                        0.55 + 0.45 * facing,
-                    )
-                    .to_rgba(),
-                ),
-            });
-        }
-    };
-    // Which frame row is south: grid rows grow southwards.
-    let (south, north) = if l.world.grid { (m.ny, 0) } else { (0, m.ny) };
-    side([(0, south), (m.nx, south)], [0.0, -1.0, 0.0]);
-    side([(0, north), (m.nx, north)], [0.0, 1.0, 0.0]);
-    side([(0, 0), (0, m.ny)], [-1.0, 0.0, 0.0]);
-    side([(m.nx, 0), (m.nx, m.ny)], [1.0, 0.0, 0.0]);
+            (
+                if i0 == i1 { i0 } else { f(i0, i1) },
+                if j0 == j1 { j0 } else { f(j0, j1) },
+            )
+        };
+        let (a, b) = (at(k), at(k + 1));
+        let (pa, pb) = (mesh_point(l, a.0, a.1), mesh_point(l, b.0, b.1));
+        let q = [pa, pb, [pb[0], pb[1], 0.0], [pa[0], pa[1], 0.0]];
+        let pts: Vec<(f64, f64)> = q.iter().map(|&p| l.cam.px(p)).collect();
+        out.push(Prim {
+            depth: l.cam.depth(quad_centre(&q)),
+            shape: Shape::Polygon(
+                grown(&pts, 0.6),
+                rgb(
+                    [
+                        f64::from(wall.0) / 255.0,
+                        f64::from(wall.1) / 255.0,
+                        f64::from(wall.2) / 255.0,
+                    ],
+                    0.55 + 0.45 * facing,
+                )
+                .to_rgba(),
+            ),
+        });
+    }
 }
 
 /// How many sides a cylinder is drawn with: fewer when there are many.
@@ -121,30 +138,18 @@ fn prism(l: &Layout, ring: &[(f64, f64)], colour: RGBColor, out: &mut Vec<Prim>)
     if ring.len() < 3 {
         return;
     }
-    let top = l.top;
-    let foot: Vec<[f64; 3]> = ring
-        .iter()
-        .map(|&(x, y)| l.world.point(x, y, l.mesh.height(x, y)))
-        .collect();
-    let head: Vec<[f64; 3]> = ring
-        .iter()
-        .map(|&(x, y)| l.world.point(x, y, top))
-        .collect();
-    // Orientation in the scene's east-north plane (grid rows flip it).
-    let area: f64 = foot
-        .windows(2)
-        .map(|w| w[0][0] * w[1][1] - w[1][0] * w[0][1])
-        .sum();
-    let sign = if area >= 0.0 { 1.0 } else { -1.0 };
-    let facing: Vec<bool> = foot
-        .windows(2)
-        .map(|w| {
-            let (dx, dy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
-            // Outward normal of a counter-clockwise ring: (dy, -dx).
-            let n = [sign * dy, -sign * dx, 0.0];
-            dot(n, l.cam.toward) > 0.0
-        })
-        .collect();
+    let p = Prism {
+        foot: ring
+            .iter()
+            .map(|&(x, y)| l.world.point(x, y, l.mesh.height(x, y)))
+            .collect(),
+        head: ring
+            .iter()
+            .map(|&(x, y)| l.world.point(x, y, l.top))
+            .collect(),
+        colour,
+    };
+    let facing = p.facing(l);
     let edges = facing.len();
     // Start the runs where the facing changes, so none wraps around.
     let first = (0..edges)
@@ -159,6 +164,45 @@ fn prism(l: &Layout, ring: &[(f64, f64)], colour: RGBColor, out: &mut Vec<Prim>)
             len += 1;
         }
         let idx: Vec<usize> = (0..=len).map(|m| (start + m) % edges).collect();
+        p.run(l, &idx, near, out);
+        k += len;
+    }
+    p.foot_line(l, out);
+}
+
+/// A prism's ring in the scene: on the terrain (`foot`) and at the box's
+/// top (`head`), in its `colour`.
+struct Prism {
+    foot: Vec<[f64; 3]>,
+    head: Vec<[f64; 3]>,
+    colour: RGBColor,
+}
+
+impl Prism {
+    /// Whether each wall (edge of the ring) faces the camera.
+    fn facing(&self, l: &Layout) -> Vec<bool> {
+        let foot = &self.foot;
+        // Orientation in the scene's east-north plane (grid rows flip it).
+        let area: f64 = foot
+            .windows(2)
+            .map(|w| w[0][0] * w[1][1] - w[1][0] * w[0][1])
+            .sum();
+        let sign = if area >= 0.0 { 1.0 } else { -1.0 };
+        foot.windows(2)
+            .map(|w| {
+                let (dx, dy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
+                // Outward normal of a counter-clockwise ring: (dy, -dx).
+                let n = [sign * dy, -sign * dx, 0.0];
+                dot(n, l.cam.toward) > 0.0
+            })
+            .collect()
+    }
+
+    /// The run of walls through the ring points `idx`, all `near` (facing
+    /// the camera) or all far: one polygon, its top edge and its two
+    /// silhouette edges.
+    fn run(&self, l: &Layout, idx: &[usize], near: bool, out: &mut Vec<Prim>) {
+        let (foot, head, colour) = (&self.foot, &self.head, self.colour);
         let mut pts: Vec<(f64, f64)> = idx.iter().map(|&i| l.cam.px(head[i])).collect();
         pts.extend(idx.iter().rev().map(|&i| l.cam.px(foot[i])));
         let depths = idx.iter().map(|&i| l.cam.depth(foot[i]));
@@ -185,7 +229,7 @@ fn prism(l: &Layout, ring: &[(f64, f64)], colour: RGBColor, out: &mut Vec<Prim>)
             ),
         });
         // The silhouette edges where the facing turns.
-        for i in [idx[0], idx[len]] {
+        for i in [idx[0], idx[idx.len() - 1]] {
             out.push(Prim {
                 depth,
                 shape: Shape::Line(
@@ -195,18 +239,20 @@ fn prism(l: &Layout, ring: &[(f64, f64)], colour: RGBColor, out: &mut Vec<Prim>)
                 ),
             });
         }
-        k += len;
     }
-    // The foot, so the prism shows where it meets the terrain.
-    for w in foot.windows(2) {
-        out.push(Prim {
-            depth: l.cam.depth(w[0]).max(l.cam.depth(w[1])) + ground_bias(l),
-            shape: Shape::Line(
-                vec![l.cam.pixel(w[0]), l.cam.pixel(w[1])],
-                colour.mix(0.9),
-                2,
-            ),
-        });
+
+    /// The foot, so the prism shows where it meets the terrain.
+    fn foot_line(&self, l: &Layout, out: &mut Vec<Prim>) {
+        for w in self.foot.windows(2) {
+            out.push(Prim {
+                depth: l.cam.depth(w[0]).max(l.cam.depth(w[1])) + ground_bias(l),
+                shape: Shape::Line(
+                    vec![l.cam.pixel(w[0]), l.cam.pixel(w[1])],
+                    self.colour.mix(0.9),
+                    2,
+                ),
+            });
+        }
     }
 }
 
@@ -264,24 +310,55 @@ pub(super) fn zone_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
     }
 }
 
+/// The point a fraction `t` of the way from `a` to `b`.
+fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
+    std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
+}
+
+/// The scene length on the floor of the frame segment `a`-`b`.
+fn flat_len(l: &Layout, a: [f64; 3], b: [f64; 3]) -> f64 {
+    let [sx, sy] = l.world.scale;
+    ((b[0] - a[0]) * sx).hypot((b[1] - a[1]) * sy)
+}
+
+/// The scene point of the frame point `w`.
+fn scene_point(l: &Layout, w: [f64; 3]) -> [f64; 3] {
+    l.world.point(w[0], w[1], w[2])
+}
+
 /// Each path as line pieces (about a quad long) for the depth sort; the
 /// picked one bold, with its ground track and lines down to the ground
 /// from its waypoints.
 pub(super) fn path_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
     let sols = &s.front.solutions;
-    let [sx, sy] = l.world.scale;
-    let flat_len = |a: [f64; 3], b: [f64; 3]| ((b[0] - a[0]) * sx).hypot((b[1] - a[1]) * sy);
+    let piece = piece_length(s, l);
+    for (i, sol) in sols.iter().enumerate() {
+        path_pieces(l, &sol.waypoints, piece, i == s.picked, out);
+    }
+    if let Some(sol) = sols.get(s.picked) {
+        drop_lines(l, &sol.waypoints, out);
+    }
+}
+
+/// The length of a path piece: about a quad, longer if the pieces of all
+/// the paths would pass [`PATH_PIECE_BUDGET`].
+fn piece_length(s: &Scene, l: &Layout) -> f64 {
+    let sols = &s.front.solutions;
     let segments: usize = sols
         .iter()
         .map(|x| x.waypoints.len().saturating_sub(1))
         .sum();
     let total: f64 = sols
         .iter()
-        .flat_map(|x| x.waypoints.windows(2).map(|w| flat_len(w[0], w[1])))
+        .flat_map(|x| x.waypoints.windows(2).map(|w| flat_len(l, w[0], w[1])))
         .sum();
-    // A piece about a quad long, longer if the budget demands it.
     let budget = PATH_PIECE_BUDGET.saturating_sub(segments).max(1) as f64;
-    let piece = (ground_bias(l) / 1.5).max(total / budget).max(1e-12);
+    (ground_bias(l) / 1.5).max(total / budget).max(1e-12)
+}
+
+/// The path through `waypoints` in pieces of about `piece`; the `picked`
+/// one bold and with its ground track under each piece.
+fn path_pieces(l: &Layout, waypoints: &[[f64; 3]], piece: f64, picked: bool, out: &mut Vec<Prim>) {
     let pieces_of = |len: f64| -> usize {
         let n = (len / piece).ceil();
         if n.is_finite() {
@@ -290,64 +367,62 @@ pub(super) fn path_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
             1
         }
     };
-    let lerp = |a: [f64; 3], b: [f64; 3], t: f64| -> [f64; 3] {
-        std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
+    let (colour, width) = if picked {
+        (PICKED.to_rgba(), 4)
+    } else {
+        (OTHERS.mix(0.55), 1)
     };
-    let pt = |w: [f64; 3]| l.world.point(w[0], w[1], w[2]);
-    for (i, sol) in sols.iter().enumerate() {
-        let picked = i == s.picked;
-        let (colour, width) = if picked {
-            (PICKED.to_rgba(), 4)
-        } else {
-            (OTHERS.mix(0.55), 1)
-        };
-        for w in sol.waypoints.windows(2) {
-            let n = pieces_of(flat_len(w[0], w[1]));
-            for k in 0..n {
-                let a = lerp(w[0], w[1], k as f64 / n as f64);
-                let b = lerp(w[0], w[1], (k + 1) as f64 / n as f64);
-                let (pa, pb) = (pt(a), pt(b));
-                let mid = lerp(pa, pb, 0.5);
+    for w in waypoints.windows(2) {
+        let n = pieces_of(flat_len(l, w[0], w[1]));
+        for k in 0..n {
+            let a = lerp(w[0], w[1], k as f64 / n as f64);
+            let b = lerp(w[0], w[1], (k + 1) as f64 / n as f64);
+            let (pa, pb) = (scene_point(l, a), scene_point(l, b));
+            let mid = lerp(pa, pb, 0.5);
+            out.push(Prim {
+                depth: l.cam.depth(mid),
+                shape: Shape::Line(vec![l.cam.pixel(pa), l.cam.pixel(pb)], colour, width),
+            });
+            if picked {
+                let ga = l.world.point(a[0], a[1], l.mesh.height(a[0], a[1]));
+                let gb = l.world.point(b[0], b[1], l.mesh.height(b[0], b[1]));
+                let gm = lerp(ga, gb, 0.5);
                 out.push(Prim {
-                    depth: l.cam.depth(mid),
-                    shape: Shape::Line(vec![l.cam.pixel(pa), l.cam.pixel(pb)], colour, width),
+                    depth: l.cam.depth(gm) + ground_bias(l),
+                    shape: Shape::Line(
+                        vec![l.cam.pixel(ga), l.cam.pixel(gb)],
+                        RGBColor(10, 10, 40).mix(0.55),
+                        2,
+                    ),
                 });
-                if picked {
-                    let ga = l.world.point(a[0], a[1], l.mesh.height(a[0], a[1]));
-                    let gb = l.world.point(b[0], b[1], l.mesh.height(b[0], b[1]));
-                    let gm = lerp(ga, gb, 0.5);
-                    out.push(Prim {
-                        depth: l.cam.depth(gm) + ground_bias(l),
-                        shape: Shape::Line(
-                            vec![l.cam.pixel(ga), l.cam.pixel(gb)],
-                            RGBColor(10, 10, 40).mix(0.55),
-                            2,
-                        ),
-                    });
-                }
             }
         }
     }
-    // Drop lines and waypoint dots of the picked path.
-    if let Some(sol) = sols.get(s.picked) {
-        for &w in &sol.waypoints {
-            let g = l.mesh.height(w[0], w[1]);
-            let bands = 4;
-            for k in 0..bands {
-                let za = g + (w[2] - g) * k as f64 / bands as f64;
-                let zb = g + (w[2] - g) * (k + 1) as f64 / bands as f64;
-                let (pa, pb) = (pt([w[0], w[1], za]), pt([w[0], w[1], zb]));
-                let bias = if k == 0 { ground_bias(l) } else { 0.0 };
-                out.push(Prim {
-                    depth: l.cam.depth(lerp(pa, pb, 0.5)) + bias,
-                    shape: Shape::Line(vec![l.cam.pixel(pa), l.cam.pixel(pb)], PICKED.mix(0.6), 1),
-                });
-            }
-            let p = pt(w);
+}
+
+/// Drop lines to the ground (in four bands, for the depth sort) and dots
+/// at the `waypoints` of the picked path.
+fn drop_lines(l: &Layout, waypoints: &[[f64; 3]], out: &mut Vec<Prim>) {
+    for &w in waypoints {
+        let g = l.mesh.height(w[0], w[1]);
+        let bands = 4;
+        for k in 0..bands {
+            let za = g + (w[2] - g) * k as f64 / bands as f64;
+            let zb = g + (w[2] - g) * (k + 1) as f64 / bands as f64;
+            let (pa, pb) = (
+                scene_point(l, [w[0], w[1], za]),
+                scene_point(l, [w[0], w[1], zb]),
+            );
+            let bias = if k == 0 { ground_bias(l) } else { 0.0 };
             out.push(Prim {
-                depth: l.cam.depth(p) + 1e-6,
-                shape: Shape::Dot(l.cam.pixel(p), 3, WHITE.to_rgba()),
+                depth: l.cam.depth(lerp(pa, pb, 0.5)) + bias,
+                shape: Shape::Line(vec![l.cam.pixel(pa), l.cam.pixel(pb)], PICKED.mix(0.6), 1),
             });
         }
+        let p = scene_point(l, w);
+        out.push(Prim {
+            depth: l.cam.depth(p) + 1e-6,
+            shape: Shape::Dot(l.cam.pixel(p), 3, WHITE.to_rgba()),
+        });
     }
 }
