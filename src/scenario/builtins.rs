@@ -54,6 +54,44 @@ fn christmas(
     }
 }
 
+/// `field`: a 100 m square of flat ground with four threats, the quick
+/// local-frame scenario.
+fn field() -> Scenario {
+    Scenario {
+        name: "field".to_string(),
+        frame: Frame::Local,
+        origin: Some(Origin {
+            lat: -33.876399,
+            lon: 151.192293,
+        }),
+        terrain: TerrainSpec::Flat {
+            height: 0.0,
+            width: 100.0,
+            length: 100.0,
+        },
+        start: Position::Frame([5.0, 5.0, 10.0]),
+        goal: Position::Frame([95.0, 95.0, 10.0]),
+        altitude: Altitude {
+            min: 5.0,
+            max: 30.0,
+        },
+        uav: Uav {
+            size: 0.5,
+            danger_distance: 5.0,
+        },
+        threats: threats(&[
+            (30.0, 28.0, 8.0),
+            (58.0, 42.0, 10.0),
+            (36.0, 70.0, 9.0),
+            (76.0, 74.0, 7.0),
+        ]),
+        area: None,
+        no_fly: None,
+        nodes: 10,
+        terrain_check: TerrainCheck::Segments,
+    }
+}
+
 /// `christmas-geo`: christmas-3's mission over the same ground as an
 /// operator would give it: the DEM in EPSG:4326 (`data/ChristmasGeo.tif`,
 /// made with gdalwarp, see `data/README.md`), start, goal and threats in
@@ -105,44 +143,14 @@ pub(super) const BUILT_IN_ZONES: [(&str, &str); 1] = [(
     include_str!("../../data/christmas-geo-zones.geojson"),
 )];
 
-/// A built-in scenario by name (SPEC sections 3 and 4).
+/// A built-in scenario by name (SPEC sections 3 and 4). The paper's four
+/// Christmas Island missions stay a table here, side by side, so their
+/// DEMs, starts, goals and threats compare at a glance.
 pub fn builtin(name: &str) -> Option<Scenario> {
     const SIMPLE: &str = "ChrismasTerrain.tif";
     const COMPLEX: &str = "ChrismasTerrain2.tif";
     let s = match name {
-        "field" => Scenario {
-            name: "field".to_string(),
-            frame: Frame::Local,
-            origin: Some(Origin {
-                lat: -33.876399,
-                lon: 151.192293,
-            }),
-            terrain: TerrainSpec::Flat {
-                height: 0.0,
-                width: 100.0,
-                length: 100.0,
-            },
-            start: Position::Frame([5.0, 5.0, 10.0]),
-            goal: Position::Frame([95.0, 95.0, 10.0]),
-            altitude: Altitude {
-                min: 5.0,
-                max: 30.0,
-            },
-            uav: Uav {
-                size: 0.5,
-                danger_distance: 5.0,
-            },
-            threats: threats(&[
-                (30.0, 28.0, 8.0),
-                (58.0, 42.0, 10.0),
-                (36.0, 70.0, 9.0),
-                (76.0, 74.0, 7.0),
-            ]),
-            area: None,
-            no_fly: None,
-            nodes: 10,
-            terrain_check: TerrainCheck::Segments,
-        },
+        "field" => field(),
         "christmas-1" => christmas(
             name,
             SIMPLE,

@@ -376,25 +376,7 @@ impl Source {
     fn place(&self, data_dir: Option<&Path>) -> Result<Placed> {
         let s = &self.scenario;
         let o = self.origin.as_str();
-        if s.area.is_some() && !matches!(s.frame, Frame::Map | Frame::Geo) {
-            return Err(Error::field(
-                o,
-                "area",
-                "{..}",
-                "a planning area is for the `map` and `geo` frames",
-            ));
-        }
-        let margin = match s.area {
-            Some(a) if !(a.margin.is_finite() && a.margin >= 0.0) => {
-                return Err(Error::field(
-                    o,
-                    "area.margin",
-                    a.margin,
-                    "must be a finite number of metres >= 0",
-                ));
-            }
-            a => a.map(|a| a.margin),
-        };
+        let margin = area_margin(s, o)?;
         match (&s.frame, &s.terrain) {
             (
                 Frame::Local,
@@ -403,22 +385,7 @@ impl Source {
                     width,
                     length,
                 },
-            ) => {
-                check_finite(o, "terrain.flat.height", *height)?;
-                for (field, v) in [
-                    ("terrain.flat.width", *width),
-                    ("terrain.flat.length", *length),
-                ] {
-                    if !(v.is_finite() && v > 0.0) {
-                        return Err(Error::field(o, field, v, "must be a finite number > 0"));
-                    }
-                }
-                let area = Rect {
-                    x: [0.0, *width],
-                    y: [0.0, *length],
-                };
-                Placed::in_frame(s, o, Terrain::Flat(*height), area, None)
-            }
+            ) => place_flat(s, o, *height, [*width, *length]),
             (Frame::Grid, TerrainSpec::Dem(name)) => {
                 let dem = terrain::locate(name, data_dir, self.dir.as_deref())?.read()?;
                 let area = Rect {
@@ -427,79 +394,8 @@ impl Source {
                 };
                 Placed::in_frame(s, o, Terrain::Dem(dem), area, None)
             }
-            (Frame::Map, TerrainSpec::Dem(name)) => {
-                let source = terrain::locate(name, data_dir, self.dir.as_deref())?;
-                let [start, goal] = [("start", &s.start), ("goal", &s.goal)]
-                    .map(|(field, p)| frame_position(s, o, field, p));
-                let (start, goal) = (start?, goal?);
-                let want =
-                    margin.map(|m| Rect::around(&[[start[0], start[1]], [goal[0], goal[1]]], m));
-                let ground = frames::map_ground(&source, name, want, o)?;
-                let area = ground.area();
-                Placed::in_frame(
-                    s,
-                    o,
-                    Terrain::Raster(ground.raster),
-                    area,
-                    Some(ground.georef),
-                )
-            }
-            (Frame::Geo, TerrainSpec::Dem(name)) => {
-                let source = terrain::locate(name, data_dir, self.dir.as_deref())?;
-                let [start, goal] = [("start", &s.start), ("goal", &s.goal)]
-                    .map(|(field, p)| lat_lon_position(o, field, p));
-                let (start, goal) = (start?, goal?);
-                let centre = Origin {
-                    lat: 0.5 * (start.lat + goal.lat),
-                    lon: 0.5 * (start.lon + goal.lon),
-                };
-                let to_frame = Geo::new(Georef::Geo {
-                    origin: centre,
-                    spacing: 1.0,
-                })?;
-                let xy = |field: &str, lat: f64, lon: f64| {
-                    to_frame.from_wgs84(lat, lon).map_err(|_| {
-                        Error::field(
-                            o,
-                            field,
-                            format!("(lat {lat}, lon {lon})"),
-                            "cannot be put in the local frame",
-                        )
-                    })
-                };
-                let a = xy("start", start.lat, start.lon)?;
-                let b = xy("goal", goal.lat, goal.lon)?;
-                let mut threats = Vec::with_capacity(s.threats.len());
-                for (i, t) in s.threats.iter().enumerate() {
-                    let field = format!("threats[{i}]");
-                    let ThreatSpec::LatLon(t) = t else {
-                        return Err(Error::field(
-                            o,
-                            field,
-                            "{x, y, ..}",
-                            "frame `geo` takes threats as {\"lat\", \"lon\", \"radius\"}",
-                        ));
-                    };
-                    check_lat_lon(o, &field, t.lat, t.lon)?;
-                    let [x, y] = xy(&field, t.lat, t.lon)?;
-                    threats.push(Threat {
-                        x,
-                        y,
-                        radius: t.radius,
-                    });
-                }
-                let want = margin.map(|m| Rect::around(&[a, b], m));
-                let ground = frames::geo_ground(&source, name, centre, want, None, o)?;
-                Ok(Placed {
-                    area: ground.area(),
-                    terrain: Terrain::Raster(ground.raster),
-                    start: [a[0], a[1], start.agl],
-                    goal: [b[0], b[1], goal.agl],
-                    threats,
-                    georef: Some(ground.georef),
-                    zones: Vec::new(),
-                })
-            }
+            (Frame::Map, TerrainSpec::Dem(name)) => self.place_map(name, data_dir, margin),
+            (Frame::Geo, TerrainSpec::Dem(name)) => self.place_geo(name, data_dir, margin),
             (Frame::Local, TerrainSpec::Dem(name)) => Err(Error::field(
                 o,
                 "terrain.dem",
@@ -514,4 +410,148 @@ impl Source {
             )),
         }
     }
+
+    /// [`Source::place`] in the `map` frame: the DEM `name`'s raster around
+    /// start and goal (`margin` metres beyond them if given), in its CRS.
+    fn place_map(
+        &self,
+        name: &str,
+        data_dir: Option<&Path>,
+        margin: Option<f64>,
+    ) -> Result<Placed> {
+        let s = &self.scenario;
+        let o = self.origin.as_str();
+        let source = terrain::locate(name, data_dir, self.dir.as_deref())?;
+        let [start, goal] = [("start", &s.start), ("goal", &s.goal)]
+            .map(|(field, p)| frame_position(s, o, field, p));
+        let (start, goal) = (start?, goal?);
+        let want = margin.map(|m| Rect::around(&[[start[0], start[1]], [goal[0], goal[1]]], m));
+        let ground = frames::map_ground(&source, name, want, o)?;
+        let area = ground.area();
+        Placed::in_frame(
+            s,
+            o,
+            Terrain::Raster(ground.raster),
+            area,
+            Some(ground.georef),
+        )
+    }
+
+    /// [`Source::place`] in the `geo` frame: start, goal and threats in
+    /// metres from the point halfway between start and goal, over the DEM
+    /// `name` resampled there (`margin` metres beyond them if given).
+    fn place_geo(
+        &self,
+        name: &str,
+        data_dir: Option<&Path>,
+        margin: Option<f64>,
+    ) -> Result<Placed> {
+        let s = &self.scenario;
+        let o = self.origin.as_str();
+        let source = terrain::locate(name, data_dir, self.dir.as_deref())?;
+        let [start, goal] = [("start", &s.start), ("goal", &s.goal)]
+            .map(|(field, p)| lat_lon_position(o, field, p));
+        let (start, goal) = (start?, goal?);
+        let centre = Origin {
+            lat: 0.5 * (start.lat + goal.lat),
+            lon: 0.5 * (start.lon + goal.lon),
+        };
+        let to_frame = Geo::new(Georef::Geo {
+            origin: centre,
+            spacing: 1.0,
+        })?;
+        let a = local_xy(&to_frame, o, "start", start.lat, start.lon)?;
+        let b = local_xy(&to_frame, o, "goal", goal.lat, goal.lon)?;
+        let threats = geo_threats(s, o, &to_frame)?;
+        let want = margin.map(|m| Rect::around(&[a, b], m));
+        let ground = frames::geo_ground(&source, name, centre, want, None, o)?;
+        Ok(Placed {
+            area: ground.area(),
+            terrain: Terrain::Raster(ground.raster),
+            start: [a[0], a[1], start.agl],
+            goal: [b[0], b[1], goal.agl],
+            threats,
+            georef: Some(ground.georef),
+            zones: Vec::new(),
+        })
+    }
+}
+
+/// The margin of the scenario's planning area, checked: an area only in
+/// the `map` and `geo` frames, its margin finite and not negative.
+fn area_margin(s: &Scenario, o: &str) -> Result<Option<f64>> {
+    if s.area.is_some() && !matches!(s.frame, Frame::Map | Frame::Geo) {
+        return Err(Error::field(
+            o,
+            "area",
+            "{..}",
+            "a planning area is for the `map` and `geo` frames",
+        ));
+    }
+    match s.area {
+        Some(a) if !(a.margin.is_finite() && a.margin >= 0.0) => Err(Error::field(
+            o,
+            "area.margin",
+            a.margin,
+            "must be a finite number of metres >= 0",
+        )),
+        a => Ok(a.map(|a| a.margin)),
+    }
+}
+
+/// [`Source::place`] in the `local` frame: flat ground at `height` over
+/// `[width, length]` from the origin, both checked.
+fn place_flat(s: &Scenario, o: &str, height: f64, [width, length]: [f64; 2]) -> Result<Placed> {
+    check_finite(o, "terrain.flat.height", height)?;
+    for (field, v) in [
+        ("terrain.flat.width", width),
+        ("terrain.flat.length", length),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::field(o, field, v, "must be a finite number > 0"));
+        }
+    }
+    let area = Rect {
+        x: [0.0, width],
+        y: [0.0, length],
+    };
+    Placed::in_frame(s, o, Terrain::Flat(height), area, None)
+}
+
+/// The point at `lat`, `lon` in the local frame `to_frame` (an error on
+/// `field` if it cannot be put there).
+fn local_xy(to_frame: &Geo, o: &str, field: &str, lat: f64, lon: f64) -> Result<[f64; 2]> {
+    to_frame.from_wgs84(lat, lon).map_err(|_| {
+        Error::field(
+            o,
+            field,
+            format!("(lat {lat}, lon {lon})"),
+            "cannot be put in the local frame",
+        )
+    })
+}
+
+/// The scenario's threats, given by latitude and longitude, in the local
+/// frame `to_frame`.
+fn geo_threats(s: &Scenario, o: &str, to_frame: &Geo) -> Result<Vec<Threat>> {
+    let mut threats = Vec::with_capacity(s.threats.len());
+    for (i, t) in s.threats.iter().enumerate() {
+        let field = format!("threats[{i}]");
+        let ThreatSpec::LatLon(t) = t else {
+            return Err(Error::field(
+                o,
+                field,
+                "{x, y, ..}",
+                "frame `geo` takes threats as {\"lat\", \"lon\", \"radius\"}",
+            ));
+        };
+        check_lat_lon(o, &field, t.lat, t.lon)?;
+        let [x, y] = local_xy(to_frame, o, &field, t.lat, t.lon)?;
+        threats.push(Threat {
+            x,
+            y,
+            radius: t.radius,
+        });
+    }
+    Ok(threats)
 }
