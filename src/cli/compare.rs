@@ -7,14 +7,16 @@ use clap::Args;
 use nmopso::compare::report::{self, Header};
 use nmopso::compare::{Comparison, Outcome, overlay, plot};
 use nmopso::front::write_atomic;
+use nmopso::geo::Geo;
 use nmopso::optim::Algorithm;
 use nmopso::optim::algorithm::{nmopso_evaluations, population};
-use nmopso::problem::georef;
+use nmopso::params::Params;
+use nmopso::problem::{Problem, georef};
 use nmopso::run::{Budget, Progress};
 use nmopso::scenario::Source;
 use nmopso::{Error, Result};
 use rayon::prelude::*;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
 pub struct CompareArgs {
@@ -45,40 +47,12 @@ pub struct CompareArgs {
     pub params: ParamArgs,
 }
 
+/// Run the comparison the arguments ask for and write its report.
 pub fn run(args: &CompareArgs) -> Result<()> {
     let params = args.params.resolve()?;
     let algorithms = Algorithm::parse_list(&args.algorithms)?;
     let seeds = nmopso::seeds::parse("command line", "--seeds", &args.seeds)?;
-    let mut problems = Vec::with_capacity(args.scenarios.len());
-    let mut geos = Vec::with_capacity(args.scenarios.len());
-    for name in &args.scenarios {
-        let source = Source::load(name)?;
-        let problem = source.problem(args.data_dir.as_deref(), params.nodes)?;
-        nmopso::params::check_swarm(params.particles, problem.nodes, "command line")?;
-        if let Some(n) = params.population {
-            nmopso::params::check_swarm(n, problem.nodes, "command line")?;
-        }
-        geos.push(
-            georef::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
-                if !args.quiet {
-                    nmopso::note!("warning: {}: {warning}", problem.name);
-                }
-                None
-            }),
-        );
-        if problems
-            .iter()
-            .any(|p: &nmopso::problem::Problem| p.name == problem.name)
-        {
-            return Err(Error::field(
-                "command line",
-                "SCENARIO",
-                name,
-                format!("scenario `{}` is given twice", problem.name),
-            ));
-        }
-        problems.push(problem);
-    }
+    let (problems, geos) = load_problems(args, &params)?;
     let comparison = Comparison {
         problems: &problems,
         geos,
@@ -109,76 +83,151 @@ pub fn run(args: &CompareArgs) -> Result<()> {
             report::summarise(&mine, &comparison.algorithms, &comparison.params)
         })
         .collect();
-    let header = Header {
-        scenarios: &names,
-        seeds: &comparison.seeds,
-        budget: args.budget,
-        budget_evaluations: nmopso_evaluations(&comparison.params),
-        particles: comparison.params.particles,
-        populations: populations_text(&comparison.algorithms, &comparison.params),
-        iterations: comparison.params.iterations,
-        threads: rayon::current_num_threads(),
+    let results = Results {
+        comparison: &comparison,
+        names: &names,
+        outcomes: &outcomes,
+        per_scenario: &per_scenario,
         seconds,
     };
-    let all: Vec<&Outcome> = outcomes.iter().collect();
+    write_tables(args, &results)?;
+    write_pictures(&args.out, &results)?;
+    if !args.quiet {
+        print_summary(&args.out, &results)?;
+    }
+    Ok(())
+}
+
+/// The scenarios named on the command line as problems, each checked
+/// against the swarm sizes and for a name given twice, with the georef
+/// of each (none, after a warning, where it has none).
+fn load_problems(args: &CompareArgs, params: &Params) -> Result<(Vec<Problem>, Vec<Option<Geo>>)> {
+    let mut problems = Vec::with_capacity(args.scenarios.len());
+    let mut geos = Vec::with_capacity(args.scenarios.len());
+    for name in &args.scenarios {
+        let source = Source::load(name)?;
+        let problem = source.problem(args.data_dir.as_deref(), params.nodes)?;
+        nmopso::params::check_swarm(params.particles, problem.nodes, "command line")?;
+        if let Some(n) = params.population {
+            nmopso::params::check_swarm(n, problem.nodes, "command line")?;
+        }
+        geos.push(
+            georef::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
+                if !args.quiet {
+                    nmopso::note!("warning: {}: {warning}", problem.name);
+                }
+                None
+            }),
+        );
+        if problems.iter().any(|p: &Problem| p.name == problem.name) {
+            return Err(Error::field(
+                "command line",
+                "SCENARIO",
+                name,
+                format!("scenario `{}` is given twice", problem.name),
+            ));
+        }
+        problems.push(problem);
+    }
+    Ok((problems, geos))
+}
+
+/// What a comparison's runs gave: its outcomes and their summaries per
+/// scenario (named `names`), and the seconds they took.
+struct Results<'a> {
+    comparison: &'a Comparison<'a>,
+    names: &'a [String],
+    outcomes: &'a [Outcome],
+    per_scenario: &'a [Vec<report::Summary>],
+    seconds: f64,
+}
+
+/// compare.md (with its header), compare.csv, runs.csv and convergence.csv.
+fn write_tables(args: &CompareArgs, r: &Results) -> Result<()> {
+    let c = r.comparison;
+    let header = Header {
+        scenarios: r.names,
+        seeds: &c.seeds,
+        budget: args.budget,
+        budget_evaluations: nmopso_evaluations(&c.params),
+        particles: c.params.particles,
+        populations: populations_text(&c.algorithms, &c.params),
+        iterations: c.params.iterations,
+        threads: rayon::current_num_threads(),
+        seconds: r.seconds,
+    };
+    let (names, per_scenario) = (r.names, r.per_scenario);
+    let all: Vec<&Outcome> = r.outcomes.iter().collect();
     let out = &args.out;
     write_atomic(
         &out.join("compare.md"),
-        report::markdown(&header, &per_scenario).as_bytes(),
+        report::markdown(&header, per_scenario).as_bytes(),
     )?;
     write_atomic(
         &out.join("compare.csv"),
-        report::csv(&names, &per_scenario).as_bytes(),
+        report::csv(names, per_scenario).as_bytes(),
     )?;
     write_atomic(
         &out.join("runs.csv"),
-        report::runs_csv(&names, &all, &per_scenario).as_bytes(),
+        report::runs_csv(names, &all, per_scenario).as_bytes(),
     )?;
     write_atomic(
         &out.join("convergence.csv"),
-        report::convergence_csv(&names, &per_scenario).as_bytes(),
+        report::convergence_csv(names, per_scenario).as_bytes(),
     )?;
-    for (name, sums) in names.iter().zip(&per_scenario) {
+    Ok(())
+}
+
+/// Each scenario's convergence picture, then each one's top view with the
+/// path every algorithm chose.
+fn write_pictures(out: &Path, r: &Results) -> Result<()> {
+    for (name, sums) in r.names.iter().zip(r.per_scenario) {
         write_atomic(
             &out.join(format!("convergence-{name}.svg")),
             plot::convergence_svg(name, sums).as_bytes(),
         )?;
     }
-    for (s, (name, problem)) in names.iter().zip(&problems).enumerate() {
-        let mine: Vec<&Outcome> = outcomes.iter().filter(|o| o.scenario == s).collect();
-        let paths = overlay::chosen_paths(&mine, &comparison.algorithms)?;
+    for (s, (name, problem)) in r.names.iter().zip(r.comparison.problems).enumerate() {
+        let mine: Vec<&Outcome> = r.outcomes.iter().filter(|o| o.scenario == s).collect();
+        let paths = overlay::chosen_paths(&mine, &r.comparison.algorithms)?;
         write_atomic(
             &out.join(format!("top-view-{name}.svg")),
             overlay::top_view_svg(problem, &paths).as_bytes(),
         )?;
     }
-    if !args.quiet {
-        nmopso::say!(
-            "{} runs ({} scenarios x {} algorithms x {} seeds) in {seconds:.1} s",
-            outcomes.len(),
-            names.len(),
-            comparison.algorithms.len(),
-            comparison.seeds.len()
-        );
-        for (name, sums) in names.iter().zip(&per_scenario) {
-            let line: Vec<String> = sums
-                .iter()
-                .map(|x| {
-                    let mut hv = x.hypervolumes.clone();
-                    hv.sort_by(f64::total_cmp);
-                    format!("{} {:.3}", x.algorithm.name(), report::quantile(&hv, 0.5))
-                })
-                .collect();
-            nmopso::say!("{name} median hypervolume: {}", line.join(", "));
-        }
-        nmopso::say!("wrote {}", out.join("compare.md").display());
+    Ok(())
+}
+
+/// The runs' count and time, each scenario's median hypervolumes, and
+/// where the report went.
+fn print_summary(out: &Path, r: &Results) -> Result<()> {
+    let c = r.comparison;
+    nmopso::say!(
+        "{} runs ({} scenarios x {} algorithms x {} seeds) in {:.1} s",
+        r.outcomes.len(),
+        r.names.len(),
+        c.algorithms.len(),
+        c.seeds.len(),
+        r.seconds
+    );
+    for (name, sums) in r.names.iter().zip(r.per_scenario) {
+        let line: Vec<String> = sums
+            .iter()
+            .map(|x| {
+                let mut hv = x.hypervolumes.clone();
+                hv.sort_by(f64::total_cmp);
+                format!("{} {:.3}", x.algorithm.name(), report::quantile(&hv, 0.5))
+            })
+            .collect();
+        nmopso::say!("{name} median hypervolume: {}", line.join(", "));
     }
+    nmopso::say!("wrote {}", out.join("compare.md").display());
     Ok(())
 }
 
 /// The header's populations line: each distinct population and the
 /// algorithms that ran with it, e.g. "100 (nmopso, ga, ...), 50 (nsga2)".
-fn populations_text(algorithms: &[Algorithm], params: &nmopso::params::Params) -> String {
+fn populations_text(algorithms: &[Algorithm], params: &Params) -> String {
     let mut groups: Vec<(usize, Vec<&str>)> = Vec::new();
     for &a in algorithms {
         let n = population(a, params);

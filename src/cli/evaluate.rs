@@ -26,13 +26,14 @@ use nmopso::front::write_atomic;
 use nmopso::optim::Evaluator;
 use nmopso::params::Params;
 use nmopso::path::{Encoding, NavEncoding, Point};
-use nmopso::problem::Scratch;
+use nmopso::problem::{Problem, Scratch};
 use nmopso::scenario::Source;
+use nmopso::types::Objectives;
 use nmopso::violation::violation;
 use nmopso::{Error, Result};
 use serde::Deserialize;
 use serde_json::{Value, json};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
 pub struct EvaluateArgs {
@@ -61,84 +62,24 @@ enum Entry {
     Cartesian(Vec<f64>),
 }
 
+/// Score the paths in the file the arguments name and write the scores.
 pub fn run(args: &EvaluateArgs) -> Result<()> {
     let source = Source::load(&args.scenario)?;
     let problem = source.problem(args.data_dir.as_deref(), None)?;
     let origin = args.paths.display().to_string();
-    let text = if args.paths.as_os_str() == "-" {
-        std::io::read_to_string(std::io::stdin()).map_err(|source| Error::Read {
-            path: args.paths.clone(),
-            source,
-        })?
-    } else {
-        std::fs::read_to_string(&args.paths).map_err(|source| Error::Read {
-            path: args.paths.clone(),
-            source,
-        })?
-    };
-    let entries: Vec<Entry> =
-        serde_json::from_str(&text).map_err(|e| Error::json(&args.paths, &e))?;
+    let entries = read_entries(&args.paths)?;
     let n = problem.nodes;
-    let nav = NavEncoding::for_problem(&problem, &Params::default());
-    let cartesian = CartesianEncoding::new(problem.start, problem.goal, n, problem.bounds);
-    let mut scratch = Scratch::new(n);
+    let mut scorer = Scorer {
+        problem: &problem,
+        origin: &origin,
+        nav: NavEncoding::for_problem(&problem, &Params::default()),
+        cartesian: CartesianEncoding::new(problem.start, problem.goal, n, problem.bounds),
+        scratch: Scratch::new(n),
+        held: Vec::with_capacity(n),
+    };
     let mut out = Vec::with_capacity(entries.len());
-    // The interior nodes of the entry just scored, for its violation.
-    let mut held: Vec<Point> = Vec::with_capacity(n);
     for (i, entry) in entries.iter().enumerate() {
-        let field = |what: &str| format!("[{i}].{what}");
-        let cost = match entry {
-            Entry::Waypoints(points) => {
-                let mut nodes: &[Point] = points;
-                if nodes.len() >= 2
-                    && nodes[0] == problem.start
-                    && nodes[nodes.len() - 1] == problem.goal
-                {
-                    nodes = &nodes[1..nodes.len() - 1];
-                }
-                if nodes.iter().flatten().any(|v| !v.is_finite()) {
-                    return Err(Error::field(
-                        &origin,
-                        field("waypoints"),
-                        "a non-finite number",
-                        "every coordinate must be a finite number",
-                    ));
-                }
-                held.clear();
-                held.extend_from_slice(nodes);
-                problem.evaluate(nodes, &mut scratch.abs)
-            }
-            Entry::Nav(x) | Entry::Cartesian(x) => {
-                let (encoding, name): (&dyn Encoding, &str) = match entry {
-                    Entry::Nav(_) => (&nav, "nav"),
-                    _ => (&cartesian, "cartesian"),
-                };
-                if x.len() != encoding.dim() {
-                    return Err(Error::field(
-                        &origin,
-                        field(name),
-                        format!("{} numbers", x.len()),
-                        format!("the scenario has {n} interior nodes: {} numbers", 3 * n),
-                    ));
-                }
-                if x.iter().any(|v| !v.is_finite()) {
-                    return Err(Error::field(
-                        &origin,
-                        field(name),
-                        "a non-finite number",
-                        "every variable must be a finite number",
-                    ));
-                }
-                let eval = Evaluator {
-                    problem: &problem,
-                    encoding,
-                };
-                let cost = eval.cost(x, &mut scratch);
-                held.clear();
-                held.extend_from_slice(&scratch.nodes);
-                cost
-            }
-        };
+        let cost = scorer.cost(i, entry)?;
         let objectives: Vec<Value> = cost
             .iter()
             .map(|&v| if v.is_finite() { json!(v) } else { Value::Null })
@@ -152,7 +93,12 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
             // The baselines' measure: 0 exactly when feasible, and a path
             // on a constraint's edge (a segment exactly r_min long, exactly
             // D + R from an axis) counts the smallest positive number.
-            entry["violation"] = json!(violation(&problem, &held, &scratch.abs, &cost));
+            entry["violation"] = json!(violation(
+                &problem,
+                &scorer.held,
+                &scorer.scratch.abs,
+                &cost
+            ));
         }
         out.push(entry);
     }
@@ -163,5 +109,101 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
             print!("{text}");
             Ok(())
         }
+    }
+}
+
+/// The entries of the JSON list at `paths` (`-`: stdin).
+fn read_entries(paths: &Path) -> Result<Vec<Entry>> {
+    let read_error = |source| Error::Read {
+        path: paths.to_path_buf(),
+        source,
+    };
+    let text = if paths.as_os_str() == "-" {
+        std::io::read_to_string(std::io::stdin()).map_err(read_error)?
+    } else {
+        std::fs::read_to_string(paths).map_err(read_error)?
+    };
+    serde_json::from_str(&text).map_err(|e| Error::json(paths, &e))
+}
+
+/// What scoring the entries takes: the problem and its two encodings, and
+/// the buffers reused from entry to entry.
+struct Scorer<'a> {
+    problem: &'a Problem,
+    /// The input's name, for errors.
+    origin: &'a str,
+    nav: NavEncoding,
+    cartesian: CartesianEncoding,
+    scratch: Scratch,
+    /// The interior nodes of the entry just scored, for its violation.
+    held: Vec<Point>,
+}
+
+impl Scorer<'_> {
+    /// The objectives of entry `i` (its points in `scratch.abs`, its
+    /// interior nodes in `held`), or why it cannot be scored.
+    fn cost(&mut self, i: usize, entry: &Entry) -> Result<Objectives> {
+        match entry {
+            Entry::Waypoints(points) => self.waypoints_cost(i, points),
+            Entry::Nav(x) => self.variables_cost(i, x, "nav"),
+            Entry::Cartesian(x) => self.variables_cost(i, x, "cartesian"),
+        }
+    }
+
+    /// The objectives of interior nodes given as waypoints (start and goal
+    /// dropped if the list has them at its ends).
+    fn waypoints_cost(&mut self, i: usize, points: &[Point]) -> Result<Objectives> {
+        let problem = self.problem;
+        let mut nodes: &[Point] = points;
+        if nodes.len() >= 2 && nodes[0] == problem.start && nodes[nodes.len() - 1] == problem.goal {
+            nodes = &nodes[1..nodes.len() - 1];
+        }
+        if nodes.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(Error::field(
+                self.origin,
+                format!("[{i}].waypoints"),
+                "a non-finite number",
+                "every coordinate must be a finite number",
+            ));
+        }
+        self.held.clear();
+        self.held.extend_from_slice(nodes);
+        Ok(problem.evaluate(nodes, &mut self.scratch.abs))
+    }
+
+    /// The objectives of the decision variables `x` of the encoding `name`
+    /// (`nav` or `cartesian`), checked for its length and finite.
+    fn variables_cost(&mut self, i: usize, x: &[f64], name: &str) -> Result<Objectives> {
+        let n = self.problem.nodes;
+        let encoding: &dyn Encoding = if name == "nav" {
+            &self.nav
+        } else {
+            &self.cartesian
+        };
+        let field = format!("[{i}].{name}");
+        if x.len() != encoding.dim() {
+            return Err(Error::field(
+                self.origin,
+                field,
+                format!("{} numbers", x.len()),
+                format!("the scenario has {n} interior nodes: {} numbers", 3 * n),
+            ));
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(Error::field(
+                self.origin,
+                field,
+                "a non-finite number",
+                "every variable must be a finite number",
+            ));
+        }
+        let eval = Evaluator {
+            problem: self.problem,
+            encoding,
+        };
+        let cost = eval.cost(x, &mut self.scratch);
+        self.held.clear();
+        self.held.extend_from_slice(&self.scratch.nodes);
+        Ok(cost)
     }
 }

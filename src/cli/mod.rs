@@ -19,12 +19,15 @@ use nmopso::optim::{Algorithm, Evaluator, run_algorithm};
 use nmopso::outputs::{self as out, Format};
 use nmopso::params::Params;
 use nmopso::problem::georef;
-use nmopso::problem::{Frame, Terrain};
+use nmopso::problem::{Frame, Problem, Terrain};
+use nmopso::raster::Raster;
+use nmopso::run::AlgorithmRun;
 use nmopso::run::{Budget, Progress};
 use nmopso::scenario::{BUILTIN_NAMES, Source, builtin};
+use nmopso::terrain::Dem;
 use nmopso::{Error, Result};
 use progress::Bar;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// What `--help` says of exit codes (the same as the README).
 const EXIT_CODES: &str = "Exit codes: 0 success, 2 bad input (usage, file, field, value), \
@@ -131,6 +134,8 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// `nmopso plan`: one run of the algorithm on the scenario, its front
+/// written as a front file (or an MCAP recording).
 fn plan(args: &PlanArgs) -> Result<()> {
     let params = args.params.resolve()?;
     let source = Source::load(&args.scenario)?;
@@ -170,18 +175,7 @@ fn plan(args: &PlanArgs) -> Result<()> {
     drop(bar);
     let done = done?;
     if let Some(why) = &done.infeasible {
-        // Every exit 3 carries the corridor search's verdict (nmopso and
-        // the lattice give it already): a baseline that finds nothing says
-        // whether a path exists all the same.
-        let mut why = why.clone();
-        if !why.contains("corridor search:") {
-            let report = nmopso::corridor::search(&problem, &params);
-            why.push_str(&format!("; corridor search: {}", report.describe()));
-            if report.feasible() {
-                why.push_str(" (`--algorithm nmopso` or `lattice` plans it)");
-            }
-        }
-        return Err(Error::Infeasible(format!("{}: {why}", source.origin)));
+        return Err(infeasible(&source, &problem, &params, why));
     }
 
     let mut front = FrontFile::new(&problem, encoding.as_ref(), args.seed, budget, &done);
@@ -195,28 +189,56 @@ fn plan(args: &PlanArgs) -> Result<()> {
         front.write(&out)?;
     }
     if !args.quiet {
-        nmopso::say!(
-            "{}",
-            summary(
-                &front.scenario,
-                args.algorithm.name(),
-                args.seed,
-                &params,
-                &front.metrics,
-                done.run.evaluations,
-                done.run.elapsed_seconds
-            )
-        );
-        for note in &done.run.notes {
-            nmopso::say!("{note}");
-        }
-        nmopso::say!("wrote {}", out.display());
+        print_plan(args, &params, &front, &done, &out)?;
     }
     Ok(())
 }
 
+/// Exit 3 for a run that found no feasible path (`why`), with the
+/// corridor search's verdict: nmopso and the lattice give it already, and
+/// a baseline that finds nothing says whether a path exists all the same.
+fn infeasible(source: &Source, problem: &Problem, params: &Params, why: &str) -> Error {
+    let mut why = why.to_string();
+    if !why.contains("corridor search:") {
+        let report = nmopso::corridor::search(problem, params);
+        why.push_str(&format!("; corridor search: {}", report.describe()));
+        if report.feasible() {
+            why.push_str(" (`--algorithm nmopso` or `lattice` plans it)");
+        }
+    }
+    Error::Infeasible(format!("{}: {why}", source.origin))
+}
+
+/// What `plan` prints after a run: the summary table, the run's notes,
+/// and where the front went.
+fn print_plan(
+    args: &PlanArgs,
+    params: &Params,
+    front: &FrontFile,
+    done: &AlgorithmRun,
+    out: &Path,
+) -> Result<()> {
+    nmopso::say!(
+        "{}",
+        summary(
+            &front.scenario,
+            args.algorithm.name(),
+            args.seed,
+            params,
+            &front.metrics,
+            done.run.evaluations,
+            done.run.elapsed_seconds
+        )
+    );
+    for note in &done.run.notes {
+        nmopso::say!("{note}");
+    }
+    nmopso::say!("wrote {}", out.display());
+    Ok(())
+}
+
 /// Why a `grid` plan over this DEM is not in metres, if it is not.
-fn grid_warning(problem: &nmopso::problem::Problem) -> Option<String> {
+fn grid_warning(problem: &Problem) -> Option<String> {
     match &problem.terrain {
         Terrain::Dem(dem) if dem.geographic() => Some(format!(
             "{}: the DEM's CRS is geographic (EPSG:{}): in the grid frame its pixels are \
@@ -286,7 +308,7 @@ fn scenarios() -> Result<()> {
 }
 
 /// What the problem's frame is, for `validate`.
-fn frame_description(problem: &nmopso::problem::Problem) -> String {
+fn frame_description(problem: &Problem) -> String {
     use nmopso::geo::Georef;
     match (problem.frame, problem.georef) {
         (Frame::Grid, _) => "grid (1-based raster column / row; lengths in pixels)".into(),
@@ -305,6 +327,7 @@ fn frame_description(problem: &nmopso::problem::Problem) -> String {
     }
 }
 
+/// `nmopso validate`: load the scenario and describe the problem it makes.
 fn validate(args: &ValidateArgs) -> Result<()> {
     let source = Source::load(&args.scenario)?;
     let problem = source.problem(args.data_dir.as_deref(), None)?;
@@ -312,99 +335,121 @@ fn validate(args: &ValidateArgs) -> Result<()> {
     nmopso::say!("scenario {} ({}): valid", problem.name, source.origin);
     nmopso::say!("frame: {}", frame_description(&problem));
     match &problem.terrain {
-        Terrain::Raster(r) => {
-            if let nmopso::scenario::TerrainSpec::Dem(name) = &source.scenario.terrain {
-                let dem =
-                    nmopso::terrain::locate(name, args.data_dir.as_deref(), source.dir.as_deref())?;
-                let h = dem.header()?;
-                let crs = h.epsg.map_or("unknown".to_string(), |e| {
-                    format!(
-                        "EPSG:{e} ({})",
-                        nmopso::geo::crs_name(e).unwrap_or_else(|| "name unknown".into())
-                    )
-                });
-                nmopso::say!(
-                    "terrain: {}, {} x {} cells, CRS {crs}",
-                    dem.path().display(),
-                    h.columns,
-                    h.rows
-                );
-            }
-            let [dx, dy] = r.spacing();
-            nmopso::say!(
-                "  pixel {dx:.3} x {dy:.3} m{}",
-                if problem.frame == Frame::Geo {
-                    " (the DEM resampled into the local frame)"
-                } else {
-                    ""
-                }
-            );
-            nmopso::say!(
-                "  planning area x [{:.2}, {:.2}], y [{:.2}, {:.2}] m: {:.0} x {:.0} m, {} x {} samples",
-                b.x[0],
-                b.x[1],
-                b.y[0],
-                b.y[1],
-                b.x[1] - b.x[0],
-                b.y[1] - b.y[0],
-                r.columns(),
-                r.rows()
-            );
-            nmopso::say!(
-                "  ground {:.1} .. {:.1} m in the area (NoData and heights below 0 read as 0)",
-                r.min_height(),
-                r.max_height()
-            );
-        }
+        Terrain::Raster(r) => describe_raster(args, &source, &problem, r)?,
         Terrain::Flat(h) => nmopso::say!(
             "terrain: flat at {h} m, map {} x {} m",
             b.x[1] - b.x[0],
             b.y[1] - b.y[0]
         ),
-        Terrain::Dem(dem) => {
-            nmopso::say!("terrain: {}", dem.path().display());
-            let (unit, kind) = if dem.geographic() {
-                ("degrees", " (geographic)")
-            } else {
-                ("m", "")
-            };
-            // Degrees to 1e-8 (about 1 mm), metres as they are.
-            let size = |v: f64| {
-                if dem.geographic() {
-                    format!("{v:.8}")
-                } else {
-                    v.to_string()
-                }
-            };
-            nmopso::say!(
-                "  size {} x {} cells, pixel {} x {} {unit}, CRS {}{kind}",
-                dem.columns(),
-                dem.rows(),
-                size(dem.pixel_scale()[0]),
-                size(dem.pixel_scale()[1]),
-                dem.epsg()
-                    .map_or("unknown".to_string(), |e| format!("EPSG:{e}"))
-            );
-            if let Some(warning) = grid_warning(&problem) {
-                nmopso::say!("  warning: {warning}");
-            }
-            let (low, high) = dem
-                .heights()
-                .iter()
-                .fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), &v| {
-                    (l.min(v), h.max(v))
-                });
-            nmopso::say!(
-                "  ground {low:.1} .. {high:.1} m as planned (NoData and heights below 0 read as 0)"
-            );
-            nmopso::say!(
-                "  raw heights {:.1} .. {:.1} m, {} NoData cells",
-                dem.min_height(),
-                dem.max_height(),
-                dem.nodata_cells()
-            );
-        }
+        Terrain::Dem(dem) => describe_dem(&problem, dem)?,
     }
+    describe_mission(&problem)
+}
+
+/// `validate`'s terrain lines in the `map` and `geo` frames: the DEM file
+/// read, and the raster `r` planned over.
+fn describe_raster(
+    args: &ValidateArgs,
+    source: &Source,
+    problem: &Problem,
+    r: &Raster,
+) -> Result<()> {
+    let b = problem.bounds;
+    if let nmopso::scenario::TerrainSpec::Dem(name) = &source.scenario.terrain {
+        let dem = nmopso::terrain::locate(name, args.data_dir.as_deref(), source.dir.as_deref())?;
+        let h = dem.header()?;
+        let crs = h.epsg.map_or("unknown".to_string(), |e| {
+            format!(
+                "EPSG:{e} ({})",
+                nmopso::geo::crs_name(e).unwrap_or_else(|| "name unknown".into())
+            )
+        });
+        nmopso::say!(
+            "terrain: {}, {} x {} cells, CRS {crs}",
+            dem.path().display(),
+            h.columns,
+            h.rows
+        );
+    }
+    let [dx, dy] = r.spacing();
+    nmopso::say!(
+        "  pixel {dx:.3} x {dy:.3} m{}",
+        if problem.frame == Frame::Geo {
+            " (the DEM resampled into the local frame)"
+        } else {
+            ""
+        }
+    );
+    nmopso::say!(
+        "  planning area x [{:.2}, {:.2}], y [{:.2}, {:.2}] m: {:.0} x {:.0} m, {} x {} samples",
+        b.x[0],
+        b.x[1],
+        b.y[0],
+        b.y[1],
+        b.x[1] - b.x[0],
+        b.y[1] - b.y[0],
+        r.columns(),
+        r.rows()
+    );
+    nmopso::say!(
+        "  ground {:.1} .. {:.1} m in the area (NoData and heights below 0 read as 0)",
+        r.min_height(),
+        r.max_height()
+    );
+    Ok(())
+}
+
+/// `validate`'s terrain lines in the `grid` frame: the DEM's size, pixel
+/// and CRS, and its heights as planned and as read.
+fn describe_dem(problem: &Problem, dem: &Dem) -> Result<()> {
+    nmopso::say!("terrain: {}", dem.path().display());
+    let (unit, kind) = if dem.geographic() {
+        ("degrees", " (geographic)")
+    } else {
+        ("m", "")
+    };
+    // Degrees to 1e-8 (about 1 mm), metres as they are.
+    let size = |v: f64| {
+        if dem.geographic() {
+            format!("{v:.8}")
+        } else {
+            v.to_string()
+        }
+    };
+    nmopso::say!(
+        "  size {} x {} cells, pixel {} x {} {unit}, CRS {}{kind}",
+        dem.columns(),
+        dem.rows(),
+        size(dem.pixel_scale()[0]),
+        size(dem.pixel_scale()[1]),
+        dem.epsg()
+            .map_or("unknown".to_string(), |e| format!("EPSG:{e}"))
+    );
+    if let Some(warning) = grid_warning(problem) {
+        nmopso::say!("  warning: {warning}");
+    }
+    let (low, high) = dem
+        .heights()
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    nmopso::say!(
+        "  ground {low:.1} .. {high:.1} m as planned (NoData and heights below 0 read as 0)"
+    );
+    nmopso::say!(
+        "  raw heights {:.1} .. {:.1} m, {} NoData cells",
+        dem.min_height(),
+        dem.max_height(),
+        dem.nodata_cells()
+    );
+    Ok(())
+}
+
+/// `validate`'s lines after the terrain: bounds, start and goal, the UAV,
+/// the segment limits and the threats.
+fn describe_mission(problem: &Problem) -> Result<()> {
+    let b = problem.bounds;
     nmopso::say!(
         "bounds: x [{}, {}], y [{}, {}], altitude {}..{} m above ground",
         b.x[0],
