@@ -159,68 +159,7 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
     }
     let values = match v {
         Value::Array(list) => list.clone(),
-        Value::Object(range) => {
-            for key in range.keys() {
-                if !["from", "to", "steps"].contains(&key.as_str()) {
-                    return Err(Error::field(
-                        origin,
-                        format!("{place}.{key}"),
-                        &range[key],
-                        "unknown key; a range is {\"from\": a, \"to\": b, \"steps\": n}",
-                    ));
-                }
-            }
-            let number = |key: &str| -> Result<f64> {
-                let x = range.get(key).unwrap_or(&Value::Null);
-                x.as_f64().filter(|f| f.is_finite()).ok_or_else(|| {
-                    Error::field(origin, format!("{place}.{key}"), x, "must be a number")
-                })
-            };
-            let (from, to) = (number("from")?, number("to")?);
-            let s = range.get("steps").unwrap_or(&Value::Null);
-            let steps = s
-                .as_u64()
-                .filter(|n| (1..=MAX_STEPS).contains(n))
-                .ok_or_else(|| {
-                    Error::field(
-                        origin,
-                        format!("{place}.steps"),
-                        s,
-                        format!("must be an integer in 1..={MAX_STEPS}"),
-                    )
-                })?;
-            if steps == 1 && from != to {
-                return Err(Error::field(
-                    origin,
-                    format!("{place}.steps"),
-                    s,
-                    "1 step needs from == to",
-                ));
-            }
-            let integral = ["from", "to"]
-                .iter()
-                .all(|k| range.get(*k).is_some_and(Value::is_u64));
-            (0..steps)
-                .map(|i| {
-                    let t = if steps == 1 {
-                        0.0
-                    } else {
-                        i as f64 / (steps - 1) as f64
-                    };
-                    let x = if i + 1 == steps {
-                        to
-                    } else {
-                        from + (to - from) * t
-                    };
-                    // An integer parameter needs integer values: keep them integers.
-                    if integral && x.fract() == 0.0 {
-                        Value::from(x as u64)
-                    } else {
-                        Value::from(x)
-                    }
-                })
-                .collect()
-        }
+        Value::Object(range) => expand_range(origin, &place, range)?,
         _ => {
             return Err(Error::field(
                 origin,
@@ -233,7 +172,78 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
     if values.is_empty() {
         return Err(Error::field(origin, place, v, "the value list is empty"));
     }
-    // Each value as the run sees it: 5 and 5.0 of a float are one value.
+    check_distinct(origin, name, &place, &values)?;
+    Ok(values)
+}
+
+/// The values of the range `{"from": a, "to": b, "steps": n}` at `place`:
+/// `n` evenly spaced, both ends included, integers if both ends are.
+fn expand_range(origin: &str, place: &str, range: &Map<String, Value>) -> Result<Vec<Value>> {
+    for key in range.keys() {
+        if !["from", "to", "steps"].contains(&key.as_str()) {
+            return Err(Error::field(
+                origin,
+                format!("{place}.{key}"),
+                &range[key],
+                "unknown key; a range is {\"from\": a, \"to\": b, \"steps\": n}",
+            ));
+        }
+    }
+    let number = |key: &str| -> Result<f64> {
+        let x = range.get(key).unwrap_or(&Value::Null);
+        x.as_f64()
+            .filter(|f| f.is_finite())
+            .ok_or_else(|| Error::field(origin, format!("{place}.{key}"), x, "must be a number"))
+    };
+    let (from, to) = (number("from")?, number("to")?);
+    let s = range.get("steps").unwrap_or(&Value::Null);
+    let steps = s
+        .as_u64()
+        .filter(|n| (1..=MAX_STEPS).contains(n))
+        .ok_or_else(|| {
+            Error::field(
+                origin,
+                format!("{place}.steps"),
+                s,
+                format!("must be an integer in 1..={MAX_STEPS}"),
+            )
+        })?;
+    if steps == 1 && from != to {
+        return Err(Error::field(
+            origin,
+            format!("{place}.steps"),
+            s,
+            "1 step needs from == to",
+        ));
+    }
+    let integral = ["from", "to"]
+        .iter()
+        .all(|k| range.get(*k).is_some_and(Value::is_u64));
+    Ok((0..steps)
+        .map(|i| {
+            let t = if steps == 1 {
+                0.0
+            } else {
+                i as f64 / (steps - 1) as f64
+            };
+            let x = if i + 1 == steps {
+                to
+            } else {
+                from + (to - from) * t
+            };
+            // An integer parameter needs integer values: keep them integers.
+            if integral && x.fract() == 0.0 {
+                Value::from(x as u64)
+            } else {
+                Value::from(x)
+            }
+        })
+        .collect())
+}
+
+/// Each of the `values` of parameter `name` valid, and no two the same as
+/// the run sees them: 5 and 5.0 of a float are one value.
+fn check_distinct(origin: &str, name: &str, place: &str, values: &[Value]) -> Result<()> {
     let mut seen: HashSet<String> = HashSet::with_capacity(values.len());
     for (i, value) in values.iter().enumerate() {
         let params = params_with(origin, &[(name, value)]).map_err(|e| match e {
@@ -253,7 +263,7 @@ fn parse_values(origin: &str, name: &str, v: &Value) -> Result<Vec<Value>> {
             ));
         }
     }
-    Ok(values)
+    Ok(())
 }
 
 /// The parameter names of `--params` files, sorted.
@@ -281,6 +291,71 @@ fn params_with(origin: &str, values: &[(&str, &Value)]) -> Result<Params> {
     Ok(params)
 }
 
+/// The sweep file's algorithms: a list, not empty, of known names.
+fn check_algorithms(o: &str, algorithms: &[String]) -> Result<()> {
+    if algorithms.is_empty() {
+        return Err(Error::field(o, "algorithms", "[]", "the list is empty"));
+    }
+    for (i, a) in algorithms.iter().enumerate() {
+        if Algorithm::from_name(a).is_none() {
+            return Err(Error::field(
+                o,
+                format!("algorithms[{i}]"),
+                a,
+                format!(
+                    "unknown algorithm; known: {}",
+                    Algorithm::ALL.map(Algorithm::name).join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The scenarios the sweep file at `path` names, looked up beside it
+/// first, and none the same as another.
+fn load_scenarios(o: &str, path: &Path, names: &[String]) -> Result<Vec<SweepScenario>> {
+    if names.is_empty() {
+        return Err(Error::field(o, "scenarios", "[]", "the list is empty"));
+    }
+    // Scenario files are looked up relative to the sweep file first.
+    let base = path.parent().unwrap_or(Path::new(""));
+    let mut scenarios = Vec::with_capacity(names.len());
+    for name in names {
+        let beside = base.join(name);
+        let arg = if !Path::new(name).exists() && beside.exists() {
+            beside.display().to_string()
+        } else {
+            name.clone()
+        };
+        let source = Source::load(&arg)?;
+        // A run's id is made of the scenario's content, not its label: one
+        // scenario under two labels would write each run twice, under two
+        // names, and `summarize` would reject the sweep's own output.
+        // Compared as run_id sees them: as JSON values.
+        let content = serde_json::to_value(&source.scenario).ok();
+        if let Some(first) = scenarios
+            .iter()
+            .find(|s: &&SweepScenario| serde_json::to_value(&s.source.scenario).ok() == content)
+        {
+            return Err(Error::field(
+                o,
+                format!("scenarios[{}]", scenarios.len()),
+                name,
+                format!(
+                    "the same scenario as {:?}; list each scenario once",
+                    first.label
+                ),
+            ));
+        }
+        scenarios.push(SweepScenario {
+            label: name.clone(),
+            source,
+        });
+    }
+    Ok(scenarios)
+}
+
 impl Sweep {
     /// Read and validate a sweep file; scenarios are loaded (not their DEMs).
     pub fn from_file(path: &Path) -> Result<Sweep> {
@@ -295,62 +370,8 @@ impl Sweep {
         let algorithms = file
             .algorithms
             .unwrap_or_else(|| vec!["nmopso".to_string()]);
-        if algorithms.is_empty() {
-            return Err(Error::field(o, "algorithms", "[]", "the list is empty"));
-        }
-        for (i, a) in algorithms.iter().enumerate() {
-            if Algorithm::from_name(a).is_none() {
-                return Err(Error::field(
-                    o,
-                    format!("algorithms[{i}]"),
-                    a,
-                    format!(
-                        "unknown algorithm; known: {}",
-                        Algorithm::ALL.map(Algorithm::name).join(", ")
-                    ),
-                ));
-            }
-        }
-
-        if file.scenarios.is_empty() {
-            return Err(Error::field(o, "scenarios", "[]", "the list is empty"));
-        }
-        // Scenario files are looked up relative to the sweep file first.
-        let base = path.parent().unwrap_or(Path::new(""));
-        let mut scenarios = Vec::with_capacity(file.scenarios.len());
-        for name in &file.scenarios {
-            let beside = base.join(name);
-            let arg = if !Path::new(name).exists() && beside.exists() {
-                beside.display().to_string()
-            } else {
-                name.clone()
-            };
-            let source = Source::load(&arg)?;
-            // A run's id is made of the scenario's content, not its label: one
-            // scenario under two labels would write each run twice, under two
-            // names, and `summarize` would reject the sweep's own output.
-            // Compared as run_id sees them: as JSON values.
-            let content = serde_json::to_value(&source.scenario).ok();
-            if let Some(first) = scenarios
-                .iter()
-                .find(|s: &&SweepScenario| serde_json::to_value(&s.source.scenario).ok() == content)
-            {
-                return Err(Error::field(
-                    o,
-                    format!("scenarios[{}]", scenarios.len()),
-                    name,
-                    format!(
-                        "the same scenario as {:?}; list each scenario once",
-                        first.label
-                    ),
-                ));
-            }
-            scenarios.push(SweepScenario {
-                label: name.clone(),
-                source,
-            });
-        }
-
+        check_algorithms(o, &algorithms)?;
+        let scenarios = load_scenarios(o, path, &file.scenarios)?;
         let mut params = Vec::with_capacity(file.params.len());
         for (name, v) in &file.params {
             params.push((name.clone(), parse_values(o, name, v)?));
@@ -362,10 +383,15 @@ impl Sweep {
             params,
             seeds,
         };
-        // The largest swarm of any run, checked before the first one starts.
+        sweep.check_size(o)?;
+        Ok(sweep)
+    }
+
+    /// The largest swarm of any run fits each scenario (checked before the
+    /// first run starts), and the sweep has at most [`MAX_RUNS`] runs.
+    fn check_size(&self, o: &str) -> Result<()> {
         let largest = |name: &str| {
-            sweep
-                .params
+            self.params
                 .iter()
                 .find(|(n, _)| n == name)
                 .and_then(|(_, values)| {
@@ -377,11 +403,11 @@ impl Sweep {
                 })
         };
         let particles = largest("particles").unwrap_or(Params::default().particles);
-        for sc in &sweep.scenarios {
+        for sc in &self.scenarios {
             let nodes = largest("nodes").unwrap_or(sc.source.scenario.nodes);
             crate::params::check_swarm(particles, nodes, o)?;
         }
-        if sweep.len().is_none_or(|n| n > MAX_RUNS) {
+        if self.len().is_none_or(|n| n > MAX_RUNS) {
             return Err(Error::field(
                 o,
                 "params",
@@ -389,7 +415,7 @@ impl Sweep {
                 format!("the sweep has more than {MAX_RUNS} runs"),
             ));
         }
-        Ok(sweep)
+        Ok(())
     }
 
     /// The swept parameters that algorithm number `a` uses: the axes of its
@@ -534,20 +560,9 @@ fn problems(sweep: &Sweep, data_dir: Option<&Path>) -> Result<HashMap<(usize, us
 /// yet, appending one line per finished run.
 pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Result<Outcome> {
     let out = &options.out;
-    let write_err = |source| Error::Write {
-        path: out.clone(),
-        source,
-    };
+    let write_err = write_error(out);
     let total = sweep.len().unwrap_or(0);
-    // Read back and appended to: a regular file (or a link to one). A FIFO
-    // would block the read, and a device holds no results to resume from.
-    if let Ok(meta) = std::fs::metadata(out)
-        && !meta.is_file()
-    {
-        return Err(write_err(std::io::Error::other(
-            "not a regular file; a results file is read back and appended to",
-        )));
-    }
+    check_results_file(out)?;
     let existing = read_existing(out)?;
     let shard = options.shard;
     let mine = (shard.k..total).step_by(shard.n as usize);
@@ -574,22 +589,7 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
         })?;
         check_writable(&dir.join("probe.front.json"))?;
     }
-    let mut file = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(out)
-        .map_err(write_err)?;
-    if existing.torn {
-        // Cut the unterminated last line so the next line starts clean.
-        file.set_len(existing.valid_len).map_err(write_err)?;
-        progress.warn(&format!(
-            "{}: dropped a torn last line (a run cut short); it runs again",
-            out.display()
-        ));
-    }
-    file.seek(std::io::SeekFrom::End(0)).map_err(write_err)?;
-    let file = Mutex::new(file);
+    let file = Mutex::new(open_results(out, &existing, progress)?);
 
     progress.start(todo, &format!("{skipped} skipped"));
     let failed = AtomicU64::new(0);
@@ -605,16 +605,7 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
         if line.error.is_some() {
             failed.fetch_add(1, Ordering::Relaxed);
         }
-        let mut text =
-            serde_json::to_string(&line).map_err(|e| write_err(std::io::Error::other(e)))?;
-        text.push('\n');
-        // One write of the whole line: a kill leaves whole lines or a torn last one.
-        let mut f = file
-            .lock()
-            .map_err(|_| write_err(std::io::Error::other("lock poisoned")))?;
-        f.write_all(text.as_bytes()).map_err(write_err)?;
-        f.flush().map_err(write_err)?;
-        drop(f);
+        append_line(&file, &line, out)?;
         progress.tick(&format!("{infeasible} infeasible"));
         Ok(())
     })?;
@@ -628,6 +619,64 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
         done: todo,
         failed: failed.into_inner(),
     })
+}
+
+/// The error of a failed write to the results file `out`.
+fn write_error(out: &Path) -> impl Fn(std::io::Error) -> Error + Copy + '_ {
+    move |source| Error::Write {
+        path: out.to_path_buf(),
+        source,
+    }
+}
+
+/// The results file, if there is one, is read back and appended to: a
+/// regular file (or a link to one). A FIFO would block the read, and a
+/// device holds no results to resume from.
+fn check_results_file(out: &Path) -> Result<()> {
+    if let Ok(meta) = std::fs::metadata(out)
+        && !meta.is_file()
+    {
+        return Err(write_error(out)(std::io::Error::other(
+            "not a regular file; a results file is read back and appended to",
+        )));
+    }
+    Ok(())
+}
+
+/// The results file `out` opened to append to, a torn last line (of a run
+/// cut short) cut off with a warning.
+fn open_results(out: &Path, existing: &Existing, progress: &dyn Progress) -> Result<std::fs::File> {
+    let write_err = write_error(out);
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(out)
+        .map_err(write_err)?;
+    if existing.torn {
+        // Cut the unterminated last line so the next line starts clean.
+        file.set_len(existing.valid_len).map_err(write_err)?;
+        progress.warn(&format!(
+            "{}: dropped a torn last line (a run cut short); it runs again",
+            out.display()
+        ));
+    }
+    file.seek(std::io::SeekFrom::End(0)).map_err(write_err)?;
+    Ok(file)
+}
+
+/// Append the result `line` to the results file `out`, in one write of
+/// the whole line: a kill leaves whole lines or a torn last one.
+fn append_line(file: &Mutex<std::fs::File>, line: &ResultLine, out: &Path) -> Result<()> {
+    let write_err = write_error(out);
+    let mut text = serde_json::to_string(line).map_err(|e| write_err(std::io::Error::other(e)))?;
+    text.push('\n');
+    let mut f = file
+        .lock()
+        .map_err(|_| write_err(std::io::Error::other("lock poisoned")))?;
+    f.write_all(text.as_bytes()).map_err(write_err)?;
+    f.flush().map_err(write_err)?;
+    Ok(())
 }
 
 /// Make one run and its result line (and front file).
