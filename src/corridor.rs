@@ -667,33 +667,16 @@ impl<'a> Lattice<'a> {
     /// point, point before). A segment spans at most the points that
     /// `r_max` can, so the segment checks are at most the path's points
     /// times that span. `None` when no choice exists.
-    fn hops(&mut self, path: &[Point], (theta_max, psi_max): (f64, f64)) -> Option<Vec<Point>> {
+    fn hops(&mut self, path: &[Point], limits: (f64, f64)) -> Option<Vec<Point>> {
         let p = self.problem;
         let (n, m) = (p.nodes, path.len().checked_sub(1)?);
         let [r_min, r_max] = crate::path::segment_limits(p.start, p.goal, n);
         let abs: Vec<[f64; 3]> = path.iter().map(|&q| p.absolute(q)).collect();
-        let norm = |a: [f64; 3], b: [f64; 3]| {
-            ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
-        };
-        let heading = |a: Point, b: Point| {
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            (dy.atan2(dx), (b[2] - a[2]).atan2(dx.hypot(dy)))
-        };
-        let bends = |before: (f64, f64), after: (f64, f64)| {
-            let turn = (after.0 - before.0 + std::f64::consts::PI)
-                .rem_euclid(std::f64::consts::TAU)
-                - std::f64::consts::PI;
-            turn.abs() <= psi_max + 1e-9 && (after.1 - before.1).abs() <= theta_max + 1e-9
-        };
         // Consecutive lattice points are at least one cell apart
         // horizontally, so a segment spans at most this many.
         let span = ((r_max / self.cell).ceil() as usize + 1).min(m).max(1);
         let mut valid: Vec<Option<bool>> = vec![None; (m + 1) * span];
-        // cost[(h, j, i)]: least length reaching point j in h segments, the
-        // last from point j - 1 - i (span slots a point).
-        let at = |h: usize, j: usize, i: usize| (h * (m + 1) + j) * span + i;
-        let mut cost = vec![f64::INFINITY; (n + 2) * (m + 1) * span];
-        let mut from = vec![usize::MAX; cost.len()];
+        let mut table = HopTable::new(n, m, span);
         let start_heading = heading(p.start, p.goal);
         for h in 1..=n + 1 {
             for j in 1..=m {
@@ -701,26 +684,20 @@ impl<'a> Lattice<'a> {
                     continue;
                 }
                 for i in j.saturating_sub(span)..j {
-                    // Where the segment into i came from: its slot and
-                    // cost, or the start frame for the first segment.
-                    let chain = norm(path[i], path[j]);
-                    if chain < r_min || chain > r_max || norm(abs[i], abs[j]) < p.r_min {
+                    let chain = distance(path[i], path[j]);
+                    if chain < r_min || chain > r_max || distance(abs[i], abs[j]) < p.r_min {
                         continue;
                     }
+                    // Where the segment into i came from: its slot and
+                    // cost, or the start frame for the first segment.
                     let after = heading(path[i], path[j]);
-                    let mut best = (f64::INFINITY, usize::MAX);
-                    if h == 1 {
-                        if i == 0 && bends(start_heading, after) {
-                            best = (0.0, usize::MAX);
-                        }
+                    let best = if h > 1 {
+                        table.best_into(path, h - 1, i, after, limits)
+                    } else if i == 0 && bends_within(start_heading, after, limits) {
+                        (0.0, usize::MAX)
                     } else {
-                        for k in i.saturating_sub(span)..i {
-                            let c = cost[at(h - 1, i, i - 1 - k)];
-                            if c < best.0 && bends(heading(path[k], path[i]), after) {
-                                best = (c, i - 1 - k);
-                            }
-                        }
-                    }
+                        (f64::INFINITY, usize::MAX)
+                    };
                     if !best.0.is_finite() {
                         continue;
                     }
@@ -734,32 +711,14 @@ impl<'a> Lattice<'a> {
                         }
                     };
                     if ok {
-                        let here = at(h, j, j - 1 - i);
-                        cost[here] = best.0 + norm(abs[i], abs[j]);
-                        from[here] = best.1;
+                        let here = table.at(h, j, j - 1 - i);
+                        table.cost[here] = best.0 + distance(abs[i], abs[j]);
+                        table.from[here] = best.1;
                     }
                 }
             }
         }
-        // The cheapest last segment, then back through the slots.
-        let (mut slot, total) = (0..span)
-            .map(|i| (i, cost[at(n + 1, m, i)]))
-            .min_by(|a, b| a.1.total_cmp(&b.1))?;
-        if !total.is_finite() {
-            return None;
-        }
-        let mut nodes = Vec::with_capacity(n);
-        let mut j = m;
-        for h in (1..=n + 1).rev() {
-            let i = j - 1 - slot;
-            if h > 1 {
-                nodes.push(path[i]);
-            }
-            slot = from[at(h, j, slot)];
-            j = i;
-        }
-        nodes.reverse();
-        Some(nodes)
+        table.trace_back(path)
     }
 
     /// The point at fraction `t` of the piece `a`-`b`, as [`Lattice::fits`]
@@ -776,5 +735,101 @@ impl<'a> Lattice<'a> {
             }
         };
         [x, y, h]
+    }
+}
+
+/// The straight-line distance from `a` to `b`.
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
+}
+
+/// The heading `(psi, theta)` of the segment `a`-`b`: across, and in pitch.
+fn heading(a: Point, b: Point) -> (f64, f64) {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    (dy.atan2(dx), (b[2] - a[2]).atan2(dx.hypot(dy)))
+}
+
+/// Whether the turn from heading `before` to `after` is within the limits
+/// `(theta_max, psi_max)`.
+fn bends_within(before: (f64, f64), after: (f64, f64), (theta_max, psi_max): (f64, f64)) -> bool {
+    let turn = (after.0 - before.0 + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+        - std::f64::consts::PI;
+    turn.abs() <= psi_max + 1e-9 && (after.1 - before.1).abs() <= theta_max + 1e-9
+}
+
+/// [`Lattice::hops`]'s dynamic programme over the `m + 1` points of a path
+/// for `n` interior nodes: `cost[at(h, j, i)]` is the least length
+/// reaching point `j` in `h` segments, the last from point `j - 1 - i`
+/// (`span` slots a point), and `from` the slot of the segment before.
+struct HopTable {
+    n: usize,
+    m: usize,
+    span: usize,
+    cost: Vec<f64>,
+    from: Vec<usize>,
+}
+
+impl HopTable {
+    /// The table with nothing reached yet.
+    fn new(n: usize, m: usize, span: usize) -> HopTable {
+        let cost = vec![f64::INFINITY; (n + 2) * (m + 1) * span];
+        let from = vec![usize::MAX; cost.len()];
+        HopTable {
+            n,
+            m,
+            span,
+            cost,
+            from,
+        }
+    }
+
+    /// The index of (segments `h`, point `j`, slot `i`).
+    fn at(&self, h: usize, j: usize, i: usize) -> usize {
+        (h * (self.m + 1) + j) * self.span + i
+    }
+
+    /// The cheapest way to reach point `i` of `path` in `h` segments whose
+    /// last turns into the heading `after` within `limits`: its cost and
+    /// slot (infinite if none).
+    fn best_into(
+        &self,
+        path: &[Point],
+        h: usize,
+        i: usize,
+        after: (f64, f64),
+        limits: (f64, f64),
+    ) -> (f64, usize) {
+        let mut best = (f64::INFINITY, usize::MAX);
+        for k in i.saturating_sub(self.span)..i {
+            let c = self.cost[self.at(h, i, i - 1 - k)];
+            if c < best.0 && bends_within(heading(path[k], path[i]), after, limits) {
+                best = (c, i - 1 - k);
+            }
+        }
+        best
+    }
+
+    /// The interior nodes of the cheapest way to the goal: the cheapest
+    /// last segment, then back through the slots. `None` if none reached it.
+    fn trace_back(&self, path: &[Point]) -> Option<Vec<Point>> {
+        let (n, m) = (self.n, self.m);
+        let (mut slot, total) = (0..self.span)
+            .map(|i| (i, self.cost[self.at(n + 1, m, i)]))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        if !total.is_finite() {
+            return None;
+        }
+        let mut nodes = Vec::with_capacity(n);
+        let mut j = m;
+        for h in (1..=n + 1).rev() {
+            let i = j - 1 - slot;
+            if h > 1 {
+                nodes.push(path[i]);
+            }
+            slot = self.from[self.at(h, j, slot)];
+            j = i;
+        }
+        nodes.reverse();
+        Some(nodes)
     }
 }

@@ -3,13 +3,13 @@
 //! MCAP writer.
 
 use crate::foxglove;
-use crate::frames::{self, Rect};
+use crate::frames::{self, Ground, Rect};
 use crate::front::{FrontFile, write_atomic};
 use crate::geo::Georef;
 use crate::problem::{Frame, Problem, Terrain};
 use crate::run::IterationStatus;
 use crate::scenario::TerrainSpec;
-use crate::terrain;
+use crate::terrain::{self, Dem, DemSource};
 use crate::{Error, Result};
 use std::path::{Path, PathBuf};
 
@@ -70,69 +70,12 @@ pub fn front_terrain(front: &FrontFile, path: &Path, data_dir: Option<&Path>) ->
                 }
             });
             let source = terrain::locate(name, data_dir, dir)?;
-            let origin = path.display().to_string();
-            let [x, y] = front.problem.map;
-            let area = Rect { x, y };
-            let ground = match (front.problem.frame, front.problem.georef) {
-                (Frame::Grid | Frame::Local, _) => None,
-                (Frame::Map, _) => Some(frames::map_ground(&source, name, Some(area), &origin)?),
-                (
-                    Frame::Geo,
-                    Some(Georef::Geo {
-                        origin: centre,
-                        spacing,
-                    }),
-                ) => Some(frames::geo_ground(
-                    &source,
-                    name,
-                    centre,
-                    Some(area),
-                    Some(spacing),
-                    &origin,
-                )?),
-                (Frame::Geo, _) => {
-                    return Err(Error::field(
-                        origin,
-                        "problem.georef",
-                        "(not a geo frame's)",
-                        "a `geo` front records its frame's origin and spacing; plan it again",
-                    ));
-                }
-            };
-            if let Some(ground) = ground {
-                let got = ground.area();
-                let off = (0..2)
-                    .map(|k| (got.x[k] - x[k]).abs().max((got.y[k] - y[k]).abs()))
-                    .fold(0.0, f64::max);
-                if off > 1e-6 * (1.0 + x[1].abs().max(y[1].abs())) {
-                    return Err(Error::field(
-                        origin,
-                        "problem.map",
-                        format!("{:?}", front.problem.map),
-                        format!(
-                            "the DEM found ({}) gives the planning area {}, not the front's",
-                            source.path().display(),
-                            got.describe()
-                        ),
-                    ));
-                }
+            if let Some(ground) = front_ground(front, path, &source, name)? {
+                check_front_area(front, path, &source, &ground)?;
                 return Ok(Terrain::Raster(ground.raster));
             }
             let dem = source.read()?;
-            let [[_, x1], [_, y1]] = front.problem.map;
-            if (dem.columns() as f64, dem.rows() as f64) != (x1, y1) {
-                return Err(Error::field(
-                    path.display().to_string(),
-                    "problem.terrain.dem",
-                    name,
-                    format!(
-                        "the DEM found ({}) is {} x {} cells, but the front's map is {x1} x {y1}",
-                        dem.path().display(),
-                        dem.columns(),
-                        dem.rows()
-                    ),
-                ));
-            }
+            check_front_cells(front, path, name, &dem)?;
             Ok(Terrain::Dem(dem))
         }
         None => Err(Error::field(
@@ -142,6 +85,94 @@ pub fn front_terrain(front: &FrontFile, path: &Path, data_dir: Option<&Path>) ->
             "the front file does not say what terrain it was planned over; plan it again",
         )),
     }
+}
+
+/// The ground of a `map` or `geo` front (the front file at `path`) from
+/// the DEM `source` called `name`, over the front's map, as planning made
+/// it; none in the `grid` and `local` frames.
+fn front_ground(
+    front: &FrontFile,
+    path: &Path,
+    source: &DemSource,
+    name: &str,
+) -> Result<Option<Ground>> {
+    let origin = path.display().to_string();
+    let [x, y] = front.problem.map;
+    let area = Rect { x, y };
+    Ok(match (front.problem.frame, front.problem.georef) {
+        (Frame::Grid | Frame::Local, _) => None,
+        (Frame::Map, _) => Some(frames::map_ground(source, name, Some(area), &origin)?),
+        (
+            Frame::Geo,
+            Some(Georef::Geo {
+                origin: centre,
+                spacing,
+            }),
+        ) => Some(frames::geo_ground(
+            source,
+            name,
+            centre,
+            Some(area),
+            Some(spacing),
+            &origin,
+        )?),
+        (Frame::Geo, _) => {
+            return Err(Error::field(
+                origin,
+                "problem.georef",
+                "(not a geo frame's)",
+                "a `geo` front records its frame's origin and spacing; plan it again",
+            ));
+        }
+    })
+}
+
+/// The `ground` found again covers the front's planning area (to 1e-6 of
+/// its size): else the DEM found is not the one planned over.
+fn check_front_area(
+    front: &FrontFile,
+    path: &Path,
+    source: &DemSource,
+    ground: &Ground,
+) -> Result<()> {
+    let [x, y] = front.problem.map;
+    let got = ground.area();
+    let off = (0..2)
+        .map(|k| (got.x[k] - x[k]).abs().max((got.y[k] - y[k]).abs()))
+        .fold(0.0, f64::max);
+    if off > 1e-6 * (1.0 + x[1].abs().max(y[1].abs())) {
+        return Err(Error::field(
+            path.display().to_string(),
+            "problem.map",
+            format!("{:?}", front.problem.map),
+            format!(
+                "the DEM found ({}) gives the planning area {}, not the front's",
+                source.path().display(),
+                got.describe()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A `grid` front's DEM found again (`name`) has as many cells as the
+/// front's map: else it is not the one planned over.
+fn check_front_cells(front: &FrontFile, path: &Path, name: &str, dem: &Dem) -> Result<()> {
+    let [[_, x1], [_, y1]] = front.problem.map;
+    if (dem.columns() as f64, dem.rows() as f64) != (x1, y1) {
+        return Err(Error::field(
+            path.display().to_string(),
+            "problem.terrain.dem",
+            name,
+            format!(
+                "the DEM found ({}) is {} x {} cells, but the front's map is {x1} x {y1}",
+                dem.path().display(),
+                dem.columns(),
+                dem.rows()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Write the MCAP file of a finished plan, the picked path highlighted.

@@ -61,18 +61,13 @@ const LEGEND: f64 = 230.0;
 pub fn top_view_svg(problem: &Problem, paths: &[Chosen]) -> String {
     let b = &problem.bounds;
     let (w, h) = (b.x[1] - b.x[0], b.y[1] - b.y[0]);
-    let scale = SIZE / w.max(h).max(f64::MIN_POSITIVE);
-    let px = |x: f64| MARGIN + (x - b.x[0]) * scale;
-    // North at the top, as `render` draws it: a grid frame's rows grow
-    // southwards (row 1 at the top), a metric frame's y grows northwards.
-    let grid = problem.frame == Frame::Grid;
-    let py = |y: f64| {
-        if grid {
-            MARGIN + (y - b.y[0]) * scale
-        } else {
-            MARGIN + (b.y[1] - y) * scale
-        }
+    let map = MapArea {
+        x0: b.x[0],
+        y: b.y,
+        scale: SIZE / w.max(h).max(f64::MIN_POSITIVE),
+        grid: problem.frame == Frame::Grid,
     };
+    let scale = map.scale;
     let width = 2.0 * MARGIN + w * scale + LEGEND;
     let height = 2.0 * MARGIN + h * scale;
     let mut s = String::new();
@@ -84,7 +79,7 @@ pub fn top_view_svg(problem: &Problem, paths: &[Chosen]) -> String {
     let _ = writeln!(
         s,
         r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="#f4f1ea" stroke="#444"/>"##,
-        px(b.x[0]),
+        map.px(b.x[0]),
         MARGIN,
         w * scale,
         h * scale
@@ -95,9 +90,46 @@ pub fn top_view_svg(problem: &Problem, paths: &[Chosen]) -> String {
         MARGIN - 14.0,
         escape(&problem.name)
     );
+    write_threats(&mut s, problem, &map);
+    write_paths(&mut s, problem, &map, paths);
+    write_legend(&mut s, 2.0 * MARGIN + w * scale, paths);
+    s.push_str("</svg>\n");
+    s
+}
+
+/// Where the map is drawn: frame `(x, y)` to pixels, `scale` pixels a
+/// frame unit, from the corner `x0` and the y range `y`.
+struct MapArea {
+    x0: f64,
+    y: [f64; 2],
+    scale: f64,
+    /// A grid frame, whose rows grow southwards.
+    grid: bool,
+}
+
+impl MapArea {
+    /// The pixel column of frame `x`.
+    fn px(&self, x: f64) -> f64 {
+        MARGIN + (x - self.x0) * self.scale
+    }
+
+    /// The pixel row of frame `y`, north at the top, as `render` draws it:
+    /// a grid frame's rows grow southwards (row 1 at the top), a metric
+    /// frame's y grows northwards.
+    fn py(&self, y: f64) -> f64 {
+        if self.grid {
+            MARGIN + (y - self.y[0]) * self.scale
+        } else {
+            MARGIN + (self.y[1] - y) * self.scale
+        }
+    }
+}
+
+/// Each threat as a disc, inside its dashed danger zone.
+fn write_threats(s: &mut String, problem: &Problem, map: &MapArea) {
     for t in &problem.threats {
-        let (cx, cy) = (px(t.x), py(t.y));
-        let danger = (t.radius + problem.uav_size + problem.danger_distance) * scale;
+        let (cx, cy) = (map.px(t.x), map.py(t.y));
+        let danger = (t.radius + problem.uav_size + problem.danger_distance) * map.scale;
         let _ = writeln!(
             s,
             r##"<circle cx="{cx:.1}" cy="{cy:.1}" r="{danger:.1}" fill="none" stroke="#c0392b" stroke-dasharray="4 3" stroke-width="0.8"/>"##
@@ -105,14 +137,19 @@ pub fn top_view_svg(problem: &Problem, paths: &[Chosen]) -> String {
         let _ = writeln!(
             s,
             r##"<circle cx="{cx:.1}" cy="{cy:.1}" r="{:.1}" fill="#e6a0a0" fill-opacity="0.6" stroke="#c0392b"/>"##,
-            t.radius * scale
+            t.radius * map.scale
         );
     }
+}
+
+/// Each algorithm's chosen path in its colour (the first bold), then the
+/// start and goal over them.
+fn write_paths(s: &mut String, problem: &Problem, map: &MapArea, paths: &[Chosen]) {
     for (i, (_, path)) in paths.iter().enumerate() {
         if let Some(points) = path {
             let pts: Vec<String> = points
                 .iter()
-                .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
+                .map(|p| format!("{:.1},{:.1}", map.px(p[0]), map.py(p[1])))
                 .collect();
             let _ = writeln!(
                 s,
@@ -124,7 +161,7 @@ pub fn top_view_svg(problem: &Problem, paths: &[Chosen]) -> String {
         }
     }
     for (p, label) in [(problem.start, "start"), (problem.goal, "goal")] {
-        let (x, y) = (px(p[0]), py(p[1]));
+        let (x, y) = (map.px(p[0]), map.py(p[1]));
         let _ = writeln!(
             s,
             r##"<circle cx="{x:.1}" cy="{y:.1}" r="6" fill="#222"/><text x="{:.1}" y="{:.1}">{label}</text>"##,
@@ -132,7 +169,11 @@ pub fn top_view_svg(problem: &Problem, paths: &[Chosen]) -> String {
             y + 4.0
         );
     }
-    let lx = 2.0 * MARGIN + w * scale;
+}
+
+/// The legend at pixel column `lx`: one line per algorithm (those that
+/// found nothing feasible say so), then the threat's symbol.
+fn write_legend(s: &mut String, lx: f64, paths: &[Chosen]) {
     for (i, (a, path)) in paths.iter().enumerate() {
         let y = MARGIN + 10.0 + 20.0 * i as f64;
         let c = COLOURS[i % COLOURS.len()];
@@ -156,10 +197,9 @@ pub fn top_view_svg(problem: &Problem, paths: &[Chosen]) -> String {
         lx + 30.0,
         y + 4.0
     );
-    s.push_str("</svg>\n");
-    s
 }
 
+/// `s` with the characters SVG text cannot hold as they are escaped.
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
