@@ -66,7 +66,7 @@ pub struct Params {
     pub nodes: Option<usize>,
     /// Population of every baseline (not NMOPSO's swarm, which is
     /// `particles`); `None` gives each baseline its default: `particles`,
-    /// but NSGA-II's own [`crate::optim::algorithm::NSGA2_POPULATION`] (or
+    /// but NSGA-II's own [`crate::optim::nsga2::NSGA2_POPULATION`] (or
     /// `particles` if fewer).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub population: Option<usize>,

@@ -790,7 +790,7 @@ fn render_writes_pictures_of_the_expected_sizes() {
 
 #[test]
 fn top_view_height_is_clamped_to_300_and_1200_px() {
-    // The README: the map area is 800 px wide and as high as the map's
+    // docs/outputs.md: the map area is 800 px wide and as high as the map's
     // aspect ratio makes it, within 300..1200 px, plus 50 + 60 px top /
     // bottom and 80 + 150 px left / right. A 100 x 10 m map would be 80 px
     // high and a 10 x 100 m one 8000 px: 300 + 110 and 1200 + 110.

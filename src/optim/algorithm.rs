@@ -16,7 +16,7 @@ use serde_json::{Map, Value};
 /// What an algorithm declares of itself: its names, what it searches, the
 /// shared parameters its run depends on, its own settings derived from
 /// them, its cost per iteration and how it is built. Each algorithm's file
-/// holds its `Spec`; [`registry!`] below lists them.
+/// holds its `Spec`; `registry!` below lists them.
 pub trait Spec: Sync {
     /// The name on the command line, in front files and tables.
     fn name(&self) -> &'static str;

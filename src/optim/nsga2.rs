@@ -432,7 +432,7 @@ impl Optimizer for Nsga2<'_> {
 
 /// NSGA-II's population when `population` is not given: pymoo's setting
 /// in the comparison the issue measured (pymoo 0.6 `NSGA2(pop_size=50)`),
-/// which is better than 100 at this budget (docs/RESULTS.md).
+/// which is better than 100 at this budget (docs/results-analysis.md).
 pub const NSGA2_POPULATION: usize = 50;
 
 /// NSGA-II in the registry ([`super::Algorithm`]).
