@@ -407,16 +407,6 @@ struct Walker<'a> {
     ray: &'a Ray,
 }
 
-/// The part `ta..tb` of the segment over one block, at altitudes `za`
-/// and `zb` at its ends.
-#[derive(Clone, Copy)]
-struct Piece {
-    ta: f64,
-    tb: f64,
-    za: f64,
-    zb: f64,
-}
-
 /// What one block or cell asks of the walk.
 enum Next {
     /// Done with it (not crossed, decided, or a cell the visitor took).
@@ -473,13 +463,7 @@ impl Walker<'_> {
         loop {
             let leave = smaller(1.0, smaller(tu, tv));
             let z_leave = ray.z(leave);
-            let piece = Piece {
-                ta: t,
-                tb: leave,
-                za: z,
-                zb: z_leave,
-            };
-            match self.decide(k, i, j, piece, visitor) {
+            match self.decide(k, i, j, (t, leave), (z, z_leave), visitor) {
                 Next::Stop => return Some(false),
                 Next::Descend => {
                     // Into the quarter the segment is in just after t; it
@@ -535,17 +519,17 @@ impl Walker<'_> {
     }
 
     /// Ask `visitor` about block `(i, j)` of level `k` (a cell at level 0)
-    /// over the `piece` of the segment.
+    /// over the part `ta..tb` of the segment, at altitudes `za` and `zb` at its ends.
     #[inline(always)]
     fn decide<V: Visitor>(
         &self,
         k: usize,
         i: usize,
         j: usize,
-        piece: Piece,
+        (ta, tb): (f64, f64),
+        (za, zb): (f64, f64),
         visitor: &mut V,
     ) -> Next {
-        let Piece { ta, tb, za, zb } = piece;
         let ray = self.ray;
         if k == 0 {
             let columns = self.dem.columns;
@@ -596,13 +580,7 @@ impl Walker<'_> {
             return Next::Done;
         }
         let ray = self.ray;
-        let piece = Piece {
-            ta,
-            tb,
-            za: ray.z(ta),
-            zb: ray.z(tb),
-        };
-        self.decide(k, i, j, piece, visitor)
+        self.decide(k, i, j, (ta, tb), (ray.z(ta), ray.z(tb)), visitor)
     }
 
     /// [`Walker::look`] at a block, then at its quarters as far as needed.
