@@ -7,13 +7,14 @@
 //! serialise ([`front_metrics`], [`FrontMetrics`]). This module only measures
 //! fronts; the optimiser's own archive grid lives elsewhere.
 
+use crate::types::{OBJECTIVES, Objectives};
 use serde::{Deserialize, Serialize};
 
 /// Number of hypergrid divisions `M` per objective used for `s_d` in reports.
 pub const SD_DIVISIONS: usize = 7;
 
 /// Reference point of the hypervolume for the four normalised objectives.
-pub const HV_REFERENCE: [f64; 4] = [1.0; 4];
+pub const HV_REFERENCE: Objectives = [1.0; OBJECTIVES];
 
 /// Summary of one objective over a front.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -2,7 +2,7 @@
 //! hypergrid of eq. (GridLocation), roulette selection over its cells, and the
 //! bounded repository of non-dominated solutions with crowding-driven deletion.
 
-use crate::types::Objectives;
+use crate::types::{OBJECTIVES, Objectives};
 use rand::Rng;
 
 /// Whether every objective is finite.
@@ -53,18 +53,18 @@ pub type Cell = u64;
 impl Grid {
     /// `G_L = min - eps`, `G_U = max + eps`, `eps = (max - min) / (2 (M - 1))`.
     pub fn new<'a>(costs: impl IntoIterator<Item = &'a Objectives>, divisions: usize) -> Grid {
-        let mut min = [f64::INFINITY; 4];
-        let mut max = [f64::NEG_INFINITY; 4];
+        let mut min = [f64::INFINITY; OBJECTIVES];
+        let mut max = [f64::NEG_INFINITY; OBJECTIVES];
         for c in costs {
-            for i in 0..4 {
+            for i in 0..OBJECTIVES {
                 min[i] = min[i].min(c[i]);
                 max[i] = max[i].max(c[i]);
             }
         }
-        let mut lower = [0.0; 4];
-        let mut upper = [0.0; 4];
+        let mut lower = [0.0; OBJECTIVES];
+        let mut upper = [0.0; OBJECTIVES];
         let m1 = divisions.saturating_sub(1).max(1) as f64;
-        for i in 0..4 {
+        for i in 0..OBJECTIVES {
             let eps = (max[i] - min[i]) / (2.0 * m1);
             lower[i] = min[i] - eps;
             upper[i] = max[i] + eps;
@@ -92,7 +92,7 @@ impl Grid {
 
     /// Per-objective coordinates `c_i = round(M (F_i - G_L) / (G_U - G_L))`;
     /// a dimension with `G_U == G_L` (max equal to min) gets 0.
-    pub fn coordinates(&self, f: &Objectives) -> [u64; 4] {
+    pub fn coordinates(&self, f: &Objectives) -> [u64; OBJECTIVES] {
         let m = self.divisions as f64;
         // Each objective's coordinate is computed whatever its extent and
         // then zeroed where it has none: no branch per objective.

@@ -9,6 +9,7 @@
 
 use crate::front::FrontFile;
 use crate::problem::Objectives;
+use crate::types::OBJECTIVES;
 use crate::{Error, Result};
 use std::fmt;
 use std::str::FromStr;
@@ -20,7 +21,7 @@ pub enum Pick {
     /// The smallest value of objective `i` (0-based), ties broken by the knee distance.
     Min(usize),
     Index(usize),
-    Weights([f64; 4]),
+    Weights(Objectives),
 }
 
 impl fmt::Display for Pick {
@@ -58,7 +59,7 @@ impl FromStr for Pick {
                 .map(|v| v.trim().parse::<f64>())
                 .collect::<std::result::Result<_, _>>()
                 .map_err(|_| format!("`{list}` is not four numbers; {usage}"))?;
-            let w: [f64; 4] = w
+            let w: Objectives = w
                 .try_into()
                 .map_err(|_| format!("`{list}` is not four numbers; {usage}"))?;
             if w.iter().any(|v| !v.is_finite() || *v < 0.0) || w.iter().sum::<f64>() <= 0.0 {
@@ -74,10 +75,10 @@ impl FromStr for Pick {
 
 /// Each member's objectives normalised over the front (see the module doc).
 pub fn normalised(costs: &[Objectives]) -> Vec<Objectives> {
-    let mut lo = [f64::INFINITY; 4];
-    let mut hi = [f64::NEG_INFINITY; 4];
+    let mut lo = [f64::INFINITY; OBJECTIVES];
+    let mut hi = [f64::NEG_INFINITY; OBJECTIVES];
     for c in costs {
-        for i in 0..4 {
+        for i in 0..OBJECTIVES {
             lo[i] = lo[i].min(c[i]);
             hi[i] = hi[i].max(c[i]);
         }

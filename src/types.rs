@@ -17,8 +17,13 @@ pub struct Bounds {
     pub h: [f64; 2],
 }
 
-/// The four objective values, all minimised; `inf` marks an infeasible path.
-pub type Objectives = [f64; 4];
+/// How many objectives every problem has: the length of
+/// [`crate::objective::SET`], which is declared with it.
+pub const OBJECTIVES: usize = 4;
+
+/// The objective values in the order of [`crate::objective::SET`], all
+/// minimised; `inf` marks an infeasible path.
+pub type Objectives = [f64; OBJECTIVES];
 
 /// Coordinate frame of a scenario (SPEC section 1, "Frames").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -13,6 +13,7 @@ use crate::objective;
 use crate::optim::baseline::weighted_sum;
 use crate::pareto::dominates;
 use crate::problem::Objectives;
+use crate::types::OBJECTIVES;
 use std::fmt::Write;
 
 /// Files written into the output directory besides the fronts and pictures.
@@ -27,7 +28,7 @@ pub struct RunMetrics {
     pub igd: f64,
     pub sd: f64,
     /// Per objective: max, min, mean, std over the front (None when empty).
-    pub stats: Option<[[f64; 4]; 4]>,
+    pub stats: Option<[[f64; 4]; OBJECTIVES]>,
     /// The member with the smallest F = F1 + F2 + F3 + F4.
     pub best: Option<Objectives>,
 }
@@ -50,7 +51,7 @@ pub fn non_dominated(points: &[Objectives]) -> Vec<Objectives> {
 pub fn run_metrics(front: &[Objectives], reference: &[Objectives]) -> RunMetrics {
     let m = metrics::front_metrics(front, SD_DIVISIONS, &HV_REFERENCE);
     let stats = (!front.is_empty()).then(|| {
-        let mut s = [[0.0; 4]; 4];
+        let mut s = [[0.0; 4]; OBJECTIVES];
         for (row, o) in s.iter_mut().zip(&m.objectives) {
             *row = [o.max, o.min, o.mean, o.std];
         }

@@ -14,7 +14,7 @@ pub mod danger;
 pub mod length;
 pub mod smoothness;
 
-use crate::types::{Objectives, Point, Threat};
+use crate::types::{OBJECTIVES, Objectives, Point, Threat};
 use crate::zones::ZoneSet;
 
 /// What an objective reads of a path and of its problem.
@@ -50,7 +50,7 @@ pub trait Objective: Sync {
 }
 
 /// The objectives of every problem, in the order of the objective vector.
-pub const SET: [&dyn Objective; 4] = [
+pub const SET: [&dyn Objective; OBJECTIVES] = [
     &length::Length,
     &danger::Danger,
     &altitude::Altitude,

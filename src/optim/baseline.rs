@@ -112,14 +112,14 @@ fn diagnose(costs: &[Objectives], zones: bool) -> String {
     } else {
         "F2 (inside a threat's collision zone)"
     };
-    let names = [
+    let names: [&str; crate::types::OBJECTIVES] = [
         "F1 (a segment shorter than r_min)",
         f2,
         "F3 (outside the altitude band)",
         "F4",
     ];
     let n = costs.len().max(1) as f64;
-    let reasons: Vec<String> = (0..4)
+    let reasons: Vec<String> = (0..crate::types::OBJECTIVES)
         .filter_map(|k| {
             let bad = costs.iter().filter(|c| !c[k].is_finite()).count();
             (bad > 0).then(|| format!("{} in {:.0}% of them", names[k], 100.0 * bad as f64 / n))

@@ -56,7 +56,7 @@ pub trait Optimizer {
 }
 
 fn status(opt: &dyn Optimizer, iteration: usize) -> IterationStatus {
-    let mut best = [f64::INFINITY; 4];
+    let mut best = [f64::INFINITY; crate::types::OBJECTIVES];
     for m in opt.archive() {
         for (b, c) in best.iter_mut().zip(m.cost) {
             *b = b.min(c);

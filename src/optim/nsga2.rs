@@ -180,7 +180,7 @@ pub fn crowding_distance(costs: &[Objectives], front: &[usize]) -> Vec<f64> {
         return d;
     }
     let mut order: Vec<usize> = (0..front.len()).collect();
-    for m in 0..4 {
+    for m in 0..crate::types::OBJECTIVES {
         order.sort_by(|&a, &b| costs[front[a]][m].total_cmp(&costs[front[b]][m]));
         let (first, last) = (order[0], order[order.len() - 1]);
         let span = costs[front[last]][m] - costs[front[first]][m];
