@@ -6,8 +6,8 @@
 //! bit, in one fused pass (F1 and F4 share their walk over the segments),
 //! which a test holds equal to [`evaluate_each`].
 //!
-//! Adding an objective: its file here, one line in [`SET`], and its term in
-//! the fused pass.
+//! Adding an objective: its file here, one line in [`SET`],
+//! [`crate::types::OBJECTIVES`] one up, and its term in the fused pass.
 
 pub mod altitude;
 pub mod danger;
