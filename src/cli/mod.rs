@@ -236,6 +236,12 @@ fn print_plan(
 /// Why a `grid` plan over this DEM is not in metres, if it is not.
 fn grid_warning(problem: &Problem) -> Option<String> {
     match &problem.terrain {
+        Terrain::Dem(dem) if !dem.georeferenced() => Some(format!(
+            "{}: the DEM is not georeferenced (no ModelPixelScaleTag nor ModelTiepointTag): \
+             read as a plain heightmap, one pixel a unit of length, heights as stored; \
+             lengths, radii and climb limits are in pixels",
+            dem.path().display()
+        )),
         Terrain::Dem(dem) if dem.geographic() => Some(format!(
             "{}: the DEM's CRS is geographic (EPSG:{}): in the grid frame its pixels are \
              degrees, not metres, so lengths, radii and climb limits are distorted",

@@ -387,7 +387,7 @@ impl Source {
                 },
             ) => place_flat(s, o, *height, [*width, *length]),
             (Frame::Grid, TerrainSpec::Dem(name)) => {
-                let dem = terrain::locate(name, data_dir, self.dir.as_deref())?.read()?;
+                let dem = terrain::locate(name, data_dir, self.dir.as_deref())?.read_grid()?;
                 let area = Rect {
                     x: [1.0, dem.columns() as f64],
                     y: [1.0, dem.rows() as f64],

@@ -11,6 +11,7 @@ use tiff::decoder::{Decoder, DecodingResult, Limits};
 use tiff::tags::Tag;
 use tiff::{ColorType, TiffError, TiffFormatError};
 
+use super::lzw;
 use super::sanitise::{Sanitised, sanitise_f32};
 use super::{Dem, sanitise};
 use crate::{Error, Result};
@@ -25,12 +26,17 @@ pub(super) struct Raw {
 impl Raw {
     /// Decode GeoTIFF `bytes`, checking that they hold a georeferenced
     /// single-band raster; `path` is what errors report.
-    pub(super) fn decode(bytes: &[u8], path: &Path) -> Result<Raw> {
-        let (mut decoder, header) = open(Cursor::new(bytes), path)?;
-        let image = decoder.read_image().map_err(|e| Error::Dem {
+    pub(super) fn decode(bytes: &[u8], path: &Path, plain: Plain) -> Result<Raw> {
+        let (mut decoder, header) = open_with(Cursor::new(bytes), path, plain)?;
+        let fail = |reason: String| Error::Dem {
             path: path.to_path_buf(),
-            reason: describe(e),
-        })?;
+            reason,
+        };
+        let image = if lzw::is_lzw(&mut decoder) {
+            lzw::read_image(&mut decoder, header.columns, header.rows).map_err(fail)?
+        } else {
+            decoder.read_image().map_err(|e| fail(describe(e)))?
+        };
         Ok(Raw { header, image })
     }
 }
@@ -62,6 +68,18 @@ pub struct Header {
     /// Whether the CRS is geographic (degrees of latitude and longitude).
     pub geographic: bool,
     pub nodata: Option<f64>,
+    /// False for a plain heightmap (no ModelPixelScaleTag nor
+    /// ModelTiepointTag), read only where [`Plain::Accept`] allows it: its
+    /// pixel scale is then 1 x 1 and its tiepoint (0, 0), pixel units.
+    pub georeferenced: bool,
+}
+
+/// Whether a TIFF without georeferencing is read (as a heightmap in pixel
+/// units: the `grid` frame) or refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plain {
+    Accept,
+    Refuse,
 }
 
 /// A rectangle of raster cells: 0-based first column and row, and its size.
@@ -76,6 +94,15 @@ pub struct Window {
 /// Open a GeoTIFF and read its tags, checking that it holds a georeferenced
 /// single-band raster; `path` is what errors report.
 pub(super) fn open<R: Read + Seek>(reader: R, path: &Path) -> Result<(Decoder<R>, Header)> {
+    open_with(reader, path, Plain::Refuse)
+}
+
+/// [`open`], reading a TIFF without georeferencing as `plain` says.
+pub(super) fn open_with<R: Read + Seek>(
+    reader: R,
+    path: &Path,
+    plain: Plain,
+) -> Result<(Decoder<R>, Header)> {
     let fail = |reason: String| Error::Dem {
         path: path.to_path_buf(),
         reason,
@@ -125,8 +152,25 @@ pub(super) fn open<R: Read + Seek>(reader: R, path: &Path) -> Result<(Decoder<R>
         ));
     }
 
-    let pixel_scale = read_pixel_scale(&mut decoder).map_err(fail)?;
-    let tiepoint = read_tiepoint(&mut decoder, pixel_scale).map_err(fail)?;
+    let absent = |decoder: &mut Decoder<R>, tag: Tag| matches!(decoder.find_tag(tag), Ok(None));
+    let georeferenced = !(absent(&mut decoder, Tag::ModelPixelScaleTag)
+        && absent(&mut decoder, Tag::ModelTiepointTag)
+        && absent(&mut decoder, Tag::ModelTransformationTag));
+    let (pixel_scale, tiepoint) = match (georeferenced, plain) {
+        (true, _) => {
+            let pixel_scale = read_pixel_scale(&mut decoder).map_err(fail)?;
+            (pixel_scale, read_tiepoint(&mut decoder, pixel_scale).map_err(fail)?)
+        }
+        (false, Plain::Accept) => ([1.0, 1.0], [0.0, 0.0]),
+        (false, Plain::Refuse) => {
+            return Err(fail(
+                "is not georeferenced (no ModelPixelScaleTag nor ModelTiepointTag): a plain \
+                 heightmap is read only in the `grid` frame, in pixel units; the `map` and \
+                 `geo` frames need its cells in metres"
+                    .into(),
+            ));
+        }
+    };
     let nodata = read_nodata(&mut decoder).map_err(fail)?;
     // A missing or malformed GeoKeyDirectory only means the CRS is unknown.
     let keys = decoder
@@ -143,6 +187,7 @@ pub(super) fn open<R: Read + Seek>(reader: R, path: &Path) -> Result<(Decoder<R>
         epsg: epsg_from_geokeys(&keys),
         geographic: geokey(&keys, MODEL_TYPE) == Some(MODEL_GEOGRAPHIC),
         nodata,
+        georeferenced,
     };
     Ok((decoder, header))
 }
@@ -174,13 +219,18 @@ pub(super) fn read_window<R: Read + Seek>(
         return Err(fail("has chunks of zero size".into()));
     }
     let across = header.columns.div_ceil(cw);
+    let lzw = lzw::is_lzw(&mut decoder);
     // NaN marks NoData until the window is sanitised as a whole.
     let mut raw = vec![f64::NAN; columns * rows];
     for cy in row0 / ch..=(row0 + rows - 1) / ch {
         for cx in col0 / cw..=(col0 + columns - 1) / cw {
             let index =
                 u32::try_from(cy * across + cx).map_err(|_| fail("has too many chunks".into()))?;
-            let chunk = decoder.read_chunk(index).map_err(|e| fail(describe(e)))?;
+            let chunk = if lzw {
+                lzw::read_chunk(&mut decoder, index).map_err(fail)?
+            } else {
+                decoder.read_chunk(index).map_err(|e| fail(describe(e)))?
+            };
             let values = chunk_values(chunk, header.nodata).map_err(fail)?;
             // The chunk's data width: edge tiles may be decoded padded or not.
             let (x0, y0) = (cx * cw, cy * ch);
@@ -250,6 +300,7 @@ pub(super) fn window_dem(
         epsg: header.epsg,
         geographic: header.geographic,
         nodata: header.nodata,
+        georeferenced: header.georeferenced,
         nodata_cells: sanitised.nodata_cells,
         min_height: sanitised.min_height,
         max_height: sanitised.max_height,

@@ -19,13 +19,14 @@ use crate::{Error, Result};
 
 mod builtin;
 mod geotiff;
+mod lzw;
 mod sanitise;
 pub mod write;
 use builtin::{BUILT_IN_BYTES, built_in, built_in_index, built_in_sanitised, f32_samples};
 pub use builtin::{BUILT_IN_DEMS, DATA_DIR_ENV, built_in_dem};
 pub use geotiff::{Header, MAX_CELLS, Window};
 use geotiff::{
-    Raw, check_window, file_name, le_bytes, open, open_file, read_file, read_window,
+    Plain, Raw, check_window, file_name, le_bytes, open, open_file, read_file, read_window,
     sanitise_image, window_dem,
 };
 use sanitise::Sanitised;
@@ -47,6 +48,9 @@ pub struct Dem {
     epsg: Option<u32>,
     /// Whether the CRS is geographic (degrees of latitude and longitude).
     geographic: bool,
+    /// False for a plain heightmap (read only by [`DemSource::read_grid`]):
+    /// pixel scale 1 x 1, pixel units.
+    georeferenced: bool,
     nodata: Option<f64>,
     nodata_cells: usize,
     min_height: f64,
@@ -120,12 +124,12 @@ impl Dem {
     /// the ModelPixelScale / ModelTiepoint georeferencing.
     pub fn read(path: &Path) -> Result<Dem> {
         let bytes = read_file(path)?;
-        Dem::decode(&bytes, path.to_path_buf(), file_name(path))
+        Dem::decode(&bytes, path.to_path_buf(), file_name(path), Plain::Refuse)
     }
 
     /// Decode GeoTIFF `bytes`; `path` is what errors and [`Dem::path`] report,
     /// `name` what [`Dem::name`] does.
-    fn decode(bytes: &[u8], path: PathBuf, name: String) -> Result<Dem> {
+    fn decode(bytes: &[u8], path: PathBuf, name: String, plain: Plain) -> Result<Dem> {
         // Bytes that are one of the built-in DEMs (a built-in copy, or its
         // file in a checkout's data/) have their samples decoded already.
         let same = |b: &&[u8]| std::ptr::eq(*b, bytes) || *b == bytes;
@@ -134,7 +138,7 @@ impl Dem {
             let sanitised = built_in_sanitised(i, &header, &path)?;
             return Dem::assemble(header, sanitised, path, name);
         }
-        let raw = Raw::decode(bytes, &path)?;
+        let raw = Raw::decode(bytes, &path, plain)?;
         let sanitised =
             sanitise_image(raw.image, raw.header.nodata).map_err(|reason| Error::Dem {
                 path: path.clone(),
@@ -161,6 +165,7 @@ impl Dem {
             heights: sanitised.heights,
             pixel_scale: header.pixel_scale,
             tiepoint: header.tiepoint,
+            georeferenced: header.georeferenced,
             epsg: header.epsg,
             geographic: header.geographic,
             nodata: header.nodata,
@@ -201,6 +206,7 @@ impl Dem {
             tiepoint,
             epsg: None,
             geographic: false,
+            georeferenced: true,
             nodata: None,
             nodata_cells: sanitised.nodata_cells,
             min_height: sanitised.min_height,
@@ -339,6 +345,13 @@ impl Dem {
         self.geographic
     }
 
+    /// Whether the file had georeferencing (ModelPixelScaleTag and
+    /// ModelTiepointTag); false only for a plain heightmap read by
+    /// [`DemSource::read_grid`], whose cells are pixels, not metres.
+    pub fn georeferenced(&self) -> bool {
+        self.georeferenced
+    }
+
     /// The GDAL_NODATA value, if the file has one.
     pub fn nodata(&self) -> Option<f64> {
         self.nodata
@@ -402,8 +415,28 @@ impl DemSource {
         match self {
             DemSource::File(path) => Dem::read(path),
             DemSource::BuiltIn(name) => {
-                Dem::decode(self.built_in_bytes(name)?, self.path(), (*name).to_string())
+                Dem::decode(
+                    self.built_in_bytes(name)?,
+                    self.path(),
+                    (*name).to_string(),
+                    Plain::Refuse,
+                )
             }
+        }
+    }
+
+    /// [`DemSource::read`] for the `grid` frame, which also reads a plain
+    /// heightmap TIFF (no georeferencing) in pixel units: see
+    /// [`Dem::georeferenced`].
+    pub fn read_grid(&self) -> Result<Dem> {
+        match self {
+            DemSource::File(path) => Dem::decode(
+                &read_file(path)?,
+                path.clone(),
+                file_name(path),
+                Plain::Accept,
+            ),
+            DemSource::BuiltIn(_) => self.read(),
         }
     }
 
@@ -462,7 +495,7 @@ impl DemSource {
     pub fn raw_sample_bytes(&self) -> Result<Vec<u8>> {
         let path = self.path();
         let raw = match self {
-            DemSource::File(p) => Raw::decode(&read_file(p)?, &path)?,
+            DemSource::File(p) => Raw::decode(&read_file(p)?, &path, Plain::Refuse)?,
             // The samples build.rs decoded: what tests/data.rs checks against
             // GDAL's checksums.
             DemSource::BuiltIn(name) => return Ok(self.built_in(name)?.1.to_vec()),
