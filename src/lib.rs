@@ -17,6 +17,7 @@ pub mod foxglove;
 pub mod frames;
 pub mod front;
 pub mod geo;
+pub mod input;
 pub mod metrics;
 pub mod objective;
 pub mod optim;

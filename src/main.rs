@@ -21,12 +21,31 @@ fn one_line(text: &str) -> String {
         .collect()
 }
 
+/// End the process on a stdout that cannot be written: exit 1 with one line
+/// on stderr. A reader that closed the pipe (`| head`) wants no more and
+/// knows it: that ends quietly, still with exit 1 since the output is not
+/// whole, as a Unix tool killed by SIGPIPE ends silently and non-zero (Rust
+/// ignores SIGPIPE, so the write comes back as an error instead).
+fn fail_stdout(e: std::io::Error) -> ! {
+    if e.kind() != std::io::ErrorKind::BrokenPipe {
+        note!("error: {}", one_line(&Error::Stdout(e).to_string()));
+    }
+    std::process::exit(1);
+}
+
 fn main() {
     let cli = match cli::Cli::try_parse() {
         Ok(cli) => cli,
-        // --help and --version go to stdout, whole.
+        // --help and --version go to stdout, whole; a stdout that cannot
+        // take them fails as any other output does.
         Err(e) if !e.use_stderr() => {
-            let _ = e.print();
+            use std::io::Write as _;
+            let text = e.render().to_string();
+            let mut out = std::io::stdout().lock();
+            let written = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+            if let Err(e) = written {
+                fail_stdout(e);
+            }
             return;
         }
         // A usage error: its first line and the valid values, without the
@@ -51,8 +70,7 @@ fn main() {
     });
     match result {
         Ok(()) => {}
-        // A reader that closed the pipe wants no more: end quietly, as Unix tools do.
-        Err(Error::Stdout(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        Err(Error::Stdout(e)) => fail_stdout(e),
         Err(e) => {
             note!("error: {}", one_line(&e.to_string()));
             std::process::exit(e.exit_code());

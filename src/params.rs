@@ -165,10 +165,11 @@ impl Default for Params {
 impl Params {
     /// Read a `--params` file: a JSON object with any subset of the fields.
     pub fn from_file(path: &std::path::Path) -> Result<Params> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            crate::input::read(path, crate::input::Kind::Params).map_err(|source| Error::Read {
+                path: path.to_path_buf(),
+                source,
+            })?;
         let value: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
         // serde reads a struct from a list too; a parameter file is an object.

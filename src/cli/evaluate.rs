@@ -106,8 +106,11 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     match &args.out {
         Some(path) => write_atomic(path, text.as_bytes()),
         None => {
-            print!("{text}");
-            Ok(())
+            use std::io::Write as _;
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())
+                .and_then(|()| out.flush())
+                .map_err(Error::Stdout)
         }
     }
 }
@@ -119,9 +122,9 @@ fn read_entries(paths: &Path) -> Result<Vec<Entry>> {
         source,
     };
     let text = if paths.as_os_str() == "-" {
-        std::io::read_to_string(std::io::stdin()).map_err(read_error)?
+        nmopso::input::read_stdin(nmopso::input::Kind::Paths).map_err(read_error)?
     } else {
-        std::fs::read_to_string(paths).map_err(read_error)?
+        nmopso::input::read(paths, nmopso::input::Kind::Paths).map_err(read_error)?
     };
     serde_json::from_str(&text).map_err(|e| Error::json(paths, &e))
 }

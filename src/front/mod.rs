@@ -272,10 +272,11 @@ impl FrontFile {
     /// Read a front file, checking its `format` before its shape so a file of
     /// another kind or version gets an error that says so.
     pub fn read(path: &Path) -> Result<FrontFile> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            crate::input::read(path, crate::input::Kind::Front).map_err(|source| Error::Read {
+                path: path.to_path_buf(),
+                source,
+            })?;
         let value: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
         let origin = path.display().to_string();

@@ -268,19 +268,21 @@ impl Source {
                 dir: None,
             });
         }
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source: if source.kind() == std::io::ErrorKind::NotFound {
-                std::io::Error::new(
-                    source.kind(),
-                    format!(
-                        "no such file, and not a built-in scenario ({})",
-                        BUILTIN_NAMES.join(", ")
-                    ),
-                )
-            } else {
-                source
-            },
+        let text = crate::input::read(path, crate::input::Kind::Scenario).map_err(|source| {
+            Error::Read {
+                path: path.to_path_buf(),
+                source: if source.kind() == std::io::ErrorKind::NotFound {
+                    std::io::Error::new(
+                        source.kind(),
+                        format!(
+                            "no such file, and not a built-in scenario ({})",
+                            BUILTIN_NAMES.join(", ")
+                        ),
+                    )
+                } else {
+                    source
+                },
+            }
         })?;
         let scenario: Scenario = serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
         let dir = path.parent().map(|p| {

@@ -356,10 +356,11 @@ fn load_scenarios(o: &str, path: &Path, names: &[String]) -> Result<Vec<SweepSce
 impl Sweep {
     /// Read and validate a sweep file; scenarios are loaded (not their DEMs).
     pub fn from_file(path: &Path) -> Result<Sweep> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            crate::input::read(path, crate::input::Kind::Sweep).map_err(|source| Error::Read {
+                path: path.to_path_buf(),
+                source,
+            })?;
         let file: SweepFile = serde_json::from_str(&text).map_err(|e| Error::json(path, &e))?;
         let origin = path.display().to_string();
         let o = origin.as_str();

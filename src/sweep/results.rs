@@ -86,9 +86,25 @@ pub fn for_each_line(
     let (mut number, mut valid_len) = (0, 0);
     loop {
         line.clear();
-        let n = reader.read_until(b'\n', &mut line).map_err(read_err)?;
+        // A line is bounded as a file is: a results file of NUL bytes or
+        // one endless line is an error, not memory without end.
+        let cap = crate::input::Kind::ResultLine.cap();
+        let n = std::io::Read::take(&mut reader, cap + 1)
+            .read_until(b'\n', &mut line)
+            .map_err(read_err)?;
         if n == 0 {
             return Ok((valid_len, false));
+        }
+        if n as u64 > cap && line.last() != Some(&b'\n') {
+            return Err(Error::Json {
+                path: path.to_path_buf(),
+                line: number + 1,
+                column: 1,
+                message: format!(
+                    "not a sweep result line: {}",
+                    crate::input::Kind::ResultLine.too_large()
+                ),
+            });
         }
         if line.last() != Some(&b'\n') {
             // A run cut short leaves the start of a line of ours; anything

@@ -30,7 +30,7 @@ pub const MAX_VERTICES: usize = 100_000;
 /// quadratic in the worst case.
 pub const MAX_RING_VERTICES: usize = 10_000;
 /// Largest zone file read, bytes.
-pub const MAX_FILE_BYTES: u64 = 64 << 20;
+pub const MAX_FILE_BYTES: u64 = crate::input::Kind::Zones.cap();
 
 /// A no-fly zone in the planning frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

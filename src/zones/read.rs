@@ -22,7 +22,7 @@ pub fn load(path: &Path, to_frame: &dyn Fn(f64, f64) -> Result<[f64; 2]>) -> Res
             format!("a zone file may be at most {MAX_FILE_BYTES} bytes"),
         ));
     }
-    let text = std::fs::read_to_string(path).map_err(read_error)?;
+    let text = crate::input::read(path, crate::input::Kind::Zones).map_err(read_error)?;
     parse(&text, &path.display().to_string(), to_frame)
 }
 
