@@ -86,6 +86,59 @@ fn to_json(v: &serde_json::Value, path: &Path) -> Result<Vec<u8>> {
     })
 }
 
+/// Where `path` leads: symbolic links followed, the directory made
+/// absolute, so `x.plan`, `./x.plan` and a link to it are one place. None
+/// for a character device (`/dev/null`), which may take several outputs.
+fn place(path: &Path) -> Option<PathBuf> {
+    use std::os::unix::fs::FileTypeExt as _;
+    let mut path = path.to_path_buf();
+    // Linux's own limit on links followed in one lookup.
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&path) {
+            Ok(meta) if meta.file_type().is_symlink() => {
+                let Ok(link) = std::fs::read_link(&path) else {
+                    break;
+                };
+                path = path.parent().map_or(link.clone(), |dir| dir.join(&link));
+            }
+            Ok(meta) if meta.file_type().is_char_device() => return None,
+            _ => break,
+        }
+    }
+    if let Ok(full) = std::fs::canonicalize(&path) {
+        return Some(full);
+    }
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+    Some(path.file_name().map_or(dir.clone(), |name| dir.join(name)))
+}
+
+/// Refuse, before anything is read or written, two of `files` (the flag
+/// and its path) that are one file under different spellings: the second
+/// output would replace the first, or an output the front it is made from.
+fn distinct_targets(files: &[(&str, Option<&Path>)]) -> Result<()> {
+    let named: Vec<(&str, &Path, Option<PathBuf>)> = files
+        .iter()
+        .filter_map(|&(flag, path)| path.map(|p| (flag, p, place(p))))
+        .collect();
+    for (i, (flag_a, path_a, place_a)) in named.iter().enumerate() {
+        for (flag_b, path_b, place_b) in &named[i + 1..] {
+            if place_a.is_some() && place_a == place_b {
+                return Err(Error::field(
+                    "command line",
+                    format!("{flag_a} and {flag_b}"),
+                    format!("{} and {}", path_a.display(), path_b.display()),
+                    "name one file; give each output a file of its own",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// `nmopso export`.
 pub fn export(args: &ExportArgs) -> Result<()> {
     if args.mission.is_none() && args.geojson.is_none() {
@@ -97,6 +150,11 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         ));
     }
     let kind = args.mission.as_deref().map(mission_kind).transpose()?;
+    distinct_targets(&[
+        ("the front file", Some(args.front.as_path())),
+        ("--mission", args.mission.as_deref()),
+        ("--geojson", args.geojson.as_deref()),
+    ])?;
     let front = FrontFile::read(&args.front)?;
     let origin = args.front.display().to_string();
     let picked = args.pick.pick.choose(&front, &origin)?;

@@ -221,15 +221,19 @@ fn expand_range(origin: &str, place: &str, range: &Map<String, Value>) -> Result
         .all(|k| range.get(*k).is_some_and(Value::is_u64));
     Ok((0..steps)
         .map(|i| {
-            let t = if steps == 1 {
-                0.0
+            // (to - from) * i first, then the division: an integer range
+            // whose step is an integer gives exact integers (1..1000 in
+            // 1000 steps is 1, 2, .. 1000, not 63.99999999999999).
+            let x = if i + 1 == steps || steps == 1 {
+                if steps == 1 { from } else { to }
             } else {
-                i as f64 / (steps - 1) as f64
+                from + (to - from) * i as f64 / (steps - 1) as f64
             };
-            let x = if i + 1 == steps {
-                to
+            // Within a few ulps of an integer is that integer.
+            let x = if integral && (x - x.round()).abs() <= 4.0 * f64::EPSILON * x.abs().max(1.0) {
+                x.round()
             } else {
-                from + (to - from) * t
+                x
             };
             // An integer parameter needs integer values: keep them integers.
             if integral && x.fract() == 0.0 {
