@@ -278,7 +278,11 @@ with rasterio.open(sys.argv[2], "w", driver="GTiff", width=100, height=70,
         .arg(&heightmap)
         .output()
         .expect("python3 runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 
     let grid = scenario(dir.path(), "grid", "heightmap.tif");
     let front = dir.path().join("front.json");

@@ -159,7 +159,10 @@ pub(super) fn open_with<R: Read + Seek>(
     let (pixel_scale, tiepoint) = match (georeferenced, plain) {
         (true, _) => {
             let pixel_scale = read_pixel_scale(&mut decoder).map_err(fail)?;
-            (pixel_scale, read_tiepoint(&mut decoder, pixel_scale).map_err(fail)?)
+            (
+                pixel_scale,
+                read_tiepoint(&mut decoder, pixel_scale).map_err(fail)?,
+            )
         }
         (false, Plain::Accept) => ([1.0, 1.0], [0.0, 0.0]),
         (false, Plain::Refuse) => {

@@ -414,14 +414,12 @@ impl DemSource {
     pub fn read(&self) -> Result<Dem> {
         match self {
             DemSource::File(path) => Dem::read(path),
-            DemSource::BuiltIn(name) => {
-                Dem::decode(
-                    self.built_in_bytes(name)?,
-                    self.path(),
-                    (*name).to_string(),
-                    Plain::Refuse,
-                )
-            }
+            DemSource::BuiltIn(name) => Dem::decode(
+                self.built_in_bytes(name)?,
+                self.path(),
+                (*name).to_string(),
+                Plain::Refuse,
+            ),
         }
     }
 
