@@ -81,7 +81,7 @@ impl Kind {
 
 /// `bytes` as MiB when it is a whole number of them.
 fn shown_size(bytes: u64) -> String {
-    if bytes >= MIB && bytes % MIB == 0 {
+    if bytes >= MIB && bytes.is_multiple_of(MIB) {
         format!("{} MiB", bytes / MIB)
     } else {
         format!("{bytes} bytes")
