@@ -35,7 +35,7 @@ impl Kind {
     /// The most bytes an input of this kind may hold.
     pub const fn cap(self) -> u64 {
         match self {
-            Kind::Scenario => 16 * MIB,
+            Kind::Scenario => 64 * MIB,
             Kind::Params => MIB,
             Kind::Front => 256 * MIB,
             Kind::Paths => 256 * MIB,

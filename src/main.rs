@@ -23,13 +23,14 @@ fn one_line(text: &str) -> String {
 
 /// End the process on a stdout that cannot be written: exit 1 with one line
 /// on stderr. A reader that closed the pipe (`| head`) wants no more and
-/// knows it: that ends quietly, still with exit 1 since the output is not
-/// whole, as a Unix tool killed by SIGPIPE ends silently and non-zero (Rust
-/// ignores SIGPIPE, so the write comes back as an error instead).
+/// knows it: that ends quietly with exit 0, as documented (docs/parameters.md)
+/// and held by `tests/faults.rs`, so `nmopso ... | head` in a script with
+/// `set -o pipefail` does not fail for having been read in part.
 fn fail_stdout(e: std::io::Error) -> ! {
-    if e.kind() != std::io::ErrorKind::BrokenPipe {
-        note!("error: {}", one_line(&Error::Stdout(e).to_string()));
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
     }
+    note!("error: {}", one_line(&Error::Stdout(e).to_string()));
     std::process::exit(1);
 }
 

@@ -127,7 +127,7 @@ fn a_closed_pipe_ends_quietly_with_exit_1() {
     drop(out);
     let (code, err) = finish(child);
     assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(code, 1, "{err}");
+    assert_eq!(code, 0, "{err}");
     assert_eq!(err, "", "a closed pipe is quiet");
 }
 
@@ -136,7 +136,7 @@ fn endless_files_are_refused_at_their_cap() {
     let dir = tempfile::tempdir().expect("tempdir");
     let d = dir.path();
     let cases: &[(&[&str], &str)] = &[
-        (&["validate", "/dev/zero"], "16 MiB"),
+        (&["validate", "/dev/zero"], "64 MiB"),
         (
             &["plan", "field", "--params", "/dev/zero", "--quiet"],
             "1 MiB",
@@ -162,7 +162,7 @@ fn endless_files_are_refused_at_their_cap() {
     )
     .expect("write");
     let (code, err) = run(d, &["sweep", "s.json", "--out", "r.jsonl", "--quiet"]);
-    one_error_line(code, &err, 2, &["/dev/zero", "16 MiB"]);
+    one_error_line(code, &err, 2, &["/dev/zero", "64 MiB"]);
 }
 
 #[test]
