@@ -69,7 +69,7 @@ pub struct Header {
     pub geographic: bool,
     pub nodata: Option<f64>,
     /// False for a plain heightmap (no ModelPixelScaleTag nor
-    /// ModelTiepointTag), read only where [`Plain::Accept`] allows it: its
+    /// ModelTiepointTag), read only where `Plain::Accept` allows it: its
     /// pixel scale is then 1 x 1 and its tiepoint (0, 0), pixel units.
     pub georeferenced: bool,
 }
