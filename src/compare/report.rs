@@ -514,8 +514,9 @@ fn write_multi_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<S
 
 /// The CSV text of `rows`: the `csv` crate quotes a field that holds a
 /// comma, a quote or a line break (a scenario name or a file path may), and
-/// ends each row with `\n`.
-fn csv_text(rows: &[Vec<String>]) -> String {
+/// ends each row with `\n`. Every CSV the crate writes comes through here
+/// (`compare`'s three and `sweep summarize`'s).
+pub(crate) fn csv_text(rows: &[Vec<String>]) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     for row in rows {
         w.write_record(row)

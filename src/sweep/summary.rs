@@ -4,6 +4,7 @@
 //! metric per group as CSV.
 
 use super::{METRICS, ResultLine, VOLATILE, fnv1a64, for_each_line, parameter_names};
+use crate::compare::report::csv_text;
 use crate::metrics::stats;
 use crate::{Error, Result};
 use serde_json::Value;
@@ -84,18 +85,6 @@ pub fn median(values: &mut [f64]) -> f64 {
         _ if n % 2 == 1 => values[n / 2],
         _ => 0.5 * (values[n / 2 - 1] + values[n / 2]),
     }
-}
-
-/// The CSV text of `rows`: the `csv` crate quotes a field that holds a
-/// comma, a quote or a line break (RFC 4180), and ends each row with `\n`.
-fn csv_text(rows: &[Vec<String>]) -> String {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for row in rows {
-        w.write_record(row)
-            .expect("every row as wide as the header, written to memory");
-    }
-    let bytes = w.into_inner().expect("a Vec takes every byte");
-    String::from_utf8(bytes).expect("the fields are text")
 }
 
 fn csv_value(v: &Value) -> String {
