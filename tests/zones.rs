@@ -452,6 +452,20 @@ fn a_tampered_zone_in_a_front_file_is_an_error_naming_it() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("crosses itself"), "{}", stderr(&out));
     assert!(!dir.join("m.plan").exists());
+    // A hole equal to its shell (walked the other way round).
+    front["problem"]["zones"][0] = json!({ "kind": "polygon", "rings": [
+        [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0], [0.0, 0.0]],
+        [[0.0, 0.0], [0.0, 10.0], [10.0, 10.0], [10.0, 0.0], [0.0, 0.0]]
+    ] });
+    std::fs::write(dir.join("bad.json"), serde_json::to_vec(&front).unwrap()).unwrap();
+    let out = nmopso(dir, &["export", "bad.json", "--mission", "m.plan"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(
+        err.contains("problem.zones[0].rings[1]") && err.contains("equal to the outer ring"),
+        "{err}"
+    );
+    assert!(!dir.join("m.plan").exists());
 }
 
 // ---- Planning around zones ----

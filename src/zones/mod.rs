@@ -401,6 +401,11 @@ fn polygon_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
         if !inside {
             return Some((r, "is a hole outside the outer ring".into()));
         }
+        // Every vertex of each on the other: the hole is the shell, and
+        // the zone covers nothing.
+        if hole.iter().all(|&p| on_ring(outer, p)) && outer.iter().all(|&p| on_ring(hole, p)) {
+            return Some((r, "is a hole equal to the outer ring".into()));
+        }
     }
     None
 }
