@@ -29,6 +29,8 @@ pub enum Kind {
     Sweep,
     /// One line of a sweep's results file (read line by line).
     ResultLine,
+    /// A GeoTIFF DEM (bytes, not text).
+    Dem,
 }
 
 impl Kind {
@@ -42,6 +44,9 @@ impl Kind {
             Kind::Zones => 64 * MIB,
             Kind::Sweep => 16 * MIB,
             Kind::ResultLine => 16 * MIB,
+            // A 10,000 x 10,000 float64 raster stored plain is 800 MB;
+            // overviews, BigTIFF offsets and tags fit in the rest.
+            Kind::Dem => 2048 * MIB,
         }
     }
 
@@ -55,14 +60,16 @@ impl Kind {
             Kind::Zones => "a zone file",
             Kind::Sweep => "a sweep file",
             Kind::ResultLine => "a line of a results file",
+            Kind::Dem => "a DEM",
         }
     }
 
     /// Whether a FIFO is refused: a file named inside another file (a
-    /// scenario's `zones`) is expected to be a file, and a FIFO with no
-    /// writer would block its open forever.
+    /// scenario's `zones` or `dem`) is expected to be a file, and a FIFO with
+    /// no writer would block its open forever. A DEM is also read by seeking,
+    /// which a FIFO cannot do.
     pub const fn refuses_fifo(self) -> bool {
-        matches!(self, Kind::Zones)
+        matches!(self, Kind::Zones | Kind::Dem)
     }
 
     /// The error for an input past the cap.
@@ -88,13 +95,30 @@ fn shown_size(bytes: u64) -> String {
     }
 }
 
-/// All of `reader` as UTF-8 text, at most `kind.cap()` bytes.
-pub fn read_from(reader: impl Read, kind: Kind) -> std::io::Result<String> {
+/// All of `reader`, at most `kind.cap()` bytes.
+pub fn read_bytes_from(reader: impl Read, kind: Kind) -> std::io::Result<Vec<u8>> {
+    read_capped(reader, kind, 0)
+}
+
+/// [`read_bytes_from`] into a buffer of `expected` bytes to start with (a
+/// regular file's size, so a large one is not copied as the buffer grows).
+fn read_capped(reader: impl Read, kind: Kind, expected: u64) -> std::io::Result<Vec<u8>> {
     let cap = kind.cap();
-    let mut bytes = Vec::new();
+    let mut bytes = Vec::with_capacity(usize::try_from(expected.min(cap)).unwrap_or(0));
     reader.take(cap + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > cap {
         return Err(kind.too_large());
+    }
+    Ok(bytes)
+}
+
+/// All of `reader` as UTF-8 text, at most `kind.cap()` bytes. A leading
+/// byte-order mark (which Windows editors write) is dropped: JSON forbids
+/// it, and a user cannot see it.
+pub fn read_from(reader: impl Read, kind: Kind) -> std::io::Result<String> {
+    let mut bytes = read_bytes_from(reader, kind)?;
+    if bytes.starts_with(BOM) {
+        bytes.drain(..BOM.len());
     }
     String::from_utf8(bytes).map_err(|_| {
         std::io::Error::new(
@@ -104,9 +128,12 @@ pub fn read_from(reader: impl Read, kind: Kind) -> std::io::Result<String> {
     })
 }
 
-/// The file at `path` as text, at most `kind.cap()` bytes; the caller names
-/// the file in its error ([`crate::Error::Read`]).
-pub fn read(path: &Path, kind: Kind) -> std::io::Result<String> {
+/// UTF-8's byte-order mark, U+FEFF.
+const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// Open `path` for reading, refusing a FIFO first where `kind` does
+/// ([`Kind::refuses_fifo`]); the caller names the file in its error.
+pub fn open(path: &Path, kind: Kind) -> std::io::Result<std::fs::File> {
     if kind.refuses_fifo() {
         use std::os::unix::fs::FileTypeExt as _;
         // Following links: a link to a FIFO blocks as well.
@@ -119,7 +146,25 @@ pub fn read(path: &Path, kind: Kind) -> std::io::Result<String> {
             ));
         }
     }
-    read_from(std::fs::File::open(path)?, kind)
+    std::fs::File::open(path)
+}
+
+/// The file at `path` as text, at most `kind.cap()` bytes; the caller names
+/// the file in its error ([`crate::Error::Read`]).
+pub fn read(path: &Path, kind: Kind) -> std::io::Result<String> {
+    read_from(open(path, kind)?, kind)
+}
+
+/// The file at `path` as bytes, at most `kind.cap()` of them.
+pub fn read_bytes(path: &Path, kind: Kind) -> std::io::Result<Vec<u8>> {
+    let file = open(path, kind)?;
+    // A device or FIFO reports 0 (or nonsense): only a file's size is a hint.
+    let expected = file
+        .metadata()
+        .ok()
+        .filter(std::fs::Metadata::is_file)
+        .map_or(0, |m| m.len());
+    read_capped(file, kind, expected)
 }
 
 /// Standard input as text, at most `kind.cap()` bytes.
@@ -143,6 +188,15 @@ mod tests {
             err.to_string(),
             "more than 1 MiB (1048576 bytes), the most a parameter file may hold"
         );
+    }
+
+    #[test]
+    fn a_leading_byte_order_mark_is_dropped() {
+        let text = read_from(&b"\xEF\xBB\xBF{}"[..], Kind::Scenario).unwrap();
+        assert_eq!(text, "{}");
+        // Only a leading one: inside the text it is the text's own.
+        let inner = read_from(&b"{\xEF\xBB\xBF}"[..], Kind::Scenario).unwrap();
+        assert_eq!(inner, "{\u{feff}}");
     }
 
     #[test]

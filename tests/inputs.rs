@@ -218,3 +218,61 @@ fn a_fifo_zone_file_is_refused_without_blocking() {
     let (code, err) = run(dir.path(), &["validate", "geo.json"]);
     one_error_line(code, &err, 2, &["l.geojson", "FIFO"]);
 }
+
+/// A copy of `christmas-geo` in `dir` whose DEM is the file `dem` there.
+fn geo_with_dem(dir: &Path, dem: &str) {
+    let text = std::fs::read_to_string(Path::new(SCENARIOS).join("christmas-geo.json"))
+        .expect("christmas-geo");
+    let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    v["terrain"]["dem"] = dir.join(dem).to_string_lossy().as_ref().into();
+    v.as_object_mut().expect("object").remove("no_fly");
+    std::fs::write(dir.join("geo.json"), v.to_string()).expect("write");
+}
+
+#[test]
+fn a_dem_linked_to_an_endless_device_is_refused_before_it_is_read() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::os::unix::fs::symlink("/dev/zero", dir.path().join("z.tif")).expect("link");
+    geo_with_dem(dir.path(), "z.tif");
+    for command in ["validate", "plan"] {
+        let (code, err) = run(dir.path(), &[command, "geo.json"]);
+        one_error_line(code, &err, 2, &["z.tif", "not a TIFF"]);
+    }
+}
+
+#[test]
+fn a_fifo_dem_is_refused_without_blocking() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let made = Command::new("mkfifo")
+        .arg(dir.path().join("f.tif"))
+        .status()
+        .expect("mkfifo");
+    assert!(made.success());
+    geo_with_dem(dir.path(), "f.tif");
+    for command in ["validate", "plan"] {
+        let (code, err) = run(dir.path(), &[command, "geo.json"]);
+        one_error_line(code, &err, 2, &["f.tif", "FIFO"]);
+    }
+}
+
+#[test]
+fn a_byte_order_mark_before_json_is_read_as_nothing() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let text = std::fs::read(Path::new(SCENARIOS).join("field.json")).expect("field");
+    let mut with_bom = b"\xEF\xBB\xBF".to_vec();
+    with_bom.extend_from_slice(&text);
+    std::fs::write(dir.path().join("bom.json"), &with_bom).expect("write");
+    std::fs::write(dir.path().join("p.json"), b"\xEF\xBB\xBF{\"iterations\": 3}").expect("write");
+    let (code, err) = run(dir.path(), &["validate", "bom.json"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = run(
+        dir.path(),
+        &["plan", "bom.json", "--params", "p.json", "--out", "f.json"],
+    );
+    assert_eq!(code, 0, "{err}");
+    let front: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("f.json")).expect("front"))
+            .expect("json");
+    // The parameter file was read, not skipped: 3 iterations.
+    assert_eq!(front["params"]["iterations"], 3, "{front}");
+}

@@ -14,6 +14,7 @@ use tiff::{ColorType, TiffError, TiffFormatError};
 use super::lzw;
 use super::sanitise::{Sanitised, sanitise_f32};
 use super::{Dem, sanitise};
+use crate::input::Kind;
 use crate::{Error, Result};
 
 /// What a GeoTIFF holds before sanitising: its tags and its samples as the
@@ -347,19 +348,22 @@ fn chunk_values(image: DecodingResult, nodata: Option<f64>) -> Result<Vec<f64>, 
     })
 }
 
-/// The whole of file `path`. Reading it all first separates "cannot read"
-/// ([`Error::Read`]) from "read but malformed": afterwards any I/O error from
-/// the decoder can only mean the bytes ran out.
+/// The whole of file `path`, at most [`Kind::Dem`]'s cap, once its header
+/// has been read (so `/dev/zero` or a file that is not a TIFF is refused
+/// before it is read whole). Reading it all first separates "cannot read"
+/// ([`Error::Read`]) from "read but malformed": afterwards any I/O error
+/// from the decoder can only mean the bytes ran out.
 pub(super) fn read_file(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|source| Error::Read {
+    open_with(std::io::BufReader::new(open_file(path)?), path, Plain::Accept)?;
+    crate::input::read_bytes(path, Kind::Dem).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
     })
 }
 
-/// Open file `path` for reading.
+/// Open file `path` for reading (a FIFO is refused: it would block).
 pub(super) fn open_file(path: &Path) -> Result<std::fs::File> {
-    std::fs::File::open(path).map_err(|source| Error::Read {
+    crate::input::open(path, Kind::Dem).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
     })

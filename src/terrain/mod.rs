@@ -568,8 +568,11 @@ pub fn locate_with_env(
     scenario_dir: Option<&Path>,
 ) -> Result<DemSource> {
     let file = Path::new(name);
+    // Anything there but a directory is the DEM: a device or FIFO is then
+    // refused by name when it is read, not reported as missing.
+    let found = |p: &Path| std::fs::metadata(p).is_ok_and(|m| !m.is_dir());
     if file.is_absolute() {
-        return if file.is_file() {
+        return if found(file) {
             Ok(DemSource::File(file.to_path_buf()))
         } else {
             Err(Error::DemNotFound {
@@ -584,7 +587,7 @@ pub fn locate_with_env(
         .flatten()
         .map(|dir| dir.join(file))
         .collect();
-    if let Some(found) = candidates.iter().find(|p| p.is_file()) {
+    if let Some(found) = candidates.iter().find(|p| found(p)) {
         return Ok(DemSource::File(found.clone()));
     }
     if let Some(&built_in) = BUILT_IN_DEMS.iter().find(|&&n| n == name) {
