@@ -265,19 +265,36 @@ fn export_on_a_full_disk_leaves_neither_output() {
     );
 }
 
-/// A temporary left by a writer killed with -9 (its PID gone) is removed by
-/// the next write of the same file.
+/// Temporaries left by writers killed with -9 (their PIDs gone) are removed
+/// by the next command writing into their directory, whatever file they were
+/// for (a killed `render --svg`'s SVGs, seen from a `plan`); a live
+/// process's temporary and files of other patterns stay.
 #[test]
-fn a_stale_temporary_of_a_killed_writer_is_cleaned_on_the_next_write() {
+fn stale_temporaries_of_killed_writers_are_cleaned_on_the_next_write() {
     let dir = tempfile::tempdir().unwrap();
     let dead = (4_000_000u32..)
         .find(|p| !Path::new(&format!("/proc/{p}")).exists())
         .unwrap();
-    let stale = format!(".out.json.{dead}.tmp");
-    std::fs::write(dir.path().join(&stale), b"half a front").unwrap();
-    std::fs::write(dir.path().join(".other.json.12.tmp"), b"not ours to judge").unwrap();
+    let live = std::process::id();
+    for stale in [
+        format!(".out.json.{dead}.tmp"),
+        format!(".out.json.{dead}.Ab12Cd.tmp"),
+        format!(".top-view.svg.{dead}.x9y8z7.tmp"),
+        format!(".profile.svg.{live}.q1w2e3.tmp"),
+        ".other.json.tmp".to_string(),
+        format!("other.json.{dead}.tmp"),
+    ] {
+        std::fs::write(dir.path().join(&stale), b"half a file").unwrap();
+    }
     plan_small(dir.path(), "out.json");
-    assert_eq!(names(dir.path()), vec![".other.json.12.tmp", "out.json"]);
+    let mut kept = vec![
+        ".other.json.tmp".to_string(),
+        format!(".profile.svg.{live}.q1w2e3.tmp"),
+        "out.json".to_string(),
+        format!("other.json.{dead}.tmp"),
+    ];
+    kept.sort();
+    assert_eq!(names(dir.path()), kept);
 }
 
 #[test]
@@ -1096,4 +1113,46 @@ fn a_dem_height_beyond_float32_is_refused_at_load() {
     let out = nmopso(dir.path(), &["validate", "b.json"]);
     one_line_error(&out, 2, "big.tif");
     assert!(String::from_utf8_lossy(&out.stderr).contains("within float32's range"));
+}
+
+/// How many `getdents64` calls (directory listings, in 32 KiB batches)
+/// `args` makes in `dir`, traced by strace.
+fn listings(dir: &Path, args: &[&str]) -> usize {
+    let trace = dir.join("..").join(format!("trace-{}", args[0]));
+    let out = Command::new("strace")
+        .current_dir(dir)
+        .arg("-f")
+        .args(["-e", "trace=getdents64", "-o"])
+        .arg(&trace)
+        .arg(BIN)
+        .args(args)
+        .output()
+        .expect("strace (the CI installs it)");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&trace).unwrap();
+    text.lines().filter(|l| l.contains("getdents64(")).count()
+}
+
+/// A write lists its directory once per command, not once per file: in a
+/// directory of 20,000 entries, `render` writing eight pictures (with SVGs)
+/// lists it no more often than `plan` writing one front.
+#[test]
+fn a_command_lists_its_output_directory_once_however_many_files_it_writes() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("out");
+    std::fs::create_dir(&dir).unwrap();
+    for i in 0..20_000 {
+        std::fs::write(dir.join(format!("entry-{i:05}")), b"").unwrap();
+    }
+    let one = listings(
+        &dir,
+        &["plan", "field", "--particles", "10", "--iterations", "5", "--quiet", "--out", "f.json"],
+    );
+    // 20,000 names need several 32 KiB batches: the count sees a listing.
+    assert!(one >= 3, "plan listed the directory in {one} calls");
+    let before = std::fs::read_dir(&dir).unwrap().count();
+    let many = listings(&dir, &["render", "f.json", "--svg", "--quiet"]);
+    let written = std::fs::read_dir(&dir).unwrap().count() - before;
+    assert!(written >= 6, "render wrote {written} files");
+    assert!(many <= one, "render: {many} getdents64 calls for {written} files, plan: {one} for one");
 }

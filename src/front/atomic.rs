@@ -173,33 +173,36 @@ pub fn write_all_atomic(outputs: &[(&Path, &[u8])]) -> Result<()> {
     Ok(())
 }
 
-/// Remove temporaries of `target` left by a process that no longer runs (a
-/// `kill -9` mid-write): `.NAME.PID.XXXXXX.tmp` (or the older `.NAME.PID.tmp`)
-/// whose PID has no `/proc` entry. Where there is no `/proc`, nothing is
-/// removed.
+/// Remove the temporaries left in `target`'s directory by processes that no
+/// longer run (a `kill -9` mid-write): every `.NAME.PID.XXXXXX.tmp` (or the
+/// older `.NAME.PID.tmp`), whatever its NAME, whose PID has no `/proc`
+/// entry, so the `.svg` temporaries of a killed `render --svg` go with the
+/// next command writing there even when it writes no SVG. The directory is
+/// listed once per process, not once per file written (30 fronts into a
+/// 100,000-entry directory list it once). Where there is no `/proc`,
+/// nothing is removed.
 fn remove_stale_temporaries(target: &Path) {
-    let (Some(dir), Some(name)) = (target.parent(), target.file_name()) else {
-        return;
-    };
-    let dir = if dir.as_os_str().is_empty() {
-        Path::new(".")
-    } else {
-        dir
+    static LISTED: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+    let dir = match target.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
     };
     if !Path::new("/proc/self").exists() {
         return;
     }
-    let prefix = format!(".{}.", name.to_string_lossy());
+    {
+        let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+        let mut listed = LISTED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if listed.contains(&dir) {
+            return;
+        }
+        listed.push(dir);
+    }
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
     for entry in entries.flatten() {
-        let file = entry.file_name().to_string_lossy().to_string();
-        let Some(pid) = file
-            .strip_prefix(&prefix)
-            .and_then(|rest| rest.strip_suffix(".tmp"))
-            .and_then(stale_pid)
-        else {
+        let Some(pid) = temporary_pid(&entry.file_name().to_string_lossy()) else {
             continue;
         };
         if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
@@ -208,14 +211,46 @@ fn remove_stale_temporaries(target: &Path) {
     }
 }
 
-/// The PID of a temporary's `PID.XXXXXX` (or older `PID`) middle part; None
-/// for anything else, such as the temporary of a target whose name merely
-/// starts with this one's (`.a.5.PID.XXXXXX.tmp` seen from `a`).
-fn stale_pid(middle: &str) -> Option<u32> {
-    let (pid, rand) = middle.split_once('.').unwrap_or((middle, ""));
-    let rand_ok = rand.is_empty()
-        || (rand.len() == TEMP_RAND && rand.bytes().all(|b| b.is_ascii_alphanumeric()));
-    (rand_ok && pid.bytes().all(|b| b.is_ascii_digit()))
+/// The PID in a file name of our temporaries' pattern,
+/// `.NAME.PID.XXXXXX.tmp` (XXXXXX: [`TEMP_RAND`] letters and digits) or
+/// the older `.NAME.PID.tmp`, NAME not empty; None for any other name.
+fn temporary_pid(file: &str) -> Option<u32> {
+    let rest = file.strip_prefix('.')?.strip_suffix(".tmp")?;
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    let (head, last) = rest.rsplit_once('.')?;
+    let (name, pid) = match head.rsplit_once('.') {
+        Some((name, pid))
+            if digits(pid)
+                && last.len() == TEMP_RAND
+                && last.bytes().all(|b| b.is_ascii_alphanumeric()) =>
+        {
+            (name, pid)
+        }
+        _ => (head, last),
+    };
+    (!name.is_empty() && digits(pid))
         .then(|| pid.parse().ok())
         .flatten()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::temporary_pid;
+
+    #[test]
+    fn our_temporaries_are_told_by_their_pattern() {
+        assert_eq!(temporary_pid(".f.json.123.aB3xY9.tmp"), Some(123));
+        assert_eq!(temporary_pid(".top.svg.77.000000.tmp"), Some(77));
+        assert_eq!(temporary_pid(".f.json.123.tmp"), Some(123));
+        assert_eq!(temporary_pid(".a.5.tmp"), Some(5));
+        // Not ours: no name, no PID, a random part of the wrong length or
+        // characters, no leading dot or no suffix.
+        assert_eq!(temporary_pid("..123.aB3xY9.tmp"), None);
+        assert_eq!(temporary_pid(".f.json.tmp"), None);
+        assert_eq!(temporary_pid(".f.json.x1.aB3xY9.tmp"), None);
+        assert_eq!(temporary_pid(".f.json.123.aB3-Y9.tmp"), None);
+        assert_eq!(temporary_pid("f.json.123.aB3xY9.tmp"), None);
+        assert_eq!(temporary_pid(".f.json.123.aB3xY9"), None);
+        assert_eq!(temporary_pid(".tmp"), None);
+    }
 }
