@@ -1127,7 +1127,7 @@ fn listings(dir: &Path, args: &[&str]) -> usize {
         .arg(BIN)
         .args(args)
         .output()
-        .expect("strace (the CI installs it)");
+        .expect("strace");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&trace).unwrap();
     text.lines().filter(|l| l.contains("getdents64(")).count()
@@ -1138,6 +1138,12 @@ fn listings(dir: &Path, args: &[&str]) -> usize {
 /// lists it no more often than `plan` writing one front.
 #[test]
 fn a_command_lists_its_output_directory_once_however_many_files_it_writes() {
+    if Command::new("strace").arg("-V").output().is_err() {
+        // .ci/run installs strace; elsewhere its absence is a skip, said.
+        assert!(std::env::var_os("CI").is_none(), "strace is missing under CI");
+        eprintln!("skipped: strace is not installed");
+        return;
+    }
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("out");
     std::fs::create_dir(&dir).unwrap();
