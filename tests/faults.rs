@@ -1128,7 +1128,11 @@ fn listings(dir: &Path, args: &[&str]) -> usize {
         .args(args)
         .output()
         .expect("strace");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&trace).unwrap();
     text.lines().filter(|l| l.contains("getdents64(")).count()
 }
@@ -1140,7 +1144,10 @@ fn listings(dir: &Path, args: &[&str]) -> usize {
 fn a_command_lists_its_output_directory_once_however_many_files_it_writes() {
     if Command::new("strace").arg("-V").output().is_err() {
         // .ci/run installs strace; elsewhere its absence is a skip, said.
-        assert!(std::env::var_os("CI").is_none(), "strace is missing under CI");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "strace is missing under CI"
+        );
         eprintln!("skipped: strace is not installed");
         return;
     }
@@ -1152,7 +1159,17 @@ fn a_command_lists_its_output_directory_once_however_many_files_it_writes() {
     }
     let one = listings(
         &dir,
-        &["plan", "field", "--particles", "10", "--iterations", "5", "--quiet", "--out", "f.json"],
+        &[
+            "plan",
+            "field",
+            "--particles",
+            "10",
+            "--iterations",
+            "5",
+            "--quiet",
+            "--out",
+            "f.json",
+        ],
     );
     // 20,000 names need several 32 KiB batches: the count sees a listing.
     assert!(one >= 3, "plan listed the directory in {one} calls");
@@ -1160,5 +1177,8 @@ fn a_command_lists_its_output_directory_once_however_many_files_it_writes() {
     let many = listings(&dir, &["render", "f.json", "--svg", "--quiet"]);
     let written = std::fs::read_dir(&dir).unwrap().count() - before;
     assert!(written >= 6, "render wrote {written} files");
-    assert!(many <= one, "render: {many} getdents64 calls for {written} files, plan: {one} for one");
+    assert!(
+        many <= one,
+        "render: {many} getdents64 calls for {written} files, plan: {one} for one"
+    );
 }

@@ -262,7 +262,11 @@ fn a_byte_order_mark_before_json_is_read_as_nothing() {
     let mut with_bom = b"\xEF\xBB\xBF".to_vec();
     with_bom.extend_from_slice(&text);
     std::fs::write(dir.path().join("bom.json"), &with_bom).expect("write");
-    std::fs::write(dir.path().join("p.json"), b"\xEF\xBB\xBF{\"iterations\": 3}").expect("write");
+    std::fs::write(
+        dir.path().join("p.json"),
+        b"\xEF\xBB\xBF{\"iterations\": 3}",
+    )
+    .expect("write");
     let (code, err) = run(dir.path(), &["validate", "bom.json"]);
     assert_eq!(code, 0, "{err}");
     let (code, err) = run(

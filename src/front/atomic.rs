@@ -192,7 +192,9 @@ fn remove_stale_temporaries(target: &Path) {
     }
     {
         let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
-        let mut listed = LISTED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut listed = LISTED
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         if listed.contains(&dir) {
             return;
         }

@@ -124,57 +124,9 @@ pub(super) fn open_with<R: Read + Seek>(
     // keeps 4 bytes a cell, whatever the file's sample type or compression
     // claims.
     check_cells(columns, rows, path)?;
-    let bands: u64 = decoder
-        .find_tag_unsigned(Tag::SamplesPerPixel)
-        .map_err(|e| fail(describe(e)))?
-        .unwrap_or(1);
-    if bands != 1 {
-        return Err(fail(format!(
-            "has {bands} bands; a DEM must have exactly one"
-        )));
-    }
-    match decoder.colortype().map_err(|e| fail(describe(e)))? {
-        ColorType::Gray(_) => {}
-        other => {
-            return Err(fail(format!(
-                "colour type {other:?} is not a single band of heights"
-            )));
-        }
-    }
-    // The tiff crate inverts WhiteIsZero samples, which would turn heights
-    // upside down.
-    if decoder
-        .find_tag_unsigned::<u16>(Tag::PhotometricInterpretation)
-        .map_err(|e| fail(describe(e)))?
-        == Some(0)
-    {
-        return Err(fail(
-            "PhotometricInterpretation is WhiteIsZero; a DEM must be BlackIsZero".into(),
-        ));
-    }
-
-    let absent = |decoder: &mut Decoder<R>, tag: Tag| matches!(decoder.find_tag(tag), Ok(None));
-    let georeferenced = !(absent(&mut decoder, Tag::ModelPixelScaleTag)
-        && absent(&mut decoder, Tag::ModelTiepointTag)
-        && absent(&mut decoder, Tag::ModelTransformationTag));
-    let (pixel_scale, tiepoint) = match (georeferenced, plain) {
-        (true, _) => {
-            let pixel_scale = read_pixel_scale(&mut decoder).map_err(fail)?;
-            (
-                pixel_scale,
-                read_tiepoint(&mut decoder, pixel_scale).map_err(fail)?,
-            )
-        }
-        (false, Plain::Accept) => ([1.0, 1.0], [0.0, 0.0]),
-        (false, Plain::Refuse) => {
-            return Err(fail(
-                "is not georeferenced (no ModelPixelScaleTag nor ModelTiepointTag): a plain \
-                 heightmap is read only in the `grid` frame, in pixel units; the `map` and \
-                 `geo` frames need its cells in metres"
-                    .into(),
-            ));
-        }
-    };
+    check_layout(&mut decoder).map_err(fail)?;
+    let (georeferenced, pixel_scale, tiepoint) =
+        georeferencing(&mut decoder, plain).map_err(fail)?;
     let nodata = read_nodata(&mut decoder).map_err(fail)?;
     // A missing or malformed GeoKeyDirectory only means the CRS is unknown.
     let keys = decoder
@@ -194,6 +146,64 @@ pub(super) fn open_with<R: Read + Seek>(
         georeferenced,
     };
     Ok((decoder, header))
+}
+
+/// One band of grey heights, BlackIsZero: what a DEM's samples must be.
+fn check_layout<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<(), String> {
+    let bands: u64 = decoder
+        .find_tag_unsigned(Tag::SamplesPerPixel)
+        .map_err(describe)?
+        .unwrap_or(1);
+    if bands != 1 {
+        return Err(format!("has {bands} bands; a DEM must have exactly one"));
+    }
+    match decoder.colortype().map_err(describe)? {
+        ColorType::Gray(_) => {}
+        other => {
+            return Err(format!(
+                "colour type {other:?} is not a single band of heights"
+            ));
+        }
+    }
+    // The tiff crate inverts WhiteIsZero samples, which would turn heights
+    // upside down.
+    if decoder
+        .find_tag_unsigned::<u16>(Tag::PhotometricInterpretation)
+        .map_err(describe)?
+        == Some(0)
+    {
+        return Err("PhotometricInterpretation is WhiteIsZero; a DEM must be BlackIsZero".into());
+    }
+    Ok(())
+}
+
+/// Whether the file is georeferenced, and its pixel scale and the corner's
+/// coordinates (a plain heightmap accepted in pixel units: scale 1, corner
+/// at the origin).
+fn georeferencing<R: Read + Seek>(
+    decoder: &mut Decoder<R>,
+    plain: Plain,
+) -> Result<(bool, [f64; 2], [f64; 2]), String> {
+    let absent = |decoder: &mut Decoder<R>, tag: Tag| matches!(decoder.find_tag(tag), Ok(None));
+    let georeferenced = !(absent(decoder, Tag::ModelPixelScaleTag)
+        && absent(decoder, Tag::ModelTiepointTag)
+        && absent(decoder, Tag::ModelTransformationTag));
+    let (pixel_scale, tiepoint) = match (georeferenced, plain) {
+        (true, _) => {
+            let pixel_scale = read_pixel_scale(decoder)?;
+            (pixel_scale, read_tiepoint(decoder, pixel_scale)?)
+        }
+        (false, Plain::Accept) => ([1.0, 1.0], [0.0, 0.0]),
+        (false, Plain::Refuse) => {
+            return Err(
+                "is not georeferenced (no ModelPixelScaleTag nor ModelTiepointTag): a plain \
+                 heightmap is read only in the `grid` frame, in pixel units; the `map` and \
+                 `geo` frames need its cells in metres"
+                    .into(),
+            );
+        }
+    };
+    Ok((georeferenced, pixel_scale, tiepoint))
 }
 
 /// The cells of `window` (inside the raster) as a [`Dem`] of its own,
@@ -354,7 +364,11 @@ fn chunk_values(image: DecodingResult, nodata: Option<f64>) -> Result<Vec<f64>, 
 /// ([`Error::Read`]) from "read but malformed": afterwards any I/O error
 /// from the decoder can only mean the bytes ran out.
 pub(super) fn read_file(path: &Path) -> Result<Vec<u8>> {
-    open_with(std::io::BufReader::new(open_file(path)?), path, Plain::Accept)?;
+    open_with(
+        std::io::BufReader::new(open_file(path)?),
+        path,
+        Plain::Accept,
+    )?;
     crate::input::read_bytes(path, Kind::Dem).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
