@@ -469,3 +469,191 @@ fn a_malformed_line_in_the_results_file_is_an_error_not_overwritten() {
     );
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// A scenario file of `field`'s shape named `name`, its first threat moved
+/// by `shift` metres, so each shift is another scenario's content.
+fn scenario_file(dir: &Path, name: &str, shift: f64) {
+    let scenario = json!({
+        "name": "s", "frame": "local",
+        "terrain": {"flat": {"height": 0, "width": 100, "length": 100}},
+        "start": [5, 5, 10], "goal": [95, 95, 10],
+        "altitude": {"min": 5, "max": 30},
+        "uav": {"size": 0.5, "danger_distance": 5},
+        "threats": [{"x": 30.0 + shift, "y": 28, "radius": 8}],
+        "nodes": 10
+    });
+    write(dir, name, &scenario);
+}
+
+/// 3,000 scenario files, every one another scenario, start (shard 0/100000
+/// makes one run); then the last made a copy of the first's content is
+/// refused naming both. The duplicate check looks each scenario up once
+/// (before, it compared each with all before it: 8,000 files took minutes).
+#[test]
+fn thousands_of_scenario_files_are_checked_against_each_other_by_content() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let n = 3000;
+    let names: Vec<String> = (0..n).map(|i| format!("s{i}.json")).collect();
+    for (i, name) in names.iter().enumerate() {
+        scenario_file(dir.path(), name, i as f64 * 0.001);
+    }
+    let sweep = json!({"scenarios": names, "seeds": [1],
+        "params": {"particles": [4], "iterations": [2]}});
+    write(dir.path(), "s.json", &sweep);
+    let args = [
+        "sweep", "s.json", "--out", "r.jsonl", "--quiet", "--shard", "0/100000",
+    ];
+    ok(&nmopso(dir.path(), &args));
+    let lines = by_id(&dir.path().join("r.jsonl"));
+    assert_eq!(lines.len(), 1);
+    assert_eq!(lines.values().next().expect("line")["scenario"], "s0.json");
+
+    // The same content under another name and another layout of its JSON.
+    let first: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("s0.json")).expect("s0"))
+            .expect("json");
+    std::fs::write(
+        dir.path().join(&names[n - 1]),
+        serde_json::to_string_pretty(&first).expect("json"),
+    )
+    .expect("write");
+    std::fs::remove_file(dir.path().join("r.jsonl")).expect("rm");
+    let out = nmopso(dir.path(), &args);
+    bad_input(
+        &out,
+        &[
+            &format!("scenarios[{}]", n - 1),
+            &names[n - 1],
+            "the same scenario as \"s0.json\"",
+        ],
+    );
+    assert!(!dir.path().join("r.jsonl").exists());
+}
+
+/// Hand-made lines of two scenarios (a, b) and, in another file, two
+/// algorithms: grouped by particles alone, each group would mix them.
+#[test]
+fn summarize_refuses_to_pool_scenarios_or_algorithms_not_in_by() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let [a, b] = hand_made(dir.path());
+    // b.jsonl's new run (id 3) under scenario b; its repeat of run 1 is
+    // left out (it would disagree with a.jsonl's scenario).
+    let text = std::fs::read_to_string(&b).expect("b");
+    let first = text.lines().next().expect("line");
+    std::fs::write(
+        dir.path().join("two.jsonl"),
+        format!(
+            "{}{}\n",
+            std::fs::read_to_string(&a).expect("a"),
+            first.replace("\"scenario\":\"field\"", "\"scenario\":\"b\"")
+        ),
+    )
+    .expect("write");
+    let summarize = |by: &str, file: &str| {
+        nmopso(
+            dir.path(),
+            &["sweep", "summarize", file, "--by", by, "--out", "s.csv"],
+        )
+    };
+    let out = summarize("particles", "two.jsonl");
+    bad_input(
+        &out,
+        &[
+            "--by",
+            "particles",
+            "2 scenarios (b, field)",
+            "add scenario to --by",
+        ],
+    );
+    assert!(!dir.path().join("s.csv").exists());
+    // With scenario in --by each group holds one scenario: (b, 100), (field, 50).
+    ok(&summarize("scenario,particles", "two.jsonl"));
+    let csv = std::fs::read_to_string(dir.path().join("s.csv")).expect("csv");
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    assert_eq!(&rows[1][..4], ["b", "100", "1", "0"]);
+    assert_eq!(&rows[2][..4], ["field", "50", "2", "0"]);
+    std::fs::remove_file(dir.path().join("s.csv")).expect("rm");
+
+    // Two algorithms and two scenarios, no --by at all: both named.
+    let mixed = std::fs::read_to_string(dir.path().join("two.jsonl"))
+        .expect("two")
+        .replacen("\"algorithm\":\"nmopso\"", "\"algorithm\":\"pso\"", 1);
+    std::fs::write(dir.path().join("mixed.jsonl"), mixed).expect("write");
+    let out = nmopso(dir.path(), &["sweep", "summarize", "mixed.jsonl"]);
+    bad_input(
+        &out,
+        &[
+            "(none)",
+            "2 algorithms (nmopso, pso) and 2 scenarios (b, field)",
+            "add algorithm,scenario to --by",
+        ],
+    );
+    ok(&summarize("algorithm,scenario", "mixed.jsonl"));
+}
+
+/// Run `args` in `dir` under a file-size limit of `kib` KiB (`ulimit -f`,
+/// SIGXFSZ ignored so a write past it fails with EFBIG): a full disk
+/// without root.
+fn nmopso_with_file_limit(dir: &Path, kib: u64, args: &[&str]) -> Output {
+    Command::new("bash")
+        .current_dir(dir)
+        .env_remove("NMOPSO_DATA_DIR")
+        .arg("-c")
+        .arg(format!("trap '' XFSZ; ulimit -f {kib}; exec \"$0\" \"$@\""))
+        .arg(BIN)
+        .args(args)
+        .output()
+        .expect("bash runs")
+}
+
+/// One `error:` line naming the results file's write failure, exit 1.
+fn write_failure(out: &Output) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr: {err}");
+    assert_eq!(err.lines().count(), 1, "stderr: {err}");
+    assert!(
+        err.starts_with("error: r.jsonl: cannot write"),
+        "stderr: {err}"
+    );
+}
+
+#[test]
+fn a_sweep_onto_a_full_disk_leaves_no_results_file_or_only_whole_lines() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    write(dir.path(), "s.json", &sweep_json());
+    let args = ["sweep", "s.json", "--out", "r.jsonl", "--quiet"];
+    // No room at all: no results file (it was a 0-byte file).
+    let out = nmopso_with_file_limit(dir.path(), 0, &args);
+    write_failure(&out);
+    assert!(!dir.path().join("r.jsonl").exists());
+
+    // Room for a few of the 12 lines (about 700 bytes each): the file
+    // keeps whole lines only, the last write cut back off.
+    let out = nmopso_with_file_limit(dir.path(), 2, &args);
+    write_failure(&out);
+    let partial = by_id(&dir.path().join("r.jsonl"));
+    assert!(partial.len() < 12, "{} lines", partial.len());
+    let before = std::fs::read(dir.path().join("r.jsonl")).expect("r");
+
+    // An old file is kept whole when the next lines do not fit.
+    let limit = (before.len() as u64).div_ceil(1024);
+    let out = nmopso_with_file_limit(dir.path(), limit, &args);
+    let after = std::fs::read(dir.path().join("r.jsonl")).expect("r");
+    assert!(after.starts_with(&before));
+    let kept = by_id(&dir.path().join("r.jsonl"));
+    if kept.len() < 12 {
+        write_failure(&out);
+    }
+
+    // With room, the resume completes what an uninterrupted sweep makes.
+    ok(&nmopso(dir.path(), &args));
+    ok(&nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "whole.jsonl", "--quiet"],
+    ));
+    assert_eq!(
+        by_id(&dir.path().join("r.jsonl")),
+        by_id(&dir.path().join("whole.jsonl"))
+    );
+}

@@ -322,6 +322,10 @@ fn load_scenarios(o: &str, path: &Path, names: &[String]) -> Result<Vec<SweepSce
     // Scenario files are looked up relative to the sweep file first.
     let base = path.parent().unwrap_or(Path::new(""));
     let mut scenarios = Vec::with_capacity(names.len());
+    // Each scenario's canonical JSON (as run_id sees it), to the index of
+    // the first with it: one lookup a scenario, not a pass over those
+    // before it (8,000 scenario files took 138 s that way).
+    let mut seen: HashMap<String, usize> = HashMap::with_capacity(names.len());
     for name in names {
         let beside = base.join(name);
         let arg = if !Path::new(name).exists() && beside.exists() {
@@ -333,12 +337,19 @@ fn load_scenarios(o: &str, path: &Path, names: &[String]) -> Result<Vec<SweepSce
         // A run's id is made of the scenario's content, not its label: one
         // scenario under two labels would write each run twice, under two
         // names, and `summarize` would reject the sweep's own output.
-        // Compared as run_id sees them: as JSON values.
-        let content = serde_json::to_value(&source.scenario).ok();
-        if let Some(first) = scenarios
-            .iter()
-            .find(|s: &&SweepScenario| serde_json::to_value(&s.source.scenario).ok() == content)
-        {
+        // Compared as run_id sees them: as canonical JSON strings.
+        let content = serde_json::to_value(&source.scenario)
+            .map(|v| v.to_string())
+            .map_err(|e| {
+                Error::field(
+                    o,
+                    format!("scenarios[{}]", scenarios.len()),
+                    name,
+                    e.to_string(),
+                )
+            })?;
+        if let Some(&first) = seen.get(&content) {
+            let first: &SweepScenario = &scenarios[first];
             return Err(Error::field(
                 o,
                 format!("scenarios[{}]", scenarios.len()),
@@ -349,6 +360,7 @@ fn load_scenarios(o: &str, path: &Path, names: &[String]) -> Result<Vec<SweepSce
                 ),
             ));
         }
+        seen.insert(content, scenarios.len());
         scenarios.push(SweepScenario {
             label: name.clone(),
             source,
@@ -591,11 +603,14 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
         })?;
         check_writable(&dir.join("probe.front.json"))?;
     }
+    // A results file this sweep creates and then fails before any line is
+    // written is removed again: a failure leaves no empty results file.
+    let created = std::fs::symlink_metadata(out).is_err();
     let file = Mutex::new(open_results(out, &existing, progress)?);
 
     progress.start(todo, &format!("{skipped} skipped"));
     let failed = AtomicU64::new(0);
-    mine.par_bridge().try_for_each(|i| -> Result<()> {
+    let made = mine.par_bridge().try_for_each(|i| -> Result<()> {
         if !existing.run_ids.is_empty() && done(i)? {
             return Ok(());
         }
@@ -610,11 +625,18 @@ pub fn execute(sweep: &Sweep, options: &Options, progress: &dyn Progress) -> Res
         append_line(&file, &line, out)?;
         progress.tick(&format!("{infeasible} infeasible"));
         Ok(())
-    })?;
+    });
     let file = file
         .into_inner()
         .map_err(|_| write_err(std::io::Error::other("lock poisoned")))?;
-    file.sync_all().map_err(write_err)?;
+    if let Err(e) = made.and_then(|()| file.sync_all().map_err(write_err)) {
+        if created && file.metadata().is_ok_and(|m| m.len() == 0) {
+            // Ours, and empty: nothing to resume from, and nothing to keep.
+            drop(file);
+            let _ = std::fs::remove_file(out);
+        }
+        return Err(e);
+    }
     Ok(Outcome {
         runs,
         skipped,
@@ -668,7 +690,9 @@ fn open_results(out: &Path, existing: &Existing, progress: &dyn Progress) -> Res
 }
 
 /// Append the result `line` to the results file `out`, in one write of
-/// the whole line: a kill leaves whole lines or a torn last one.
+/// the whole line: a kill leaves whole lines or a torn last one, and a
+/// write that fails (a full disk, a file-size limit) is cut back off, so
+/// the file keeps only whole lines.
 fn append_line(file: &Mutex<std::fs::File>, line: &ResultLine, out: &Path) -> Result<()> {
     let write_err = write_error(out);
     let mut text = serde_json::to_string(line).map_err(|e| write_err(std::io::Error::other(e)))?;
@@ -676,8 +700,15 @@ fn append_line(file: &Mutex<std::fs::File>, line: &ResultLine, out: &Path) -> Re
     let mut f = file
         .lock()
         .map_err(|_| write_err(std::io::Error::other("lock poisoned")))?;
-    f.write_all(text.as_bytes()).map_err(write_err)?;
-    f.flush().map_err(write_err)?;
+    let end = f.stream_position().map_err(write_err)?;
+    if let Err(e) = f.write_all(text.as_bytes()).and_then(|()| f.flush()) {
+        // Best effort: should the cut fail too, the next sweep drops the
+        // torn line as after a kill.
+        let _ = f
+            .set_len(end)
+            .and_then(|()| f.seek(std::io::SeekFrom::Start(end)));
+        return Err(write_err(e));
+    }
     Ok(())
 }
 
