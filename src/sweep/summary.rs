@@ -9,7 +9,7 @@ use crate::metrics::stats;
 use crate::{Error, Result};
 use serde_json::Value;
 use std::cmp::Ordering;
-use std::collections::HashMap;
+use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
 /// Fields a summary can group by besides the parameters.
@@ -110,8 +110,56 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
     // Every distinct run first, then the groups in run-id order: the sums
     // behind the means are then made in one order whatever the order of
     // the lines and files, and the CSV is the same bytes.
-    let (runs, merged) = read_runs(files, by)?;
+    let (runs, merged, seen) = read_runs(files, by)?;
+    check_pooling(by, &seen)?;
     Ok((table(by, groups(&runs)), merged))
+}
+
+/// The distinct algorithms and scenarios of the runs read, by name.
+#[derive(Debug, Default)]
+struct Seen {
+    algorithms: BTreeSet<String>,
+    scenarios: BTreeSet<String>,
+}
+
+/// Runs of two algorithms or two scenarios are not pooled into one group:
+/// their metrics measure different things (another optimiser, another
+/// problem's front). Either field that varies must be in `--by`. The
+/// parameters and seeds not in `--by` are pooled: averaging over them is
+/// what leaving them out asks for.
+fn check_pooling(by: &[String], seen: &Seen) -> Result<()> {
+    let mut held = Vec::new();
+    let mut missing = Vec::new();
+    for (field, plural, names) in [
+        ("algorithm", "algorithms", &seen.algorithms),
+        ("scenario", "scenarios", &seen.scenarios),
+    ] {
+        if names.len() > 1 && !by.iter().any(|b| b == field) {
+            let mut list: Vec<&str> = names.iter().map(String::as_str).take(4).collect();
+            if names.len() > list.len() {
+                list.push("..");
+            }
+            held.push(format!("{} {plural} ({})", names.len(), list.join(", ")));
+            missing.push(field);
+        }
+    }
+    if held.is_empty() {
+        return Ok(());
+    }
+    Err(Error::field(
+        "command line",
+        "--by",
+        if by.is_empty() {
+            "(none)".to_string()
+        } else {
+            by.join(",")
+        },
+        format!(
+            "the results hold {}, which one group would pool; add {} to --by",
+            held.join(" and "),
+            missing.join(",")
+        ),
+    ))
 }
 
 /// Every `--by` field is a run field or a parameter.
@@ -136,8 +184,9 @@ fn check_by(by: &[String]) -> Result<()> {
 
 /// The distinct runs of `files` by run id, keyed by the `by` fields, and
 /// what merging them met (duplicates, torn last lines).
-fn read_runs(files: &[PathBuf], by: &[String]) -> Result<(HashMap<String, Run>, Merged)> {
+fn read_runs(files: &[PathBuf], by: &[String]) -> Result<(HashMap<String, Run>, Merged, Seen)> {
     let mut runs: HashMap<String, Run> = HashMap::new();
+    let mut seen = Seen::default();
     let mut merged = Merged {
         runs: 0,
         duplicates: 0,
@@ -188,6 +237,12 @@ fn read_runs(files: &[PathBuf], by: &[String]) -> Result<(HashMap<String, Run>, 
                 merged.duplicates += 1;
                 return Ok(());
             }
+            if !seen.algorithms.contains(&line.algorithm) {
+                seen.algorithms.insert(line.algorithm.clone());
+            }
+            if !seen.scenarios.contains(&line.scenario) {
+                seen.scenarios.insert(line.scenario.clone());
+            }
             let params = serde_json::to_value(&line.params).unwrap_or(Value::Null);
             let key: Vec<Value> = by.iter().map(|b| key_value(&line, &params, b)).collect();
             runs.insert(
@@ -206,7 +261,7 @@ fn read_runs(files: &[PathBuf], by: &[String]) -> Result<(HashMap<String, Run>, 
             merged.torn.push(file.clone());
         }
     }
-    Ok((runs, merged))
+    Ok((runs, merged, seen))
 }
 
 /// The runs grouped by their key, in run-id order within a group, the
