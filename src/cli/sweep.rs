@@ -64,6 +64,7 @@ pub struct SummarizeArgs {
     #[arg(required = true)]
     pub results: Vec<PathBuf>,
     /// Comma-separated fields to group by: parameters, algorithm, scenario, seed.
+    /// Seeds and parameters left out are pooled; two scenarios or algorithms never are.
     #[arg(long, value_delimiter = ',')]
     pub by: Vec<String>,
     /// CSV output [default: stdout].
