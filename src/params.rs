@@ -28,8 +28,10 @@ pub fn check_threat_count(count: usize, origin: &str, field: &str) -> Result<()>
     Ok(())
 }
 
-/// Largest swarm, in decision variables, a run may hold: about 1 GB of
-/// positions, velocities and personal bests.
+/// Largest swarm, in decision variables, a run may hold. A run takes about
+/// 80 bytes a variable (positions, velocities, personal bests, mutants, the
+/// move's uniforms, decoding scratch; measured by tests/memory.rs), so
+/// about 2.4 GB at this cap.
 pub const MAX_SWARM_VARIABLES: usize = 30_000_000;
 
 /// Refuse, before anything is allocated, a swarm of `particles` paths of
