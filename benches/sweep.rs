@@ -3,7 +3,8 @@
 //! others): `cargo bench --bench sweep`. Linear means the time per
 //! scenario is the same at 500 and at 4,000 files; the duplicate check
 //! that compared each scenario with all before it made it grow with the
-//! number of files (1,000 files 5 s, 8,000 files 240 s).
+//! number of files (1,000 files 5 s, 8,000 files 240 s). Measured: 14.4 ms
+//! for 500 files, 126 ms for 4,000 (35 and 32 thousand files a second).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nmopso::sweep::Sweep;
