@@ -1,6 +1,7 @@
 //! Criterion bench of a sweep's start-up with many scenario files
 //! (`Sweep::from_file`: read, parse and check every scenario against the
-//! others): `cargo bench --bench sweep`. Linear means the time per
+//! others): `cargo bench --bench sweep` (`-- --noplot` where criterion
+//! finds no font for its plots). Linear means the time per
 //! scenario is the same at 500 and at 4,000 files; the duplicate check
 //! that compared each scenario with all before it made it grow with the
 //! number of files (1,000 files 5 s, 8,000 files 240 s). Measured: 14.4 ms
