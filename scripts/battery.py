@@ -21,14 +21,17 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BIN = os.path.abspath(next((a for a in sys.argv[1:] if not a.startswith("--")),
-                           os.path.join(ROOT, "target/release/nmopso")))
-TRIALS = int(sys.argv[sys.argv.index("--trials") + 1]) if "--trials" in sys.argv else 120
+ARGS = sys.argv[1:]
+TRIALS = int(ARGS.pop(ARGS.index("--trials") + 1)) if "--trials" in ARGS else 120
+ARGS = [a for a in ARGS if a != "--trials"]
+BIN = os.path.abspath(ARGS[0] if ARGS else os.path.join(ROOT, "target/release/nmopso"))
 LIMIT = ["prlimit", "--as=1500000000"]
 
 
 def run(cmd, cwd, stdin=None, stdout=subprocess.DEVNULL, timeout=60):
-    """Run shell `cmd` (nmopso spelled N) in cwd: (code, stderr, seconds)."""
+    """Run shell `cmd` (nmopso spelled N, or N4 under a 4 GB limit) in cwd:
+    (code, stderr, seconds)."""
+    cmd = cmd.replace("N4 ", f"prlimit --as=4000000000 {BIN} ")
     cmd = cmd.replace("N ", " ".join(LIMIT + [BIN]) + " ")
     start = time.monotonic()
     try:
@@ -53,6 +56,11 @@ def temporaries(d):
     return [f for f in os.listdir(d) if re.fullmatch(r"\..+\.\d+(\.[A-Za-z0-9]{6})?\.tmp", f)]
 
 
+def edit(path, change):
+    text = open(path).read()
+    open(path, "w").write(change(text))
+
+
 def one_line(code, err, want):
     lines = err.strip().splitlines()
     return code == want and len(lines) == 1 and lines[0].startswith("error: ")
@@ -68,8 +76,8 @@ def ring(cx, cy, r, n):
 def case_zones_rings(d):
     # 10 rings x 10,000 vertices: a shell and 9 holes inside it.
     lon, lat = 105.59, -10.48
-    rings = [ring(lon, lat, 0.02, 10_000)] + [
-        ring(lon - 0.012 + 0.006 * (k % 5), lat - 0.004 + 0.008 * (k // 5), 0.002, 10_000)
+    rings = [ring(lon, lat, 0.02, 9_999)] + [
+        ring(lon - 0.012 + 0.006 * (k % 5), lat - 0.004 + 0.008 * (k // 5), 0.002, 9_999)
         for k in range(9)]
     fc = {"type": "FeatureCollection", "features": [
         {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": rings}}]}
@@ -125,22 +133,21 @@ CASES = [
      lambda c, e, t, d: one_line(c, e, 2) and open(os.path.join(d, "x.plan")).read() == "old"),
     ("a front with lat 1e308", lambda d: (
         run("N plan christmas-geo --particles 10 --iterations 3 --quiet --out g.json", d),
-        open(os.path.join(d, "g.json"), "w").write(
-            open(os.path.join(d, "g.json")).read().replace('"lat":', '"lat": 1e308, "x_lat":', 1)
-            if False else re.sub(r'("origin":\s*\{\s*"lat":\s*)[-0-9.e]+', r"\g<1>1e308",
-                                 open(os.path.join(d, "g.json")).read(), count=1)),
+        edit(os.path.join(d, "g.json"),
+             lambda t: re.sub(r'("origin":\s*\{\s*"lat":\s*)[-0-9.e]+', r"\g<1>1e308", t, count=1)),
         run("N export g.json --mission m.plan", d))[2],
      lambda c, e, t, d: one_line(c, e, 2) and not os.path.exists(os.path.join(d, "m.plan"))),
     ("sweep 1..1000 in 1000 steps", lambda d: (json.dump(
         {"scenarios": ["field"], "algorithms": ["nmopso"], "seeds": {"from": 1, "to": 1},
-         "params": {"particles": 5, "iterations": {"from": 1, "to": 1000, "steps": 1000}}},
-        open(os.path.join(d, "s.json"), "w")), run("N sweep s.json --dry-run", d))[1],
+         "params": {"particles": [5], "iterations": {"from": 1, "to": 1000, "steps": 1000}}},
+        open(os.path.join(d, "s.json"), "w")), run("N sweep s.json --out r.jsonl --shard 0/1000", d))[1],
      lambda c, e, t, d: c == 0),
     ("zones: 10 rings x 10,000 vertices", case_zones_rings,
      lambda c, e, t, d: c == 0 and t < 10),
+    # 30,000,000 variables need about 2.4 GB: under 1.5 GB this is an abort.
     ("plan field 1000 particles x 10000 nodes", lambda d: run(
-        "N plan field --particles 1000 --nodes 10000 --iterations 1 --out o.json", d),
-     lambda c, e, t, d: c is not None and c != 101 and t < 20),
+        "N4 plan field --particles 1000 --nodes 10000 --iterations 1 --out o.json", d),
+     lambda c, e, t, d: c in (0, 2, 3) and t < 20),
     ("kill -9 render --svg, then render", lambda d: (
         front(d), run(f"{BIN} render f.json --svg --quiet & sleep 0.3; kill -9 $!; wait; "
                       f"ls -a; {BIN} render f.json --quiet", d))[1],

@@ -176,7 +176,7 @@ pub fn write_all_atomic(outputs: &[(&Path, &[u8])]) -> Result<()> {
 /// Remove the temporaries left in `target`'s directory by processes that no
 /// longer run (a `kill -9` mid-write): every `.NAME.PID.XXXXXX.tmp` (or the
 /// older `.NAME.PID.tmp`), whatever its NAME, whose PID has no `/proc`
-/// entry, so the `.svg` temporaries of a killed `render --svg` go with the
+/// entry or is a zombie, so the `.svg` temporaries of a killed `render --svg` go with the
 /// next command writing there even when it writes no SVG. The directory is
 /// listed once per process, not once per file written (30 fronts into a
 /// 100,000-entry directory list it once). Where there is no `/proc`,
@@ -207,9 +207,21 @@ fn remove_stale_temporaries(target: &Path) {
         let Some(pid) = temporary_pid(&entry.file_name().to_string_lossy()) else {
             continue;
         };
-        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+        if pid != std::process::id() && !running(pid) {
             let _ = std::fs::remove_file(entry.path());
         }
+    }
+}
+
+/// Whether process `pid` runs: it has a `/proc` entry and is not a zombie
+/// (killed, its parent gone, not yet reaped by an init that reaps late).
+fn running(pid: u32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        // `PID (COMM) STATE ...`; COMM may hold spaces and parentheses.
+        Ok(stat) => stat
+            .rsplit_once(')')
+            .is_none_or(|(_, rest)| rest.trim_start().chars().next() != Some('Z')),
+        Err(_) => Path::new(&format!("/proc/{pid}")).exists(),
     }
 }
 
