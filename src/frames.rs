@@ -63,6 +63,57 @@ impl Rect {
             self.x[0], self.x[1], self.y[0], self.y[1]
         )
     }
+
+    /// A rectangle of the `geo` frame centred on `centre` as a `geo`
+    /// scenario gives positions: `lat [a, b], lon [c, d]`, degrees to 1e-7
+    /// (about 1 cm), the range of the points along its sides (a side of the
+    /// local frame is not a parallel or a meridian). [`Rect::describe`]'s
+    /// metres, said to be local, if a point cannot be converted.
+    pub fn describe_geo(&self, centre: Origin) -> String {
+        const STEPS: usize = 16;
+        let local = || format!("{} (metres in the local frame)", self.describe());
+        let Ok(geo) = geo::Geo::new(Georef::Geo {
+            origin: centre,
+            spacing: 1.0,
+        }) else {
+            return local();
+        };
+        let (mut lat, mut dlon) = (
+            [f64::INFINITY, f64::NEG_INFINITY],
+            [f64::INFINITY, f64::NEG_INFINITY],
+        );
+        for k in 0..=STEPS {
+            let t = k as f64 / STEPS as f64;
+            let x = self.x[0] + t * (self.x[1] - self.x[0]);
+            let y = self.y[0] + t * (self.y[1] - self.y[0]);
+            for (px, py) in [
+                (x, self.y[0]),
+                (x, self.y[1]),
+                (self.x[0], y),
+                (self.x[1], y),
+            ] {
+                let Ok([a, o]) = geo.to_wgs84(px, py) else {
+                    return local();
+                };
+                // Longitudes relative to the centre's, so an area across
+                // the antimeridian has a range of its own width.
+                let d = (o - centre.lon + 540.0).rem_euclid(360.0) - 180.0;
+                if !(a.is_finite() && d.is_finite()) {
+                    return local();
+                }
+                lat = [lat[0].min(a), lat[1].max(a)];
+                dlon = [dlon[0].min(d), dlon[1].max(d)];
+            }
+        }
+        let lon = |d: f64| (centre.lon + d + 540.0).rem_euclid(360.0) - 180.0;
+        format!(
+            "lat [{:.7}, {:.7}], lon [{:.7}, {:.7}]",
+            lat[0],
+            lat[1],
+            lon(dlon[0]),
+            lon(dlon[1])
+        )
+    }
 }
 
 /// The ground of a metric frame and how the frame sits on the Earth.
@@ -112,6 +163,85 @@ fn cell_centre(h: &Header, i: f64, j: f64) -> [f64; 2] {
     [e0 + (i + 0.5) * sx, n0 - (j + 0.5) * sy]
 }
 
+/// Model units a corner may move in a round trip through latitude /
+/// longitude before its CRS is said not to hold it (a metre, or a degree
+/// in a geographic CRS: far beyond any rounding, far below a planet).
+const ROUND_TRIP: f64 = 1.0;
+
+/// The DEM at `path` (with tags `header`) lies on the Earth in its own
+/// CRS: each corner of its raster has a latitude in [-90, 90] and, for a
+/// projected CRS, one that projects back to it. Nothing to check without a
+/// CRS, or with one `proj4rs` does not know (for the `grid` frame, which
+/// then only loses its latitudes, with a warning).
+///
+/// Errors: [`Error::Dem`] naming the file, the corner and the CRS, so a
+/// georeferencing that puts the DEM off the planet is refused where it is
+/// read, not when a front's points are converted.
+pub fn check_on_earth(path: &std::path::Path, header: &Header) -> Result<()> {
+    let (Some(epsg), true) = (header.epsg, header.georeferenced) else {
+        return Ok(());
+    };
+    let Ok(proj) = geo::epsg_proj(epsg) else {
+        return Ok(());
+    };
+    let wgs84 = geo::proj(geo::WGS84)?;
+    let (w, h) = (header.columns as f64, header.rows as f64);
+    let [sx, sy] = header.pixel_scale;
+    let [e0, n0] = header.tiepoint;
+    for (i, j) in [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)] {
+        let (e, n) = (e0 + i * sx, n0 - j * sy);
+        let bad = |why: String| Error::Dem {
+            path: path.to_path_buf(),
+            reason: format!(
+                "its corner ({e}, {n}) in EPSG:{epsg} {why}: the GeoTIFF's tiepoint or pixel scale puts it off the Earth, or it names the wrong CRS"
+            ),
+        };
+        if header.geographic || proj.is_latlong() {
+            if !(n.abs() <= 90.0 && e.abs() <= 540.0) {
+                return Err(bad(
+                    "is not a longitude, latitude (latitude in [-90, 90])".into()
+                ));
+            }
+            continue;
+        }
+        // convert's reason names the point again: keep what follows.
+        let why = |reason: String| {
+            let tail = reason
+                .rsplit_once("converted: ")
+                .map_or(reason.as_str(), |(_, t)| t);
+            format!("has no latitude / longitude ({tail})")
+        };
+        let [lon, lat] = geo::convert(&proj, &wgs84, e, n).map_err(|r| bad(why(r)))?;
+        if !(lat.abs() <= 90.0) {
+            return Err(bad(format!("has latitude {lat}, off the Earth")));
+        }
+        let back = geo::convert(&wgs84, &proj, lon, lat)
+            .map_err(|reason| bad(format!("is outside the CRS's domain: {reason}")))?;
+        if !((back[0] - e).hypot(back[1] - n) <= ROUND_TRIP) {
+            return Err(bad(format!(
+                "is outside the CRS's domain: its latitude / longitude ({lat:.7}, {lon:.7}) projects back to ({:.2}, {:.2})",
+                back[0], back[1]
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// [`check_on_earth`] for a DEM read whole (the `grid` frame's).
+pub fn dem_on_earth(dem: &crate::terrain::Dem) -> Result<()> {
+    let header = Header {
+        columns: dem.columns(),
+        rows: dem.rows(),
+        pixel_scale: dem.pixel_scale(),
+        tiepoint: dem.tiepoint(),
+        epsg: dem.epsg(),
+        geographic: dem.geographic(),
+        nodata: dem.nodata(),
+        georeferenced: dem.georeferenced(),
+    };
+    check_on_earth(dem.path(), &header)
+}
+
 /// The EPSG code of the DEM's CRS, which frame `map` needs projected and
 /// in metres.
 fn metric_crs(header: &Header, origin: &str, name: &str) -> Result<u32> {
@@ -151,6 +281,7 @@ pub fn map_ground(
 ) -> Result<Ground> {
     let header = source.header()?;
     let epsg = metric_crs(&header, origin, name)?;
+    check_on_earth(&source.path(), &header)?;
     let (w, h) = (header.columns, header.rows);
     let [sx, sy] = header.pixel_scale;
     let [e0, n0] = header.tiepoint;
@@ -245,6 +376,7 @@ pub fn geo_ground(
 ) -> Result<Ground> {
     let header = source.header()?;
     let (_, dem) = dem_proj(&header, "geo", origin, name)?;
+    check_on_earth(&source.path(), &header)?;
     let local = Local {
         header: &header,
         dem,
@@ -262,11 +394,11 @@ pub fn geo_ground(
             "its cells measure {spacing} m in the local frame"
         )));
     }
-    let grid = Samples::over(area, inside, spacing).map_err(&fail)?;
+    let grid = Samples::over(area, inside, spacing, centre).map_err(&fail)?;
     let window = local.window_under(&grid).map_err(&fail)?.ok_or_else(|| {
         fail(format!(
             "the planning area {} is outside the DEM",
-            area.describe()
+            area.describe_geo(centre)
         ))
     })?;
     let cells = source.read_window(window)?;
@@ -313,20 +445,26 @@ impl Samples {
     /// The samples `spacing` apart that fit in `area` (inside the DEM's
     /// footprint `inside`, which errors name); at least 2 x 2 and at most
     /// [`MAX_CELLS`].
-    fn over(area: Rect, inside: Rect, spacing: f64) -> std::result::Result<Samples, String> {
+    /// Areas are named in latitude / longitude around `centre`.
+    fn over(
+        area: Rect,
+        inside: Rect,
+        spacing: f64,
+        centre: Origin,
+    ) -> std::result::Result<Samples, String> {
         let count = |len: f64| (len / spacing + 1e-9).floor() + 1.0;
         let (columns, rows) = (count(area.x[1] - area.x[0]), count(area.y[1] - area.y[0]));
         if !(columns >= 2.0 && rows >= 2.0) {
             return Err(format!(
-                "the planning area {} (in the local frame) is smaller than 2 x 2 samples {spacing:.3} m apart inside the DEM (whose footprint holds {})",
-                area.describe(),
-                inside.describe()
+                "the planning area {} is smaller than 2 x 2 samples {spacing:.3} m apart inside the DEM (whose footprint holds {})",
+                area.describe_geo(centre),
+                inside.describe_geo(centre)
             ));
         }
         if columns * rows > MAX_CELLS as f64 {
             return Err(format!(
                 "the planning area {} needs {columns} x {rows} samples {spacing:.3} m apart, more than the {MAX_CELLS} a ground grid may have; set a smaller `area.margin`",
-                area.describe()
+                area.describe_geo(centre)
             ));
         }
         Ok(Samples {

@@ -137,7 +137,7 @@ impl Pick {
                         "--pick",
                         format!("index:{n}"),
                         format!(
-                            "the front has {} solutions (index 0..={})",
+                            "the front has {} solutions, index:0 .. index:{} (counted from 0)",
                             costs.len(),
                             costs.len() - 1
                         ),
@@ -160,10 +160,11 @@ impl Pick {
     }
 
     /// The line a command prints about the solution it picked, once its
-    /// work has succeeded.
+    /// work has succeeded: its index as `--pick index:N` takes it (counted
+    /// from 0, the order of the front file's `solutions`).
     pub fn describe(&self, front: &FrontFile, i: usize) -> String {
         format!(
-            "picked solution {i} of {} ({self}): {}",
+            "picked index:{i} ({self}), of {} solutions numbered from 0: {}",
             front.solutions.len(),
             crate::objective::describe(&front.solutions[i].objectives, "  ")
         )

@@ -49,6 +49,10 @@ impl Frame {
     }
 }
 
+/// Largest map coordinate a front file may hold (frame units), so a
+/// scenario holds no threat beyond it either.
+pub const MAX_COORDINATE: f64 = 1e9;
+
 /// A geographic origin: WGS84 latitude and longitude, degrees.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -832,10 +832,21 @@ fn bad_frames_and_areas_are_one_line_errors() {
     let mut s = map_scenario(100.0);
     s["goal"] = json!([567_500.0, 8_839_247.5, 60.0]);
     refused(s, &["goal", "outside the planning area"]);
-    // A threat outside it.
+    // A threat outside it is accepted, with a warning that names the area
+    // in the frame's eastings and northings.
     let mut s = map_scenario(100.0);
     s["threats"][0] = json!({"x": 500_000.0, "y": 8_842_097.5, "radius": 50.0});
-    refused(s, &["threats[0]", "outside the planning area"]);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.json"), s.to_string()).unwrap();
+    let out = run(dir.path(), &["validate", "s.json"]);
+    ok(&out, "validate a threat off the area");
+    let err = text(&out.stderr);
+    assert!(
+        err.starts_with("warning: ")
+            && err.contains("threats[0]")
+            && err.contains("does not touch the planning area [562697.50, "),
+        "{err}"
+    );
     // Latitude / longitude outside `geo`, and frame positions in `geo`.
     let mut s = map_scenario(100.0);
     s["start"] = json!({"lat": -10.47, "lon": 105.57, "agl": 60.0});

@@ -373,7 +373,7 @@ fn mission_files_parse_back_to_the_picked_path_in_every_altitude_frame() {
             .unwrap();
         let best_f2 = f(&sols[best]["objectives"][1]);
         let picked = (0..sols.len())
-            .find(|&i| stdout.contains(&format!("picked solution {i} of")))
+            .find(|&i| stdout.contains(&format!("picked index:{i} (")))
             .expect("choice printed");
         assert_eq!(f(&sols[picked]["objectives"][1]), best_f2, "{stdout}");
         let s = &sols[picked];

@@ -22,6 +22,15 @@ where
     })
 }
 
+/// A `--seed`: an integer `0..=u64::MAX`. The flags that take it allow a
+/// leading hyphen, so `--seed -1` reaches here and gets this line instead
+/// of clap's "unexpected argument".
+pub fn parse_seed(s: &str) -> std::result::Result<u64, String> {
+    s.trim()
+        .parse()
+        .map_err(|_| format!("the seed must be an integer 0..={}", u64::MAX))
+}
+
 fn parse_pick(s: &str) -> std::result::Result<Pick, String> {
     s.parse()
 }
@@ -30,8 +39,10 @@ fn parse_pick(s: &str) -> std::result::Result<Pick, String> {
 #[derive(Debug, Args)]
 pub struct PickArg {
     /// The solution to fly / highlight: knee (closest to the ideal point after
-    /// normalising each objective over the front), min-f1 .. min-f4, index:N,
-    /// or weights:a,b,c,d (smallest weighted sum of normalised objectives).
+    /// normalising each objective over the front), min-f1 .. min-f4, index:N
+    /// (counted from 0 in the front file's `solutions`, as every printed pick
+    /// and picture caption numbers them), or weights:a,b,c,d (smallest
+    /// weighted sum of normalised objectives).
     #[arg(long, default_value = "knee", value_parser = parse_pick)]
     pub pick: Pick,
 }

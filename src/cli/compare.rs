@@ -29,7 +29,7 @@ pub struct CompareArgs {
     #[arg(long, default_value = "all")]
     pub algorithms: String,
     /// Seeds: a range A..B (inclusive), one seed N, or a list A,B,C.
-    #[arg(long, default_value = "1..30")]
+    #[arg(long, default_value = "1..30", allow_hyphen_values = true)]
     pub seeds: String,
     /// Equal cost-function evaluations (NMOPSO's), or the paper's equal iterations.
     #[arg(long, default_value = "evaluations", value_parser = names::<Budget>(&Budget::NAMES))]
@@ -110,6 +110,11 @@ fn load_problems(args: &CompareArgs, params: &Params) -> Result<(Vec<Problem>, V
         nmopso::params::check_swarm(params.particles, problem.nodes, "command line")?;
         if let Some(n) = params.population {
             nmopso::params::check_swarm(n, problem.nodes, "command line")?;
+        }
+        if !args.quiet {
+            for warning in source.warnings(&problem) {
+                nmopso::note!("warning: {warning}");
+            }
         }
         geos.push(
             georef::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {

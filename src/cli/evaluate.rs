@@ -66,6 +66,9 @@ enum Entry {
 pub fn run(args: &EvaluateArgs) -> Result<()> {
     let source = Source::load(&args.scenario)?;
     let problem = source.problem(args.data_dir.as_deref(), None)?;
+    for warning in source.warnings(&problem) {
+        nmopso::note!("warning: {warning}");
+    }
     let origin = args.paths.display().to_string();
     let entries = read_entries(&args.paths)?;
     let n = problem.nodes;

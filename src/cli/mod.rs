@@ -82,7 +82,7 @@ pub struct PlanArgs {
     #[arg(long, default_value = "nmopso", value_parser = parse_algorithm)]
     pub algorithm: Algorithm,
     /// Random seed; the same seed gives the same front on any thread count.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = args::parse_seed, allow_hyphen_values = true)]
     pub seed: u64,
     /// Directory searched first for the scenario's DEM.
     #[arg(long)]
@@ -143,8 +143,11 @@ fn plan(args: &PlanArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| format.default_out(&problem.name));
     check_writable(&out)?;
-    if let (Some(warning), false) = (grid_warning(&problem), args.quiet) {
-        nmopso::note!("warning: {warning}");
+    if !args.quiet {
+        let grid = grid_warning(&problem);
+        for warning in grid.into_iter().chain(source.warnings(&problem)) {
+            nmopso::note!("warning: {warning}");
+        }
     }
     let geo = georef::for_problem(&problem, source.scenario.origin).unwrap_or_else(|warning| {
         if !args.quiet {
@@ -281,8 +284,11 @@ pub fn summary(
     s
 }
 
-/// `nmopso scenarios`: one line per built-in scenario.
+/// `nmopso scenarios`: a header and one line per built-in scenario, each
+/// column as wide as its widest cell.
 fn scenarios() -> Result<()> {
+    let mut rows =
+        vec![["name", "frame", "terrain", "threats", "start", "goal", ""].map(String::from)];
     for name in BUILTIN_NAMES {
         if let Some(s) = builtin(name) {
             let terrain = match &s.terrain {
@@ -292,20 +298,45 @@ fn scenarios() -> Result<()> {
                 nmopso::scenario::TerrainSpec::Dem(file) => format!("DEM {file}"),
             };
             let default = if name == BUILTIN_NAMES[0] {
-                "  (default)"
+                "(default)"
             } else {
                 ""
             };
-            nmopso::say!(
-                "{name:<12} {:<6} {terrain:<26} {} threats, start {} goal {}{default}",
+            rows.push([
+                name.to_string(),
                 format!("{:?}", s.frame).to_lowercase(),
-                s.threats.len(),
+                terrain,
+                s.threats.len().to_string(),
                 s.start.shown(),
-                s.goal.shown()
-            );
+                s.goal.shown(),
+                default.to_string(),
+            ]);
         }
     }
+    for line in table(&rows) {
+        nmopso::say!("{line}");
+    }
     Ok(())
+}
+
+/// `rows` as lines of left-aligned columns two spaces apart, each as wide
+/// as its widest cell (in characters); no trailing spaces.
+fn table<const N: usize>(rows: &[[String; N]]) -> Vec<String> {
+    let mut widths = [0; N];
+    for row in rows {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    rows.iter()
+        .map(|row| {
+            let mut line = String::new();
+            for (cell, w) in row.iter().zip(widths) {
+                line += &format!("{cell:<w$}  ");
+            }
+            line.trim_end().to_string()
+        })
+        .collect()
 }
 
 /// What the problem's frame is, for `validate`.
@@ -320,8 +351,8 @@ fn frame_description(problem: &Problem) -> String {
         ),
         (Frame::Geo, Some(Georef::Geo { origin, .. })) => format!(
             "geo (planned in metres east / north of lat {}, lon {}: {})",
-            origin.lat,
-            origin.lon,
+            deg(origin.lat),
+            deg(origin.lon),
             nmopso::geo::tmerc(origin)
         ),
         (frame, _) => format!("{frame:?}").to_lowercase(),
@@ -333,18 +364,36 @@ fn validate(args: &ValidateArgs) -> Result<()> {
     let source = Source::load(&args.scenario)?;
     let problem = source.problem(args.data_dir.as_deref(), None)?;
     let b = problem.bounds;
+    for warning in source.warnings(&problem) {
+        nmopso::note!("warning: {warning}");
+    }
     nmopso::say!("scenario {} ({}): valid", problem.name, source.origin);
     nmopso::say!("frame: {}", frame_description(&problem));
     match &problem.terrain {
         Terrain::Raster(r) => describe_raster(args, &source, &problem, r)?,
         Terrain::Flat(h) => nmopso::say!(
-            "terrain: flat at {h} m, map {} x {} m",
-            b.x[1] - b.x[0],
-            b.y[1] - b.y[0]
+            "terrain: flat at {} m, map {} x {} m",
+            num(*h),
+            num(b.x[1] - b.x[0]),
+            num(b.y[1] - b.y[0])
         ),
         Terrain::Dem(dem) => describe_dem(&problem, dem)?,
     }
-    describe_mission(&problem)
+    describe_mission(&source, &problem)
+}
+
+/// A frame coordinate or length as `validate` prints it: to 0.01 (a
+/// centimetre, or a hundredth of a `grid` pixel), trailing zeros dropped.
+fn num(v: f64) -> String {
+    let s = format!("{v:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.to_string() }
+}
+
+/// A latitude or longitude as `validate` prints it: degrees to 1e-7
+/// (about a centimetre).
+fn deg(v: f64) -> String {
+    format!("{v:.7}")
 }
 
 /// `validate`'s terrain lines in the `map` and `geo` frames: the DEM file
@@ -448,34 +497,69 @@ fn describe_dem(problem: &Problem, dem: &Dem) -> Result<()> {
 }
 
 /// `validate`'s lines after the terrain: bounds, start and goal, the UAV,
-/// the segment limits and the threats.
-fn describe_mission(problem: &Problem) -> Result<()> {
+/// the segment limits and the threats. Positions are in the frame, to the
+/// centimetre; a `geo` scenario's also as its file gives them, latitude /
+/// longitude to 1e-7 degrees.
+fn describe_mission(source: &Source, problem: &Problem) -> Result<()> {
+    use nmopso::scenario::{Position, ThreatSpec};
     let b = problem.bounds;
-    nmopso::say!(
-        "bounds: x [{}, {}], y [{}, {}], altitude {}..{} m above ground",
-        b.x[0],
-        b.x[1],
-        b.y[0],
-        b.y[1],
-        b.h[0],
-        b.h[1]
+    let local = |x: f64, y: f64| format!("x {}, y {}", num(x), num(y));
+    let area = nmopso::frames::Rect { x: b.x, y: b.y };
+    let geo = match problem.georef {
+        Some(nmopso::geo::Georef::Geo { origin, .. }) if problem.frame == Frame::Geo => {
+            Some(origin)
+        }
+        _ => None,
+    };
+    let xy = format!(
+        "x [{}, {}], y [{}, {}]",
+        num(b.x[0]),
+        num(b.x[1]),
+        num(b.y[0]),
+        num(b.y[1])
     );
+    let bounds = match geo {
+        Some(centre) => format!("{} (local {xy} m)", area.describe_geo(centre)),
+        None => xy,
+    };
     nmopso::say!(
-        "start {:?}  goal {:?}  nodes {}",
-        problem.start,
-        problem.goal,
-        problem.nodes
+        "bounds: {bounds}, altitude {}..{} m above ground",
+        num(b.h[0]),
+        num(b.h[1])
     );
+    let position = |p: [f64; 3], shown: &Position| match shown {
+        Position::LatLon(q) => format!(
+            "lat {}, lon {}, {} m above ground (local {})",
+            deg(q.lat),
+            deg(q.lon),
+            num(q.agl),
+            local(p[0], p[1])
+        ),
+        Position::Frame(_) => format!("[{}, {}, {}]", num(p[0]), num(p[1]), num(p[2])),
+    };
+    let s = &source.scenario;
+    nmopso::say!("start {}", position(problem.start, &s.start));
+    nmopso::say!("goal {}", position(problem.goal, &s.goal));
+    nmopso::say!("nodes {}", problem.nodes);
     nmopso::say!(
         "uav size {}, danger distance {}, segment length {:.3}..{:.3}",
-        problem.uav_size,
-        problem.danger_distance,
+        num(problem.uav_size),
+        num(problem.danger_distance),
         problem.r_min,
         problem.r_max
     );
     nmopso::say!("threats: {}", problem.threats.len());
     for (i, t) in problem.threats.iter().enumerate() {
-        nmopso::say!("  [{i}] x {} y {} radius {}", t.x, t.y, t.radius);
+        let at = match s.threats.get(i) {
+            Some(ThreatSpec::LatLon(g)) => format!(
+                "lat {}, lon {} (local {})",
+                deg(g.lat),
+                deg(g.lon),
+                local(t.x, t.y)
+            ),
+            _ => local(t.x, t.y),
+        };
+        nmopso::say!("  [{i}] {at}, radius {}", num(t.radius));
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 
 use super::args::{PickArg, names};
 use clap::Args;
-use nmopso::export::{AltFrame, End, Mission, clearance_verdict, geojson};
+use nmopso::export::{AltFrame, End, Mission, Step, clearance_verdict, geojson};
 use nmopso::front::{FrontFile, check_writable, write_all_atomic};
 use nmopso::outputs::front_terrain;
 use nmopso::render::{Scene, render_all};
@@ -165,8 +165,10 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     }
     // Build everything first, then write: no file unless all of them can be made.
     let mut outputs = Vec::new();
+    let mut frame_line = None;
     if let (Some(path), Some(kind)) = (&args.mission, kind) {
         let mission = Mission::new(&front, picked, args.alt_frame, args.end, &origin)?;
+        frame_line = Some(alt_frame_line(&mission));
         for warning in &mission.warnings {
             nmopso::note!("warning: {warning}");
         }
@@ -190,11 +192,45 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     write_all_atomic(&all)?;
     if !args.quiet {
         nmopso::say!("{}", args.pick.pick.describe(&front, picked));
+        if let Some(line) = frame_line {
+            nmopso::say!("{line}");
+        }
         for (path, _) in &outputs {
             nmopso::say!("wrote {}", path.display());
         }
     }
     Ok(())
+}
+
+/// What the mission's altitudes mean and what the vehicle flies between
+/// its waypoints, in one line (docs/outputs.md, "What the vehicle flies
+/// between two waypoints").
+fn alt_frame_line(mission: &Mission) -> String {
+    const STRAIGHT: &str =
+        "between waypoints the vehicle flies the straight segment the planner checked";
+    match mission.frame {
+        AltFrame::Amsl => format!("--alt-frame amsl: heights above sea level; {STRAIGHT}"),
+        AltFrame::Relative => {
+            let land = mission.steps.iter().find_map(|s| match s {
+                Step::Land(item) => Some(item.alt),
+                _ => None,
+            });
+            let below = match land {
+                // Below home by what rounds to at least 0.1 m.
+                Some(alt) if alt <= -0.05 => format!(
+                    "; the LAND item is at {alt:.1} m, the goal's ground being {:.1} m below home",
+                    -alt
+                ),
+                _ => String::new(),
+            };
+            format!(
+                "--alt-frame relative: heights relative to home, the ground at the start; {STRAIGHT}{below}"
+            )
+        }
+        AltFrame::Terrain => "--alt-frame terrain: heights above the autopilot's own terrain data; \
+             between waypoints the vehicle follows its terrain data, not the straight segment the planner checked"
+            .to_string(),
+    }
 }
 
 /// `nmopso render`.

@@ -34,7 +34,7 @@ pub enum ScenariosCommand {
 #[derive(Debug, Args)]
 pub struct GenerateArgs {
     /// The scenario's seed K: the same K and options give the same files.
-    #[arg(long)]
+    #[arg(long, value_parser = super::args::parse_seed, allow_hyphen_values = true)]
     pub seed: u64,
     /// christmas: 6 to 9 threats of radius 40..80 on a Christmas Island
     /// DEM, grid frame. rugged: threats of radius 60..90 cells over a

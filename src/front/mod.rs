@@ -22,8 +22,7 @@ use std::path::Path;
 mod atomic;
 pub use atomic::{check_writable, write_all_atomic, write_atomic};
 
-/// Largest map coordinate a front file may hold (frame units).
-pub const MAX_COORDINATE: f64 = 1e9;
+pub use crate::types::MAX_COORDINATE;
 
 /// Largest altitude, in metres, a front file may hold.
 pub const MAX_ALTITUDE: f64 = 1e6;
@@ -331,21 +330,20 @@ impl FrontFile {
             }
         }
         crate::params::check_threat_count(self.problem.threats.len(), origin, "problem.threats")?;
+        // A threat may lie off the map, as a scenario may put it there
+        // (with a warning); finite coordinates within MAX_COORDINATE are
+        // what a reader needs to draw it.
         for (i, t) in self.problem.threats.iter().enumerate() {
-            if !(map.inside([t.x, t.y, 0.0])
-                && sane(t.radius)
-                && t.radius >= 0.0
-                && t.radius <= size)
-            {
+            if !(sane(t.x) && sane(t.y) && sane(t.radius) && t.radius >= 0.0 && t.radius <= size) {
                 return bad(
                     format!("problem.threats[{i}]"),
                     format!("{t:?}"),
-                    "must lie near the map, radius at most its size",
+                    "must be finite, within +-1e9, radius at most the map's size",
                 );
             }
         }
         self.check_georef(origin)?;
-        // Zones are not held to the map like threats: a zone file may
+        // Zones are not held to the map either: a zone file may
         // describe a whole region, and every zone of it is recorded (and
         // fenced on export). Finite coordinates, valid rings and the
         // vertex cap are what keep a tampered file from hanging a reader.

@@ -14,8 +14,8 @@ use builtins::BUILT_IN_ZONES;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use validate::{
-    Placed, check_finite, check_lat_lon, check_name_and_origin, frame_name, frame_position,
-    lat_lon_position, validate_common,
+    MapArea, Placed, area_warnings, check_finite, check_lat_lon, check_name_and_origin, frame_name,
+    frame_position, lat_lon_position, validate_common,
 };
 
 mod builtins;
@@ -335,6 +335,19 @@ impl Source {
         })
     }
 
+    /// What the scenario holds that `problem` (which [`Source::problem`]
+    /// made of it) accepts but the user may not mean, one line each for a
+    /// `warning:`: every threat whose circle does not touch the planning
+    /// area, named with the area in the frame's own coordinates.
+    pub fn warnings(&self, problem: &Problem) -> Vec<String> {
+        let area = Rect {
+            x: problem.bounds.x,
+            y: problem.bounds.y,
+        };
+        let map = MapArea::of(self.scenario.frame, area, problem.georef);
+        area_warnings(&self.scenario, &self.origin, &map, &problem.threats)
+    }
+
     /// The scenario's no-fly zones in its frame, which `georef` places on
     /// the Earth; none without `no_fly`.
     fn zones(&self, georef: Option<Georef>) -> Result<Vec<Zone>> {
@@ -390,6 +403,7 @@ impl Source {
             ) => place_flat(s, o, *height, [*width, *length]),
             (Frame::Grid, TerrainSpec::Dem(name)) => {
                 let dem = terrain::locate(name, data_dir, self.dir.as_deref())?.read_grid()?;
+                frames::dem_on_earth(&dem)?;
                 let area = Rect {
                     x: [1.0, dem.columns() as f64],
                     y: [1.0, dem.rows() as f64],

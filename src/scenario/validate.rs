@@ -2,11 +2,12 @@
 //! band, the UAV, the map's size, threats and endpoints, each error naming
 //! the origin, the field and the value.
 
-use super::{LatLonAgl, Position, Scenario, ThreatSpec};
+use super::{LatLonAgl, Origin, Position, Scenario, ThreatSpec};
 use crate::frames::Rect;
 use crate::geo::Georef;
 use crate::params::MAX_NODES;
 use crate::problem::{Frame, Terrain, Threat};
+use crate::types::MAX_COORDINATE;
 use crate::zones::{self, Zone};
 use crate::{Error, Result};
 
@@ -173,11 +174,8 @@ pub(super) fn validate_common(
             format!("must be in 1..={MAX_NODES}"),
         ));
     }
-    let map = MapArea {
-        area: placed.area,
-        metric: matches!(s.frame, Frame::Map | Frame::Geo),
-    };
-    check_threats(s, o, &map, &placed.threats)?;
+    let map = MapArea::of(s.frame, placed.area, placed.georef);
+    check_threats(o, &placed.threats)?;
     for (field, p, shown) in [
         ("start", placed.start, &s.start),
         ("goal", placed.goal, &s.goal),
@@ -309,33 +307,70 @@ fn check_map_size(s: &Scenario, o: &str, placed: &Placed) -> Result<()> {
 }
 
 /// The map's horizontal bounds, for the checks of what must lie on it.
-struct MapArea {
+pub(super) struct MapArea {
     area: Rect,
     /// A `map` or `geo` planning area (named so in messages), not a map.
     metric: bool,
+    /// The centre of a `geo` frame, whose messages give latitudes and
+    /// longitudes as its scenarios do.
+    geo: Option<Origin>,
 }
 
 impl MapArea {
+    pub(super) fn of(frame: Frame, area: Rect, georef: Option<Georef>) -> MapArea {
+        MapArea {
+            area,
+            metric: matches!(frame, Frame::Map | Frame::Geo),
+            geo: match (frame, georef) {
+                (Frame::Geo, Some(Georef::Geo { origin, .. })) => Some(origin),
+                _ => None,
+            },
+        }
+    }
+
     fn contains(&self, x: f64, y: f64) -> bool {
         self.area.contains(x, y)
     }
 
-    /// `the map [x0, x1] x [y0, y1]`, or `the planning area ...`.
+    /// `the map [x0, x1] x [y0, y1]`, or `the planning area ...` in the
+    /// frame's own coordinates (latitude / longitude in `geo`).
     fn describe(&self) -> String {
         let Rect { x, y } = self.area;
-        if self.metric {
-            format!("the planning area {}", self.area.describe())
-        } else {
-            format!("the map [{}, {}] x [{}, {}]", x[0], x[1], y[0], y[1])
+        match (self.metric, self.geo) {
+            (_, Some(centre)) => format!("the planning area {}", self.area.describe_geo(centre)),
+            (true, None) => format!("the planning area {}", self.area.describe()),
+            (false, None) => format!("the map [{}, {}] x [{}, {}]", x[0], x[1], y[0], y[1]),
         }
+    }
+
+    /// Horizontal distance from `(x, y)` to the area (0 inside it).
+    fn distance(&self, x: f64, y: f64) -> f64 {
+        let Rect { x: bx, y: by } = self.area;
+        let dx = (bx[0] - x).max(x - bx[1]).max(0.0);
+        let dy = (by[0] - y).max(y - by[1]).max(0.0);
+        dx.hypot(dy)
     }
 }
 
-/// Every threat finite, with a radius > 0 and its centre on the map.
-fn check_threats(s: &Scenario, o: &str, map: &MapArea, threats: &[Threat]) -> Result<()> {
+/// Every threat finite, within a front file's coordinates, with a radius
+/// > 0. A threat off the map is accepted, as a no-fly zone there is:
+/// [`area_warnings`] says so.
+fn check_threats(o: &str, threats: &[Threat]) -> Result<()> {
     for (i, t) in threats.iter().enumerate() {
-        check_finite(o, &format!("threats[{i}].x"), t.x)?;
-        check_finite(o, &format!("threats[{i}].y"), t.y)?;
+        for (axis, v) in [("x", t.x), ("y", t.y)] {
+            let field = format!("threats[{i}].{axis}");
+            check_finite(o, &field, v)?;
+            if v.abs() > MAX_COORDINATE {
+                return Err(Error::field(
+                    o,
+                    field,
+                    v,
+                    format!(
+                        "must be within +-{MAX_COORDINATE:e} (frame units), as a front file's coordinates are"
+                    ),
+                ));
+            }
+        }
         check_finite(o, &format!("threats[{i}].radius"), t.radius)?;
         if t.radius <= 0.0 {
             return Err(Error::field(
@@ -345,19 +380,46 @@ fn check_threats(s: &Scenario, o: &str, map: &MapArea, threats: &[Threat]) -> Re
                 "must be > 0",
             ));
         }
-        if !map.contains(t.x, t.y) {
-            return Err(Error::field(
-                o,
-                format!("threats[{i}]"),
-                match s.threats[i] {
-                    ThreatSpec::LatLon(g) => format!("(lat {}, lon {})", g.lat, g.lon),
-                    ThreatSpec::Frame(_) => format!("({}, {})", t.x, t.y),
-                },
-                format!("centre is outside {}", map.describe()),
-            ));
-        }
     }
     Ok(())
+}
+
+/// The threats of `s` (placed as `threats`) whose circle does not reach
+/// `map`: one warning each, naming it as the scenario and the front file
+/// do, and saying what it still does. A threat whose circle reaches in,
+/// whatever its centre, gets none.
+pub(super) fn area_warnings(
+    s: &Scenario,
+    o: &str,
+    map: &MapArea,
+    threats: &[Threat],
+) -> Vec<String> {
+    threats
+        .iter()
+        .enumerate()
+        .filter_map(|(i, t)| {
+            let gap = map.distance(t.x, t.y) - t.radius;
+            if gap <= 0.0 {
+                return None;
+            }
+            let at = match s.threats.get(i) {
+                Some(ThreatSpec::LatLon(g)) => format!("(lat {:.7}, lon {:.7})", g.lat, g.lon),
+                _ => format!("({}, {})", t.x, t.y),
+            };
+            let reach = t.radius + s.uav.size + s.uav.danger_distance;
+            let effect = if map.distance(t.x, t.y) < reach {
+                "only its danger zone reaches in"
+            } else {
+                "no path can come near it, but it is kept and counts in F2's average"
+            };
+            Some(format!(
+                "{o}: `threats[{i}]` (problem.threats[{i}] in the front) at {at}, radius {}, does not touch {}: its circle is {gap:.2} {} away; {effect}",
+                t.radius,
+                map.describe(),
+                if s.frame == Frame::Grid { "px" } else { "m" }
+            ))
+        })
+        .collect()
 }
 
 /// The start or goal `p` (named `field`): on the map, inside the altitude
