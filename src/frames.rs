@@ -212,12 +212,13 @@ pub fn check_on_earth(path: &std::path::Path, header: &Header) -> Result<()> {
             format!("has no latitude / longitude ({tail})")
         };
         let [lon, lat] = geo::convert(&proj, &wgs84, e, n).map_err(|r| bad(why(r)))?;
-        if !(lat.abs() <= 90.0) {
+        if lat.is_nan() || lat.abs() > 90.0 {
             return Err(bad(format!("has latitude {lat}, off the Earth")));
         }
         let back = geo::convert(&wgs84, &proj, lon, lat)
             .map_err(|reason| bad(format!("is outside the CRS's domain: {reason}")))?;
-        if !((back[0] - e).hypot(back[1] - n) <= ROUND_TRIP) {
+        let moved = (back[0] - e).hypot(back[1] - n);
+        if moved.is_nan() || moved > ROUND_TRIP {
             return Err(bad(format!(
                 "is outside the CRS's domain: its latitude / longitude ({lat:.7}, {lon:.7}) projects back to ({:.2}, {:.2})",
                 back[0], back[1]

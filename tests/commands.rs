@@ -449,8 +449,7 @@ fn a_geo_missions_area_is_named_in_latitude_and_longitude() {
 /// Every number `validate` prints has at most `decimals` digits after its
 /// point.
 fn assert_decimals(text: &str, decimals: usize) {
-    let mut chars = text.char_indices().peekable();
-    while let Some((i, c)) = chars.next() {
+    for (i, c) in text.char_indices() {
         if c == '.' && text[..i].ends_with(|p: char| p.is_ascii_digit()) {
             let digits = text[i + 1..]
                 .chars()

@@ -352,9 +352,9 @@ impl MapArea {
     }
 }
 
-/// Every threat finite, within a front file's coordinates, with a radius
-/// > 0. A threat off the map is accepted, as a no-fly zone there is:
-/// [`area_warnings`] says so.
+/// Every threat finite, within a front file's coordinates, with a
+/// radius above 0. A threat off the map is accepted, as a no-fly zone
+/// there is: [`area_warnings`] says so.
 fn check_threats(o: &str, threats: &[Threat]) -> Result<()> {
     for (i, t) in threats.iter().enumerate() {
         for (axis, v) in [("x", t.x), ("y", t.y)] {
