@@ -286,7 +286,19 @@ fn stale_temporaries_of_killed_writers_are_cleaned_on_the_next_write() {
     ] {
         std::fs::write(dir.path().join(&stale), b"half a file").unwrap();
     }
+    // A zombie (exited, not yet reaped: here the test's own child) is as
+    // dead as a missing PID.
+    let mut zombie = Command::new("true").spawn().unwrap();
+    let zpid = zombie.id();
+    while !std::fs::read_to_string(format!("/proc/{zpid}/stat"))
+        .unwrap()
+        .contains(") Z")
+    {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    std::fs::write(dir.path().join(format!(".z.json.{zpid}.Zz00Zz.tmp")), b"").unwrap();
     plan_small(dir.path(), "out.json");
+    zombie.wait().unwrap();
     let mut kept = vec![
         ".other.json.tmp".to_string(),
         format!(".profile.svg.{live}.q1w2e3.tmp"),
