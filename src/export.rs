@@ -218,7 +218,7 @@ impl Fence {
         let mut outer = Vec::new();
         for zone in &problem.zones {
             match zone {
-                Zone::Circle { x, y, radius } => {
+                Zone::Circle { x, y, radius, .. } => {
                     let [lat, lon] = geo.to_wgs84(*x, *y)?;
                     fence.circles.push(FenceCircle {
                         lat,
@@ -226,7 +226,7 @@ impl Fence {
                         radius: radius * geo.metres_per_unit()?,
                     });
                 }
-                Zone::Polygon { rings } => {
+                Zone::Polygon { rings, .. } => {
                     if let Some(ring) = rings.first() {
                         outer.push(ring.clone());
                     }
@@ -245,7 +245,7 @@ impl Fence {
     pub fn hole_warnings(problem: &ProblemRecord, waypoints: &[[f64; 3]]) -> Vec<String> {
         let mut out = Vec::new();
         for (i, zone) in problem.zones.iter().enumerate() {
-            let Zone::Polygon { rings } = zone else {
+            let Zone::Polygon { rings, .. } = zone else {
                 continue;
             };
             let (Some(ring), true) = (rings.first(), rings.len() > 1) else {
@@ -253,16 +253,18 @@ impl Fence {
             };
             let outer = Zone::Polygon {
                 rings: vec![ring.clone()],
+                name: None,
             };
+            let zone = format!("problem.zones[{i}]{}", zone.label());
             let holes = rings.len() - 1;
             let enters = waypoints.windows(2).any(|w| outer.gap(w[0], w[1]) == 0.0);
             out.push(if enters {
                 format!(
-                    "problem.zones[{i}] has {holes} hole(s) and the path flies through one; the geofence is the zone's outer ring (QGroundControl's fence polygons have no holes), so the vehicle would breach it on the planned path: disable or edit that fence polygon before flying"
+                    "{zone} has {holes} hole(s) and the path flies through one; the geofence is the zone's outer ring (QGroundControl's fence polygons have no holes), so the vehicle would breach it on the planned path: disable or edit that fence polygon before flying"
                 )
             } else {
                 format!(
-                    "problem.zones[{i}] has {holes} hole(s); the geofence is its outer ring (QGroundControl's fence polygons have no holes), which also fences the holes"
+                    "{zone} has {holes} hole(s); the geofence is its outer ring (QGroundControl's fence polygons have no holes), which also fences the holes"
                 )
             });
         }
@@ -716,17 +718,21 @@ pub fn geojson(front: &FrontFile, picked: usize, origin: &str) -> Result<Value> 
     }
     for (i, zone) in p.zones.iter().enumerate() {
         let rings = match zone {
-            Zone::Circle { x, y, radius } => vec![circle_ring(&geo, *x, *y, *radius)?],
-            Zone::Polygon { rings } => rings
+            Zone::Circle { x, y, radius, .. } => vec![circle_ring(&geo, *x, *y, *radius)?],
+            Zone::Polygon { rings, .. } => rings
                 .iter()
                 .enumerate()
                 .map(|(r, ring)| lon_lat_ring(&geo, ring, r == 0))
                 .collect::<Result<_>>()?,
         };
+        let mut properties = json!({ "kind": "no_fly_zone", "zone": i });
+        if let Some(name) = zone.name() {
+            properties["name"] = json!(name);
+        }
         features.push(json!({
             "type": "Feature",
             "geometry": { "type": "Polygon", "coordinates": rings },
-            "properties": { "kind": "no_fly_zone", "zone": i }
+            "properties": properties
         }));
     }
     let ends = [("start", p.start), ("goal", p.goal)];

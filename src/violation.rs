@@ -79,7 +79,7 @@ pub fn zone_depth(problem: &Problem, abs: &[[f64; 3]]) -> f64 {
     for (zone, _) in problem.zones.with_boxes() {
         for w in abs.windows(2) {
             let g = match *zone {
-                Zone::Circle { x, y, radius } => distance_to_segment(x, y, w[0], w[1]) - radius,
+                Zone::Circle { x, y, radius, .. } => distance_to_segment(x, y, w[0], w[1]) - radius,
                 Zone::Polygon { .. } => zone.gap(w[0], w[1]),
             };
             sum += (size - g).max(0.0);

@@ -609,3 +609,259 @@ fn the_top_view_fills_the_zones() {
     // ... and not the whole map (640000 pixels).
     assert!(changed < 300_000, "{changed} pixels changed");
 }
+
+// ---- Zone files as a user writes them: names, duplicate keys, size ----
+
+/// `christmas-geo` as its file gives it, its DEM by name (built in), and
+/// `no_fly` the zone file `z.geojson` beside it holding `zones`.
+fn geo_scenario(dir: &Path, zones: &Value) {
+    let mut s: Value = serde_json::from_str(include_str!("../scenarios/christmas-geo.json")).unwrap();
+    s["no_fly"] = json!("z.geojson");
+    std::fs::write(dir.join("s.json"), serde_json::to_vec(&s).unwrap()).unwrap();
+    std::fs::write(dir.join("z.geojson"), serde_json::to_vec(zones).unwrap()).unwrap();
+}
+
+/// Metres per degree of latitude and of longitude at christmas-geo's
+/// latitude (spherical, 6,371 km): enough to place test zones and to check
+/// sizes to a percent.
+const M_PER_DEG_LAT: f64 = 111_194.9;
+fn m_per_deg_lon(lat: f64) -> f64 {
+    M_PER_DEG_LAT * lat.to_radians().cos()
+}
+
+/// The number `after` `key` in `line` (up to the next space, comma or
+/// bracket).
+fn number_after(line: &str, key: &str) -> f64 {
+    let rest = &line[line.find(key).unwrap_or_else(|| panic!("{key} in {line}")) + key.len()..];
+    let end = rest.find([' ', ',', ')']).unwrap_or(rest.len());
+    rest[..end].parse().unwrap_or_else(|_| panic!("a number after {key} in {line}"))
+}
+
+#[test]
+fn validate_lists_the_zones_with_kind_name_and_size() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = nmopso(tmp.path(), &["validate", "christmas-geo"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let head = lines.iter().position(|l| l.starts_with("no-fly zones:")).expect(&text);
+    assert_eq!(
+        lines[head],
+        "no-fly zones: 2 (from ../data/christmas-geo-zones.geojson)"
+    );
+    assert_eq!(lines.len(), head + 3, "one line a zone, last: {text}");
+    // data/christmas-geo-zones.geojson: the quarry spans 0.0041104 degrees
+    // of longitude and 0.0040683 of latitude near -10.4719.
+    let quarry = lines[head + 1];
+    assert!(
+        quarry.starts_with("  [0] polygon \"quarry\": 4 vertices, no holes, "),
+        "{quarry}"
+    );
+    let width: f64 = quarry.split(", ").nth(2).unwrap().split(' ').next().unwrap().parse().unwrap();
+    let height = number_after(quarry, " x ");
+    let (w, h) = (0.0041104 * m_per_deg_lon(-10.4719), 0.0040683 * M_PER_DEG_LAT);
+    assert!((width / w - 1.0).abs() < 0.01, "{width} vs {w}");
+    assert!((height / h - 1.0).abs() < 0.01, "{height} vs {h}");
+    assert!(
+        lines[head + 2].starts_with("  [1] circle \"mast\": radius 200.0 m around ("),
+        "{}",
+        lines[head + 2]
+    );
+    // Without `no_fly`, no zone lines.
+    let out = nmopso(tmp.path(), &["validate", "christmas-3"]);
+    assert!(!String::from_utf8(out.stdout).unwrap().contains("no-fly"));
+}
+
+#[test]
+fn a_key_twice_in_a_zone_file_is_one_line_naming_file_and_key_path() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let good: Value = serde_json::from_str(include_str!("../data/christmas-geo-zones.geojson")).unwrap();
+    geo_scenario(dir, &good);
+    let out = nmopso(dir, &["validate", "s.json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    // The mast's name given twice (the JSON text written by hand: a parsed
+    // value cannot hold a key twice).
+    let text = serde_json::to_string_pretty(&good).unwrap().replacen(
+        r#""name": "mast","#,
+        r#""name": "mast", "radius": 150, "name": "aerial","#,
+        1,
+    );
+    assert!(text.contains("aerial"), "{text}");
+    for (text, path) in [
+        (text, "features[1].properties.name"),
+        (
+            r#"{"type": "FeatureCollection", "features": [], "type": "FeatureCollection"}"#.to_string(),
+            "type",
+        ),
+    ] {
+        std::fs::write(dir.join("z.geojson"), text).unwrap();
+        let out = nmopso(dir, &["validate", "s.json"]);
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        let err = stderr(&out);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains("z.geojson: line "), "{err}");
+        assert!(err.contains(&format!("duplicate key `{path}`")), "{err}");
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
+fn zone_names_are_kept_in_errors_fronts_and_the_geojson() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    // An error about a named zone names it.
+    let mut zones: Value = serde_json::from_str(include_str!("../data/christmas-geo-zones.geojson")).unwrap();
+    zones["features"][0]["properties"]["name"] = json!("Airport");
+    zones["features"][0]["geometry"]["coordinates"][0][3] = json!([105.0, -10.0]);
+    geo_scenario(dir, &zones);
+    let out = nmopso(dir, &["validate", "s.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(
+        err.starts_with("z.geojson: field `features[0] (\"Airport\").geometry.coordinates[0]`"),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    // A name must be a string.
+    zones["features"][0]["geometry"] = json!(null);
+    zones["features"][0]["properties"]["name"] = json!(7);
+    geo_scenario(dir, &zones);
+    let err = stderr(&nmopso(dir, &["validate", "s.json"]));
+    assert!(err.contains("`features[0].properties.name` = 7: a zone's name must be a string"), "{err}");
+
+    // The built-in's names reach the front file and export's GeoJSON.
+    let out = nmopso(
+        dir,
+        &["plan", "christmas-geo", "--particles", "20", "--iterations", "3", "--quiet", "--out", "g.json"],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let front: Value = serde_json::from_slice(&std::fs::read(dir.join("g.json")).unwrap()).unwrap();
+    let names: Vec<&Value> = front["problem"]["zones"].as_array().unwrap().iter().map(|z| &z["name"]).collect();
+    assert_eq!(names, [&json!("quarry"), &json!("mast")]);
+    let out = nmopso(dir, &["export", "g.json", "--geojson", "g.geojson"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let geojson: Value = serde_json::from_slice(&std::fs::read(dir.join("g.geojson")).unwrap()).unwrap();
+    let named: Vec<(Value, Value)> = geojson["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["properties"]["kind"] == "no_fly_zone")
+        .map(|f| (f["properties"]["zone"].clone(), f["properties"]["name"].clone()))
+        .collect();
+    assert_eq!(named, [(json!(0), json!("quarry")), (json!(1), json!("mast"))]);
+}
+
+#[test]
+fn a_hole_warning_names_its_zone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let mut front = front_with_zones(dir);
+    front["problem"]["zones"][2]["name"] = json!("ring road");
+    std::fs::write(dir.join("n.json"), serde_json::to_vec(&front).unwrap()).unwrap();
+    let out = nmopso(dir, &["export", "n.json", "--pick", "index:0", "--mission", "m.plan"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("problem.zones[2] (\"ring road\") has 1 hole(s) and the path flies through one"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+/// The rectangle of `n` positions (closed) around `[x0, x1] x [y0, y1]`,
+/// counter-clockwise, its sides cut into equal steps.
+fn fine_rectangle(n: usize, x0: f64, x1: f64, y0: f64, y1: f64) -> Vec<[f64; 2]> {
+    let m = (n - 1) / 4;
+    let mut ring = Vec::with_capacity(n);
+    for i in 0..m {
+        let t = i as f64 / m as f64;
+        ring.push([x0 + (x1 - x0) * t, y0]);
+    }
+    for i in 0..m {
+        let t = i as f64 / m as f64;
+        ring.push([x1, y0 + (y1 - y0) * t]);
+    }
+    for i in 0..m {
+        let t = i as f64 / m as f64;
+        ring.push([x1 - (x1 - x0) * t, y1]);
+    }
+    for i in 0..m {
+        let t = i as f64 / m as f64;
+        ring.push([x0, y1 - (y1 - y0) * t]);
+    }
+    ring.push(ring[0]);
+    ring
+}
+
+/// A comb hole of `n` positions (closed, clockwise) across `[x0, x1]`, its
+/// teeth stacked over `[y0, y0 + h]`: every long edge spans nearly the
+/// whole width, the case that made the old sweep over x quadratic.
+fn comb_hole(n: usize, x0: f64, x1: f64, y0: f64, h: f64) -> Vec<[f64; 2]> {
+    let k = (n - 3) / 4;
+    let d = h / (2 * k) as f64;
+    let e = x0 + 10.0;
+    let mut ring = vec![[x0, y0]];
+    for i in 0..k {
+        let y = y0 + (2 * i) as f64 * d;
+        ring.extend([[x1, y], [x1, y + d], [e, y + d], [e, y + 2.0 * d]]);
+    }
+    ring.last_mut().unwrap()[0] = x0;
+    ring.push([x0, y0]);
+    ring.reverse();
+    ring
+}
+
+/// One polygon of 10 rings of 10,000 positions (a rectangle around nine
+/// combs), metres east and north of (lat0, lon0), in lon / lat.
+fn ten_big_rings(lat0: f64, lon0: f64) -> Value {
+    let mut rings = vec![fine_rectangle(10_000, -500.0, 500.0, -500.0, 500.0)];
+    for j in 0..9 {
+        rings.push(comb_hole(10_000, -480.0, 480.0, -480.0 + 106.0 * f64::from(j), 90.0));
+    }
+    let lon_lat: Vec<Vec<[f64; 2]>> = rings
+        .iter()
+        .map(|r| {
+            r.iter()
+                .map(|p| [lon0 + p[0] / m_per_deg_lon(lat0), lat0 + p[1] / M_PER_DEG_LAT])
+                .collect()
+        })
+        .collect();
+    json!({"type": "FeatureCollection", "features": [{
+        "type": "Feature",
+        "properties": {"name": "combs"},
+        "geometry": {"type": "Polygon", "coordinates": lon_lat}
+    }]})
+}
+
+#[test]
+fn a_polygon_of_ten_rings_of_ten_thousand_vertices_validates_and_plans() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    geo_scenario(dir, &ten_big_rings(-10.480, 105.600));
+    let out = nmopso(dir, &["validate", "s.json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    // 10 rings of 9,999 distinct vertices each, 1 km square.
+    let line = text.lines().find(|l| l.starts_with("  [0] polygon")).expect(&text);
+    assert!(
+        line.starts_with("  [0] polygon \"combs\": 99990 vertices, 9 holes, "),
+        "{line}"
+    );
+    let width: f64 = line.split(", ").nth(2).unwrap().split(' ').next().unwrap().parse().unwrap();
+    assert!((width / 1000.0 - 1.0).abs() < 0.01, "{line}");
+    // A comb's tooth turned back through its neighbour is refused, naming
+    // the hole and the two edges.
+    let mut zones = ten_big_rings(-10.480, 105.600);
+    let hole = zones["features"][0]["geometry"]["coordinates"][4].as_array_mut().unwrap();
+    let below = hole[102].clone();
+    hole[101] = json!([below[0], num(&below[1]) - 1e-4]);
+    geo_scenario(dir, &zones);
+    let out = nmopso(dir, &["validate", "s.json"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.starts_with("z.geojson: field `features[0] (\"combs\").geometry.coordinates[4]`")
+            && err.contains("crosses itself"),
+        "{err}"
+    );
+}

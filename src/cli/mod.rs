@@ -344,7 +344,22 @@ fn validate(args: &ValidateArgs) -> Result<()> {
         ),
         Terrain::Dem(dem) => describe_dem(&problem, dem)?,
     }
-    describe_mission(&problem)
+    describe_mission(&problem)?;
+    describe_zones(&source, &problem)
+}
+
+/// `validate`'s no-fly zones, when the scenario names a zone file: how
+/// many were read from which file, then one line a zone (kind, name, size
+/// and place in the frame).
+fn describe_zones(source: &Source, problem: &Problem) -> Result<()> {
+    let Some(file) = &source.scenario.no_fly else {
+        return Ok(());
+    };
+    nmopso::say!("no-fly zones: {} (from {file})", problem.zones.len());
+    for (i, z) in problem.zones.iter().enumerate() {
+        nmopso::say!("  [{i}] {}", z.summary());
+    }
+    Ok(())
 }
 
 /// `validate`'s terrain lines in the `map` and `geo` frames: the DEM file

@@ -58,7 +58,12 @@ fn draw(rng: &mut impl Rng, geo: &Geo, i: usize) -> Result<Drawn> {
                 "properties": { "name": name, "radius": radius },
                 "geometry": { "type": "Point", "coordinates": lon_lat },
             }),
-            zone: Zone::Circle { x, y, radius },
+            zone: Zone::Circle {
+                x,
+                y,
+                radius,
+                name: Some(name),
+            },
         });
     }
     let m = rng.random_range(POLYGON_VERTICES[0]..=POLYGON_VERTICES[1]);
@@ -84,7 +89,10 @@ fn draw(rng: &mut impl Rng, geo: &Geo, i: usize) -> Result<Drawn> {
             "properties": { "name": name },
             "geometry": { "type": "Polygon", "coordinates": [coordinates] },
         }),
-        zone: Zone::Polygon { rings: vec![ring] },
+        zone: Zone::Polygon {
+            rings: vec![ring],
+            name: Some(name),
+        },
     })
 }
 

@@ -426,7 +426,7 @@ impl<'a> Lattice<'a> {
                 let zone = &p.zones[k - count];
                 self.relaxed != Some(Constraint::Zones)
                     && match *zone {
-                        Zone::Circle { x, y, radius } => {
+                        Zone::Circle { x, y, radius, .. } => {
                             distance_to_segment(x, y, a, b) - radius <= p.uav_size + self.margin
                         }
                         Zone::Polygon { .. } => zone.gap(a, b) <= p.uav_size + self.margin,

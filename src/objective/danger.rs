@@ -131,7 +131,7 @@ pub fn threat_and_zone_cost(
     let reach = safe * (1.0 + 1e-9) + 1e-6;
     for (zone, bbox) in zones.with_boxes() {
         match *zone {
-            Zone::Circle { x, y, radius } => {
+            Zone::Circle { x, y, radius, .. } => {
                 if !cylinder_terms(abs, &Threat { x, y, radius }, size, danger, &mut sum) {
                     return f64::INFINITY;
                 }

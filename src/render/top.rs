@@ -283,8 +283,8 @@ fn draw_zones<DB: DrawingBackend>(
             break;
         }
         let rings: Vec<Vec<(f64, f64)>> = match zone {
-            Zone::Circle { x, y, radius } => vec![circle(s, *x, *y, *radius)],
-            Zone::Polygon { rings } => rings
+            Zone::Circle { x, y, radius, .. } => vec![circle(s, *x, *y, *radius)],
+            Zone::Polygon { rings, .. } => rings
                 .iter()
                 .map(|r| r.iter().map(|v| (v[0], s.vy(v[1]))).collect())
                 .collect(),

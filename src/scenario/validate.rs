@@ -396,7 +396,8 @@ fn check_endpoint(
             field,
             value,
             format!(
-                "inside no-fly zone {i} of `no_fly` or within the UAV size ({}) of it (distance {gap:.3})",
+                "inside no-fly zone {i}{} of `no_fly` or within the UAV size ({}) of it (distance {gap:.3})",
+                placed.zones[i].label(),
                 s.uav.size
             ),
         ));

@@ -14,9 +14,12 @@
 //! planner's memory or time blow up.
 
 use crate::{Error, Result};
+use index::{BoxTree, segment_box};
 use serde::{Deserialize, Serialize};
 
+mod index;
 mod read;
+mod strict;
 #[cfg(test)]
 mod tests;
 
@@ -26,8 +29,9 @@ pub use read::{load, parse};
 pub const MAX_FEATURES: usize = 10_000;
 /// Most positions (ring vertices and points) a zone file may hold in all.
 pub const MAX_VERTICES: usize = 100_000;
-/// Most positions one ring may hold: its self-intersection check is
-/// quadratic in the worst case.
+/// Most positions one ring may hold: its self-intersection check looks at
+/// the pairs of edges whose boxes overlap, few in any real ring but up to
+/// all of them in a contrived one (long parallel diagonals).
 pub const MAX_RING_VERTICES: usize = 10_000;
 /// Largest zone file read, bytes.
 pub const MAX_FILE_BYTES: u64 = crate::input::Kind::Zones.cap();
@@ -39,12 +43,22 @@ pub enum Zone {
     /// A polygon, `[x, y]` vertices: `rings[0]` is the outer ring, the
     /// others are holes in it. Every ring is closed (its last vertex equals
     /// its first), has at least three distinct vertices and does not cross
-    /// itself.
-    Polygon { rings: Vec<Vec<[f64; 2]>> },
+    /// itself. `name` is the feature's `properties.name`, if it has one.
+    Polygon {
+        rings: Vec<Vec<[f64; 2]>>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+    },
     /// A circle of `radius` around `(x, y)`: a cylinder like a threat. The
     /// file's radius is metres, and so is every length of the `map` and
     /// `geo` frames that zones are for.
-    Circle { x: f64, y: f64, radius: f64 },
+    Circle {
+        x: f64,
+        y: f64,
+        radius: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+    },
 }
 
 /// An axis-aligned box `[x_min, x_max] x [y_min, y_max]`.
@@ -72,11 +86,11 @@ impl Zone {
     /// ring, which holds the holes).
     pub fn bbox(&self) -> Bbox {
         match self {
-            Zone::Circle { x, y, radius } => Bbox {
+            Zone::Circle { x, y, radius, .. } => Bbox {
                 x: [x - radius, x + radius],
                 y: [y - radius, y + radius],
             },
-            Zone::Polygon { rings } => {
+            Zone::Polygon { rings, .. } => {
                 let mut b = Bbox {
                     x: [f64::INFINITY, f64::NEG_INFINITY],
                     y: [f64::INFINITY, f64::NEG_INFINITY],
@@ -99,8 +113,9 @@ impl Zone {
                 x: cx,
                 y: cy,
                 radius,
+                ..
             } => (x - cx).hypot(y - cy) <= *radius,
-            Zone::Polygon { rings } => match rings.split_first() {
+            Zone::Polygon { rings, .. } => match rings.split_first() {
                 Some((outer, holes)) => {
                     ring_contains(outer, x, y) && !holes.iter().any(|h| ring_contains(h, x, y))
                 }
@@ -116,10 +131,10 @@ impl Zone {
     /// radius, floored at 0.
     pub fn gap(&self, a: [f64; 3], b: [f64; 3]) -> f64 {
         match self {
-            Zone::Circle { x, y, radius } => {
+            Zone::Circle { x, y, radius, .. } => {
                 (distance_to_segment_squared([*x, *y], xy(a), xy(b)).sqrt() - radius).max(0.0)
             }
-            Zone::Polygon { rings } => {
+            Zone::Polygon { rings, .. } => {
                 let (p, q) = (xy(a), xy(b));
                 let mut best = f64::INFINITY;
                 for ring in rings {
@@ -147,9 +162,66 @@ impl Zone {
     pub fn vertices(&self) -> usize {
         match self {
             Zone::Circle { .. } => 1,
-            Zone::Polygon { rings } => rings.iter().map(Vec::len).sum(),
+            Zone::Polygon { rings, .. } => rings.iter().map(Vec::len).sum(),
         }
     }
+
+    /// The zone's name (the feature's `properties.name`), if it has one.
+    pub fn name(&self) -> Option<&str> {
+        match self {
+            Zone::Polygon { name, .. } | Zone::Circle { name, .. } => name.as_deref(),
+        }
+    }
+
+    /// How messages name the zone after its index or field: ` ("quarry")`,
+    /// quoted and escaped so that it stays on one line, cut at about 60
+    /// characters; empty for a zone without a name.
+    pub fn label(&self) -> String {
+        self.name().map_or(String::new(), label)
+    }
+
+    /// One short line of what the zone is, for `validate`: its kind, its
+    /// name, and its size and place in the frame's metres, e.g. `polygon
+    /// "quarry": 4 vertices, no holes, 402.1 x 401.3 m around (-8.2, 730.4)`.
+    pub fn summary(&self) -> String {
+        let named = self.name().map_or(String::new(), |n| format!(" {}", quoted(n)));
+        match self {
+            Zone::Circle { x, y, radius, .. } => {
+                format!("circle{named}: radius {radius:.1} m around ({x:.1}, {y:.1})")
+            }
+            Zone::Polygon { rings, .. } => {
+                let b = self.bbox();
+                let vertices: usize = rings.iter().map(|r| r.len().saturating_sub(1)).sum();
+                let holes = match rings.len().saturating_sub(1) {
+                    0 => "no holes".to_string(),
+                    1 => "1 hole".to_string(),
+                    h => format!("{h} holes"),
+                };
+                format!(
+                    "polygon{named}: {vertices} vertices, {holes}, {:.1} x {:.1} m around ({:.1}, {:.1})",
+                    b.x[1] - b.x[0],
+                    b.y[1] - b.y[0],
+                    0.5 * (b.x[0] + b.x[1]),
+                    0.5 * (b.y[0] + b.y[1])
+                )
+            }
+        }
+    }
+}
+
+/// A name as messages show it: quoted, escaped, at most about 60 characters.
+fn quoted(name: &str) -> String {
+    if name.chars().count() <= 60 {
+        format!("{name:?}")
+    } else {
+        let cut: String = name.chars().take(57).collect();
+        format!("{:?}", format!("{cut}..."))
+    }
+}
+
+/// ` ("name")`, [`Zone::label`]'s form.
+pub(crate) fn label(name: &str) -> String {
+    format!(" ({})", quoted(name))
 }
 
 /// The zones of a problem with their boxes, computed once so F2's cull of
@@ -283,11 +355,6 @@ fn ring_contains(ring: &[[f64; 2]], x: f64, y: f64) -> bool {
     inside
 }
 
-/// True if `p` is on an edge of the closed ring.
-fn on_ring(ring: &[[f64; 2]], p: [f64; 2]) -> bool {
-    ring.windows(2).any(|w| on_segment(p, w[0], w[1]))
-}
-
 /// An edge of a polygon: its ring, its index in the ring, its ends.
 #[derive(Clone, Copy)]
 struct Edge {
@@ -297,29 +364,84 @@ struct Edge {
     b: [f64; 2],
 }
 
-/// The first pair of edges (in a sweep over x) whose boxes overlap and that
-/// `hit` accepts. Only pairs overlapping in x are ever looked at, so a ring
-/// that does not double back over itself costs about n log n; the worst
-/// case stays quadratic, which [`MAX_RING_VERTICES`] bounds.
-fn find_pair(edges: &mut [Edge], hit: impl Fn(&Edge, &Edge) -> bool) -> Option<(Edge, Edge)> {
-    let lo = |e: &Edge| e.a[0].min(e.b[0]);
-    edges.sort_by(|e, f| lo(e).total_cmp(&lo(f)));
-    for (i, e) in edges.iter().enumerate() {
-        let x_hi = e.a[0].max(e.b[0]);
-        let (y_lo, y_hi) = (e.a[1].min(e.b[1]), e.a[1].max(e.b[1]));
-        for f in &edges[i + 1..] {
-            if lo(f) > x_hi {
-                break;
+/// What [`find_pair`] found, and the work it did for it.
+struct PairSearch {
+    /// The first pair `hit` accepts, in the order of a sweep over x.
+    pair: Option<(Edge, Edge)>,
+    /// Boxes tested in the tree (nodes and edges); the tests count it.
+    #[cfg_attr(not(test), allow(dead_code))]
+    boxes: usize,
+    /// Pairs handed to `hit`; the tests count it.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pairs: usize,
+}
+
+/// The first pair of edges whose boxes overlap (closed intervals) and that
+/// `hit` accepts, first in the order of a sweep over x: edges ordered by
+/// their smallest x (ties by their place in `edges`), pairs by their first
+/// edge, then by their second. `hit` gets the pair in that order. Only the
+/// pairs of overlapping boxes are looked at, found through a [`BoxTree`],
+/// so a polygon whose edges overlap few others costs about n log n.
+fn find_pair(edges: &[Edge], mut hit: impl FnMut(&Edge, &Edge) -> bool) -> PairSearch {
+    let lo = |k: usize| edges[k].a[0].min(edges[k].b[0]);
+    let before = |i: usize, j: usize| lo(i).total_cmp(&lo(j)).then(i.cmp(&j)).is_lt();
+    let tree = BoxTree::new(edges.iter().map(|e| segment_box(e.a, e.b)).collect());
+    let mut best: Option<(usize, usize)> = None;
+    let (mut boxes, mut pairs) = (0, 0);
+    for i in 0..edges.len() {
+        boxes += tree.query(&segment_box(edges[i].a, edges[i].b), |j| {
+            if j <= i {
+                return;
             }
-            if f.a[1].max(f.b[1]) < y_lo || f.a[1].min(f.b[1]) > y_hi {
-                continue;
+            let (e, f) = if before(i, j) { (i, j) } else { (j, i) };
+            if let Some((be, bf)) = best
+                && !(before(e, be) || (e == be && before(f, bf)))
+            {
+                return;
             }
-            if hit(e, f) {
-                return Some((*e, *f));
+            pairs += 1;
+            if hit(&edges[e], &edges[f]) {
+                best = Some((e, f));
             }
+        });
+    }
+    PairSearch {
+        pair: best.map(|(e, f)| (edges[e], edges[f])),
+        boxes,
+        pairs,
+    }
+}
+
+/// A closed ring with a tree over its edges' boxes, to ask whether
+/// many points are on it.
+struct IndexedRing<'a> {
+    ring: &'a [[f64; 2]],
+    tree: BoxTree,
+}
+
+impl<'a> IndexedRing<'a> {
+    fn new(ring: &'a [[f64; 2]]) -> IndexedRing<'a> {
+        let boxes = ring.windows(2).map(|w| segment_box(w[0], w[1])).collect();
+        IndexedRing {
+            ring,
+            tree: BoxTree::new(boxes),
         }
     }
-    None
+
+    /// True if `p` is on an edge of the ring: a point on an edge is in the edge's box, so the edges
+    /// whose boxes hold `p` are all that need asking.
+    fn holds(&self, p: [f64; 2]) -> bool {
+        let mut on = false;
+        self.tree.query(&segment_box(p, p), |k| {
+            on = on || on_segment(p, self.ring[k], self.ring[k + 1]);
+        });
+        on
+    }
+
+    /// True if every one of `points` is on the ring.
+    fn holds_all(&self, points: &[[f64; 2]]) -> bool {
+        points.iter().all(|&p| self.holds(p))
+    }
 }
 
 /// Why the polygon `rings` (closed, consecutive repeats removed) is not a
@@ -342,7 +464,7 @@ fn polygon_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
             return Some((r, "has no area (its vertices are on one line)".into()));
         }
     }
-    let mut edges: Vec<Edge> = rings
+    let edges: Vec<Edge> = rings
         .iter()
         .enumerate()
         .flat_map(|(r, ring)| {
@@ -355,7 +477,7 @@ fn polygon_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
         })
         .collect();
     let sides = |r: usize| rings[r].len() - 1;
-    let found = find_pair(&mut edges, |e, f| {
+    let found = find_pair(&edges, |e, f| {
         if e.ring != f.ring {
             return properly_cross(e.a, e.b, f.a, f.b);
         }
@@ -371,7 +493,8 @@ fn polygon_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
         } else {
             touch(e.a, e.b, f.a, f.b)
         }
-    });
+    })
+    .pair;
     if let Some((e, f)) = found {
         let (e, f) = if (e.ring, e.index) <= (f.ring, f.index) {
             (e, f)
@@ -391,10 +514,12 @@ fn polygon_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
         });
     }
     let outer = &rings[0];
+    let indexed = (rings.len() > 1).then(|| IndexedRing::new(outer));
     for (r, hole) in rings.iter().enumerate().skip(1) {
+        let on_outer = |p: [f64; 2]| indexed.as_ref().is_some_and(|o| o.holds(p));
         // No crossing: the hole is wholly in or out, and a vertex of it off
         // the outer ring says which.
-        let inside = match hole.iter().find(|&&p| !on_ring(outer, p)) {
+        let inside = match hole.iter().find(|&&p| !on_outer(p)) {
             Some(p) => ring_contains(outer, p[0], p[1]),
             None => true,
         };
@@ -403,7 +528,7 @@ fn polygon_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
         }
         // Every vertex of each on the other: the hole is the shell, and
         // the zone covers nothing.
-        if hole.iter().all(|&p| on_ring(outer, p)) && outer.iter().all(|&p| on_ring(hole, p)) {
+        if hole.iter().all(|&p| on_outer(p)) && IndexedRing::new(hole).holds_all(outer) {
             return Some((r, "is a hole equal to the outer ring".into()));
         }
     }
@@ -417,7 +542,7 @@ fn polygon_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
 pub fn check(zones: &[Zone], origin: &str, field: &str, limit: f64) -> Result<()> {
     let mut total = 0usize;
     for (i, z) in zones.iter().enumerate() {
-        let name = format!("{field}[{i}]");
+        let name = format!("{field}[{i}]{}", z.label());
         total = total.saturating_add(z.vertices());
         if total > MAX_VERTICES {
             return Err(Error::field(
@@ -429,7 +554,7 @@ pub fn check(zones: &[Zone], origin: &str, field: &str, limit: f64) -> Result<()
         }
         let sane = |v: f64| v.is_finite() && v.abs() <= limit;
         match z {
-            Zone::Circle { x, y, radius } => {
+            Zone::Circle { x, y, radius, .. } => {
                 if !(sane(*x) && sane(*y) && sane(*radius) && *radius > 0.0) {
                     return Err(Error::field(
                         origin,
@@ -439,7 +564,7 @@ pub fn check(zones: &[Zone], origin: &str, field: &str, limit: f64) -> Result<()
                     ));
                 }
             }
-            Zone::Polygon { rings } => check_polygon(rings, origin, &name, limit)?,
+            Zone::Polygon { rings, .. } => check_polygon(rings, origin, &name, limit)?,
         }
     }
     Ok(())

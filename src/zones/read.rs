@@ -145,8 +145,9 @@ impl Reader<'_> {
         Ok(ring)
     }
 
-    /// A polygon's rings, outer first, checked as a whole.
-    fn polygon(&mut self, v: &Value, field: &str) -> Result<Zone> {
+    /// A polygon's rings, outer first, checked as a whole; `name` is its
+    /// feature's.
+    fn polygon(&mut self, v: &Value, field: &str, name: &Option<String>) -> Result<Zone> {
         let Some(list) = v.as_array().filter(|l| !l.is_empty()) else {
             return Err(self.error(
                 field,
@@ -169,12 +170,27 @@ impl Reader<'_> {
                 reason,
             ));
         }
-        Ok(Zone::Polygon { rings })
+        Ok(Zone::Polygon {
+            rings,
+            name: name.clone(),
+        })
     }
 
     /// The zones of feature `i`.
     fn feature(&mut self, f: &Value, i: usize, zones: &mut Vec<Zone>) -> Result<()> {
-        let name = format!("features[{i}]");
+        let zone_name = match f.get("properties").and_then(|p| p.get("name")) {
+            None | Some(Value::Null) => None,
+            Some(Value::String(n)) => Some(n.clone()),
+            Some(other) => {
+                return Err(self.error(
+                    &format!("features[{i}].properties.name"),
+                    shown(other),
+                    "a zone's name must be a string",
+                ));
+            }
+        };
+        // Messages name the feature by its index and, if it has one, its name.
+        let name = format!("features[{i}]{}", zone_name.as_deref().map_or(String::new(), super::label));
         if f.get("type").and_then(Value::as_str) != Some("Feature") {
             return Err(self.error(
                 &format!("{name}.type"),
@@ -196,7 +212,7 @@ impl Reader<'_> {
         let coordinates = geometry.get("coordinates").unwrap_or(&Value::Null);
         let field = format!("{name}.geometry.coordinates");
         match kind {
-            "Polygon" => zones.push(self.polygon(coordinates, &field)?),
+            "Polygon" => zones.push(self.polygon(coordinates, &field, &zone_name)?),
             "MultiPolygon" => {
                 let Some(list) = coordinates.as_array() else {
                     return Err(self.error(
@@ -206,7 +222,7 @@ impl Reader<'_> {
                     ));
                 };
                 for (p, poly) in list.iter().enumerate() {
-                    zones.push(self.polygon(poly, &format!("{field}[{p}]"))?);
+                    zones.push(self.polygon(poly, &format!("{field}[{p}]"), &zone_name)?);
                 }
             }
             "Point" => {
@@ -215,7 +231,12 @@ impl Reader<'_> {
                 let field = format!("{name}.properties.radius");
                 match radius.and_then(Value::as_f64) {
                     Some(r) if r.is_finite() && r > 0.0 => {
-                        zones.push(Zone::Circle { x, y, radius: r })
+                        zones.push(Zone::Circle {
+                            x,
+                            y,
+                            radius: r,
+                            name: zone_name,
+                        })
                     }
                     _ => {
                         return Err(self.error(
@@ -254,7 +275,7 @@ pub fn parse(
     origin: &str,
     to_frame: &dyn Fn(f64, f64) -> Result<[f64; 2]>,
 ) -> Result<Vec<Zone>> {
-    let value: Value = serde_json::from_str(text).map_err(|e| Error::json(origin, &e))?;
+    let value = super::strict::parse(text).map_err(|e| Error::json(origin, &e))?;
     let kind = value.get("type");
     if kind.and_then(Value::as_str) != Some("FeatureCollection") {
         return Err(Error::field(

@@ -291,10 +291,10 @@ pub(super) fn zone_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
     let stride = vertices.div_ceil(ZONE_EDGE_BUDGET).max(1);
     for zone in zones {
         match zone {
-            Zone::Circle { x, y, radius } => {
+            Zone::Circle { x, y, radius, .. } => {
                 prism(l, &ring_of_circle(*x, *y, *radius, sides), ZONE, out);
             }
-            Zone::Polygon { rings } => {
+            Zone::Polygon { rings, .. } => {
                 for ring in rings {
                     let mut pts: Vec<(f64, f64)> =
                         ring.iter().step_by(stride).map(|v| (v[0], v[1])).collect();
