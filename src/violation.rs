@@ -76,11 +76,11 @@ pub fn threat_depth(problem: &Problem, abs: &[[f64; 3]]) -> f64 {
 pub fn zone_depth(problem: &Problem, abs: &[[f64; 3]]) -> f64 {
     let size = problem.uav_size;
     let mut sum = 0.0;
-    for (zone, _) in problem.zones.with_boxes() {
+    for (k, (zone, _)) in problem.zones.with_boxes().enumerate() {
         for w in abs.windows(2) {
             let g = match *zone {
                 Zone::Circle { x, y, radius, .. } => distance_to_segment(x, y, w[0], w[1]) - radius,
-                Zone::Polygon { .. } => zone.gap(w[0], w[1]),
+                Zone::Polygon { .. } => problem.zones.gap(k, w[0], w[1]),
             };
             sum += (size - g).max(0.0);
         }

@@ -182,6 +182,7 @@ fn a_path_through_a_no_fly_zone_violates_by_its_depth() {
             [40.0, 60.0],
             [40.0, 52.0],
         ]],
+        name: None,
     };
     let (cost, v) = measure(&with(square), [50.0, 50.0, 30.0]);
     assert_eq!(cost[1], f64::INFINITY);
@@ -190,6 +191,7 @@ fn a_path_through_a_no_fly_zone_violates_by_its_depth() {
         x: 50.0,
         y: 53.0,
         radius: 2.5,
+        name: None,
     };
     assert!(close(measure(&with(circle), [50.0, 50.0, 30.0]).1, 5.0));
 }

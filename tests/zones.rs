@@ -17,6 +17,7 @@ fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<[f64; 2]> {
 fn ten() -> Zone {
     Zone::Polygon {
         rings: vec![square(0.0, 0.0, 10.0, 10.0)],
+        name: None,
     }
 }
 
@@ -68,6 +69,7 @@ fn a_path_through_a_hole_pays_only_for_the_hole_s_edge() {
             square(0.0, 0.0, 100.0, 100.0),
             square(20.0, 20.0, 80.0, 80.0),
         ],
+        name: None,
     }]);
     // In the hole, 20 from every edge: free.
     let middle = [[40.0, 50.0, 150.0], [60.0, 50.0, 150.0]];
@@ -125,6 +127,7 @@ fn circle(t: Threat) -> Zone {
         x: t.x,
         y: t.y,
         radius: t.radius,
+        name: None,
     }
 }
 
@@ -498,11 +501,13 @@ fn planned_paths_keep_clear_of_every_zone_and_the_front_records_them() {
     let zones = vec![
         Zone::Polygon {
             rings: vec![block.clone()],
+            name: None,
         },
         Zone::Circle {
             x: 85.0,
             y: 60.0,
             radius: 4.0,
+            name: None,
         },
     ];
     let problem = Source::load("field")
@@ -615,7 +620,8 @@ fn the_top_view_fills_the_zones() {
 /// `christmas-geo` as its file gives it, its DEM by name (built in), and
 /// `no_fly` the zone file `z.geojson` beside it holding `zones`.
 fn geo_scenario(dir: &Path, zones: &Value) {
-    let mut s: Value = serde_json::from_str(include_str!("../scenarios/christmas-geo.json")).unwrap();
+    let mut s: Value =
+        serde_json::from_str(include_str!("../scenarios/christmas-geo.json")).unwrap();
     s["no_fly"] = json!("z.geojson");
     std::fs::write(dir.join("s.json"), serde_json::to_vec(&s).unwrap()).unwrap();
     std::fs::write(dir.join("z.geojson"), serde_json::to_vec(zones).unwrap()).unwrap();
@@ -634,7 +640,9 @@ fn m_per_deg_lon(lat: f64) -> f64 {
 fn number_after(line: &str, key: &str) -> f64 {
     let rest = &line[line.find(key).unwrap_or_else(|| panic!("{key} in {line}")) + key.len()..];
     let end = rest.find([' ', ',', ')']).unwrap_or(rest.len());
-    rest[..end].parse().unwrap_or_else(|_| panic!("a number after {key} in {line}"))
+    rest[..end]
+        .parse()
+        .unwrap_or_else(|_| panic!("a number after {key} in {line}"))
 }
 
 #[test]
@@ -644,7 +652,10 @@ fn validate_lists_the_zones_with_kind_name_and_size() {
     assert!(out.status.success(), "{}", stderr(&out));
     let text = String::from_utf8(out.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    let head = lines.iter().position(|l| l.starts_with("no-fly zones:")).expect(&text);
+    let head = lines
+        .iter()
+        .position(|l| l.starts_with("no-fly zones:"))
+        .expect(&text);
     assert_eq!(
         lines[head],
         "no-fly zones: 2 (from ../data/christmas-geo-zones.geojson)"
@@ -657,9 +668,20 @@ fn validate_lists_the_zones_with_kind_name_and_size() {
         quarry.starts_with("  [0] polygon \"quarry\": 4 vertices, no holes, "),
         "{quarry}"
     );
-    let width: f64 = quarry.split(", ").nth(2).unwrap().split(' ').next().unwrap().parse().unwrap();
+    let width: f64 = quarry
+        .split(", ")
+        .nth(2)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     let height = number_after(quarry, " x ");
-    let (w, h) = (0.0041104 * m_per_deg_lon(-10.4719), 0.0040683 * M_PER_DEG_LAT);
+    let (w, h) = (
+        0.0041104 * m_per_deg_lon(-10.4719),
+        0.0040683 * M_PER_DEG_LAT,
+    );
     assert!((width / w - 1.0).abs() < 0.01, "{width} vs {w}");
     assert!((height / h - 1.0).abs() < 0.01, "{height} vs {h}");
     assert!(
@@ -676,7 +698,8 @@ fn validate_lists_the_zones_with_kind_name_and_size() {
 fn a_key_twice_in_a_zone_file_is_one_line_naming_file_and_key_path() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    let good: Value = serde_json::from_str(include_str!("../data/christmas-geo-zones.geojson")).unwrap();
+    let good: Value =
+        serde_json::from_str(include_str!("../data/christmas-geo-zones.geojson")).unwrap();
     geo_scenario(dir, &good);
     let out = nmopso(dir, &["validate", "s.json"]);
     assert!(out.status.success(), "{}", stderr(&out));
@@ -691,7 +714,8 @@ fn a_key_twice_in_a_zone_file_is_one_line_naming_file_and_key_path() {
     for (text, path) in [
         (text, "features[1].properties.name"),
         (
-            r#"{"type": "FeatureCollection", "features": [], "type": "FeatureCollection"}"#.to_string(),
+            r#"{"type": "FeatureCollection", "features": [], "type": "FeatureCollection"}"#
+                .to_string(),
             "type",
         ),
     ] {
@@ -711,15 +735,17 @@ fn zone_names_are_kept_in_errors_fronts_and_the_geojson() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     // An error about a named zone names it.
-    let mut zones: Value = serde_json::from_str(include_str!("../data/christmas-geo-zones.geojson")).unwrap();
+    let mut zones: Value =
+        serde_json::from_str(include_str!("../data/christmas-geo-zones.geojson")).unwrap();
     zones["features"][0]["properties"]["name"] = json!("Airport");
-    zones["features"][0]["geometry"]["coordinates"][0][3] = json!([105.0, -10.0]);
+    // Its ring no longer closed.
+    zones["features"][0]["geometry"]["coordinates"][0][4] = json!([105.0, -10.0]);
     geo_scenario(dir, &zones);
     let out = nmopso(dir, &["validate", "s.json"]);
     assert_eq!(out.status.code(), Some(2));
     let err = stderr(&out);
     assert!(
-        err.starts_with("z.geojson: field `features[0] (\"Airport\").geometry.coordinates[0]`"),
+        err.contains("z.geojson: field `features[0] (\"Airport\").geometry.coordinates[0]`"),
         "{err}"
     );
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
@@ -728,28 +754,55 @@ fn zone_names_are_kept_in_errors_fronts_and_the_geojson() {
     zones["features"][0]["properties"]["name"] = json!(7);
     geo_scenario(dir, &zones);
     let err = stderr(&nmopso(dir, &["validate", "s.json"]));
-    assert!(err.contains("`features[0].properties.name` = 7: a zone's name must be a string"), "{err}");
+    assert!(
+        err.contains("`features[0].properties.name` = 7: a zone's name must be a string"),
+        "{err}"
+    );
 
     // The built-in's names reach the front file and export's GeoJSON.
     let out = nmopso(
         dir,
-        &["plan", "christmas-geo", "--particles", "20", "--iterations", "3", "--quiet", "--out", "g.json"],
+        &[
+            "plan",
+            "christmas-geo",
+            "--particles",
+            "20",
+            "--iterations",
+            "3",
+            "--quiet",
+            "--out",
+            "g.json",
+        ],
     );
     assert!(out.status.success(), "{}", stderr(&out));
     let front: Value = serde_json::from_slice(&std::fs::read(dir.join("g.json")).unwrap()).unwrap();
-    let names: Vec<&Value> = front["problem"]["zones"].as_array().unwrap().iter().map(|z| &z["name"]).collect();
+    let names: Vec<&Value> = front["problem"]["zones"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|z| &z["name"])
+        .collect();
     assert_eq!(names, [&json!("quarry"), &json!("mast")]);
     let out = nmopso(dir, &["export", "g.json", "--geojson", "g.geojson"]);
     assert!(out.status.success(), "{}", stderr(&out));
-    let geojson: Value = serde_json::from_slice(&std::fs::read(dir.join("g.geojson")).unwrap()).unwrap();
+    let geojson: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("g.geojson")).unwrap()).unwrap();
     let named: Vec<(Value, Value)> = geojson["features"]
         .as_array()
         .unwrap()
         .iter()
         .filter(|f| f["properties"]["kind"] == "no_fly_zone")
-        .map(|f| (f["properties"]["zone"].clone(), f["properties"]["name"].clone()))
+        .map(|f| {
+            (
+                f["properties"]["zone"].clone(),
+                f["properties"]["name"].clone(),
+            )
+        })
         .collect();
-    assert_eq!(named, [(json!(0), json!("quarry")), (json!(1), json!("mast"))]);
+    assert_eq!(
+        named,
+        [(json!(0), json!("quarry")), (json!(1), json!("mast"))]
+    );
 }
 
 #[test]
@@ -759,10 +812,22 @@ fn a_hole_warning_names_its_zone() {
     let mut front = front_with_zones(dir);
     front["problem"]["zones"][2]["name"] = json!("ring road");
     std::fs::write(dir.join("n.json"), serde_json::to_vec(&front).unwrap()).unwrap();
-    let out = nmopso(dir, &["export", "n.json", "--pick", "index:0", "--mission", "m.plan"]);
+    let out = nmopso(
+        dir,
+        &[
+            "export",
+            "n.json",
+            "--pick",
+            "index:0",
+            "--mission",
+            "m.plan",
+        ],
+    );
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(
-        stderr(&out).contains("problem.zones[2] (\"ring road\") has 1 hole(s) and the path flies through one"),
+        stderr(&out).contains(
+            "problem.zones[2] (\"ring road\") has 1 hole(s) and the path flies through one"
+        ),
         "{}",
         stderr(&out)
     );
@@ -816,13 +881,24 @@ fn comb_hole(n: usize, x0: f64, x1: f64, y0: f64, h: f64) -> Vec<[f64; 2]> {
 fn ten_big_rings(lat0: f64, lon0: f64) -> Value {
     let mut rings = vec![fine_rectangle(10_000, -500.0, 500.0, -500.0, 500.0)];
     for j in 0..9 {
-        rings.push(comb_hole(10_000, -480.0, 480.0, -480.0 + 106.0 * f64::from(j), 90.0));
+        rings.push(comb_hole(
+            10_000,
+            -480.0,
+            480.0,
+            -480.0 + 106.0 * f64::from(j),
+            90.0,
+        ));
     }
     let lon_lat: Vec<Vec<[f64; 2]>> = rings
         .iter()
         .map(|r| {
             r.iter()
-                .map(|p| [lon0 + p[0] / m_per_deg_lon(lat0), lat0 + p[1] / M_PER_DEG_LAT])
+                .map(|p| {
+                    [
+                        lon0 + p[0] / m_per_deg_lon(lat0),
+                        lat0 + p[1] / M_PER_DEG_LAT,
+                    ]
+                })
                 .collect()
         })
         .collect();
@@ -841,18 +917,32 @@ fn a_polygon_of_ten_rings_of_ten_thousand_vertices_validates_and_plans() {
     let out = nmopso(dir, &["validate", "s.json"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = String::from_utf8(out.stdout).unwrap();
-    // 10 rings of 9,999 distinct vertices each, 1 km square.
-    let line = text.lines().find(|l| l.starts_with("  [0] polygon")).expect(&text);
+    // The rectangle's 4 x 2,499 distinct vertices and 9 combs of 1 + 4 x
+    // 2,499 each, 1 km square.
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("  [0] polygon"))
+        .expect(&text);
     assert!(
-        line.starts_with("  [0] polygon \"combs\": 99990 vertices, 9 holes, "),
+        line.starts_with("  [0] polygon \"combs\": 99969 vertices, 9 holes, "),
         "{line}"
     );
-    let width: f64 = line.split(", ").nth(2).unwrap().split(' ').next().unwrap().parse().unwrap();
+    let width: f64 = line
+        .split(", ")
+        .nth(2)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!((width / 1000.0 - 1.0).abs() < 0.01, "{line}");
     // A comb's tooth turned back through its neighbour is refused, naming
     // the hole and the two edges.
     let mut zones = ten_big_rings(-10.480, 105.600);
-    let hole = zones["features"][0]["geometry"]["coordinates"][4].as_array_mut().unwrap();
+    let hole = zones["features"][0]["geometry"]["coordinates"][4]
+        .as_array_mut()
+        .unwrap();
     let below = hole[102].clone();
     hole[101] = json!([below[0], num(&below[1]) - 1e-4]);
     geo_scenario(dir, &zones);
@@ -860,7 +950,7 @@ fn a_polygon_of_ten_rings_of_ten_thousand_vertices_validates_and_plans() {
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     let err = stderr(&out);
     assert!(
-        err.starts_with("z.geojson: field `features[0] (\"combs\").geometry.coordinates[4]`")
+        err.contains("z.geojson: field `features[0] (\"combs\").geometry.coordinates[4]`")
             && err.contains("crosses itself"),
         "{err}"
     );

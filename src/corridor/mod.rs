@@ -429,7 +429,9 @@ impl<'a> Lattice<'a> {
                         Zone::Circle { x, y, radius, .. } => {
                             distance_to_segment(x, y, a, b) - radius <= p.uav_size + self.margin
                         }
-                        Zone::Polygon { .. } => zone.gap(a, b) <= p.uav_size + self.margin,
+                        Zone::Polygon { .. } => {
+                            p.zones.gap(k - count, a, b) <= p.uav_size + self.margin
+                        }
                     }
             }
         };

@@ -129,7 +129,7 @@ pub fn threat_and_zone_cost(
     }
     let safe = size + danger;
     let reach = safe * (1.0 + 1e-9) + 1e-6;
-    for (zone, bbox) in zones.with_boxes() {
+    for (k, (zone, bbox)) in zones.with_boxes().enumerate() {
         match *zone {
             Zone::Circle { x, y, radius, .. } => {
                 if !cylinder_terms(abs, &Threat { x, y, radius }, size, danger, &mut sum) {
@@ -142,7 +142,7 @@ pub fn threat_and_zone_cost(
                     if !bbox.near(a, b, reach) {
                         continue;
                     }
-                    let g = zone.gap(a, b);
+                    let g = zones.gap(k, a, b);
                     if g >= safe {
                         continue;
                     }

@@ -14,7 +14,7 @@
 //! planner's memory or time blow up.
 
 use crate::{Error, Result};
-use index::{BoxTree, segment_box};
+use index::{BoxTree, PolygonIndex, segment_box};
 use serde::{Deserialize, Serialize};
 
 mod index;
@@ -22,6 +22,8 @@ mod read;
 mod strict;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_index;
 
 pub use read::{load, parse};
 
@@ -184,7 +186,9 @@ impl Zone {
     /// name, and its size and place in the frame's metres, e.g. `polygon
     /// "quarry": 4 vertices, no holes, 402.1 x 401.3 m around (-8.2, 730.4)`.
     pub fn summary(&self) -> String {
-        let named = self.name().map_or(String::new(), |n| format!(" {}", quoted(n)));
+        let named = self
+            .name()
+            .map_or(String::new(), |n| format!(" {}", quoted(n)));
         match self {
             Zone::Circle { x, y, radius, .. } => {
                 format!("circle{named}: radius {radius:.1} m around ({x:.1}, {y:.1})")
@@ -224,24 +228,54 @@ pub(crate) fn label(name: &str) -> String {
     format!(" ({})", quoted(name))
 }
 
+/// Polygons with at least this many edges get a [`PolygonIndex`]; below
+/// it, asking every edge is as quick.
+const INDEX_MIN_EDGES: usize = 32;
+
 /// The zones of a problem with their boxes, computed once so F2's cull of
-/// far zones costs nothing per evaluation. Reads as a slice of [`Zone`];
-/// built from a `Vec<Zone>` only, so a box can never go stale.
+/// far zones costs nothing per evaluation, and an index of the edges of
+/// each large polygon, so that its gap to a segment asks only the edges
+/// near it. Reads as a slice of [`Zone`]; built from a `Vec<Zone>` only,
+/// so a box or an index can never go stale.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ZoneSet {
     zones: Vec<Zone>,
     boxes: Vec<Bbox>,
+    indexes: Vec<Option<PolygonIndex>>,
 }
 
 impl ZoneSet {
     pub fn new(zones: Vec<Zone>) -> ZoneSet {
         let boxes = zones.iter().map(Zone::bbox).collect();
-        ZoneSet { zones, boxes }
+        let indexes = zones
+            .iter()
+            .map(|z| match z {
+                Zone::Polygon { rings, .. } if z.vertices() >= INDEX_MIN_EDGES => {
+                    Some(PolygonIndex::new(rings))
+                }
+                _ => None,
+            })
+            .collect();
+        ZoneSet {
+            zones,
+            boxes,
+            indexes,
+        }
     }
 
     /// Each zone with its box.
     pub fn with_boxes(&self) -> impl Iterator<Item = (&Zone, &Bbox)> {
         self.zones.iter().zip(&self.boxes)
+    }
+
+    /// [`Zone::gap`] of zone `k` to the segment `a`-`b`, to the bit, through
+    /// its index when it has one.
+    #[inline]
+    pub fn gap(&self, k: usize, a: [f64; 3], b: [f64; 3]) -> f64 {
+        match &self.indexes[k] {
+            Some(index) => index.gap(a, b),
+            None => self.zones[k].gap(a, b),
+        }
     }
 }
 
@@ -513,6 +547,12 @@ fn polygon_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
             (f.ring, format!("crosses ring {}", e.ring))
         });
     }
+    hole_problem(rings)
+}
+
+/// [`polygon_problem`]'s last step, once no rings cross: the first hole
+/// outside the outer ring or equal to it.
+fn hole_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
     let outer = &rings[0];
     let indexed = (rings.len() > 1).then(|| IndexedRing::new(outer));
     for (r, hole) in rings.iter().enumerate().skip(1) {

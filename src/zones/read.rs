@@ -190,7 +190,10 @@ impl Reader<'_> {
             }
         };
         // Messages name the feature by its index and, if it has one, its name.
-        let name = format!("features[{i}]{}", zone_name.as_deref().map_or(String::new(), super::label));
+        let name = format!(
+            "features[{i}]{}",
+            zone_name.as_deref().map_or(String::new(), super::label)
+        );
         if f.get("type").and_then(Value::as_str) != Some("Feature") {
             return Err(self.error(
                 &format!("{name}.type"),
@@ -230,14 +233,12 @@ impl Reader<'_> {
                 let radius = f.get("properties").and_then(|p| p.get("radius"));
                 let field = format!("{name}.properties.radius");
                 match radius.and_then(Value::as_f64) {
-                    Some(r) if r.is_finite() && r > 0.0 => {
-                        zones.push(Zone::Circle {
-                            x,
-                            y,
-                            radius: r,
-                            name: zone_name,
-                        })
-                    }
+                    Some(r) if r.is_finite() && r > 0.0 => zones.push(Zone::Circle {
+                        x,
+                        y,
+                        radius: r,
+                        name: zone_name,
+                    }),
                     _ => {
                         return Err(self.error(
                             &field,

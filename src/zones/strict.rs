@@ -110,7 +110,8 @@ mod tests {
 
     #[test]
     fn a_key_twice_is_named_by_its_path_and_values_read_as_serde_json_reads_them() {
-        let text = r#"{"a": [1, -2, 3.5, "x", null, true, {"b": {}}], "c": {"d": 18446744073709551615}}"#;
+        let text =
+            r#"{"a": [1, -2, 3.5, "x", null, true, {"b": {}}], "c": {"d": 18446744073709551615}}"#;
         assert_eq!(
             parse(text).unwrap(),
             serde_json::from_str::<Value>(text).unwrap()
