@@ -144,7 +144,7 @@ fn polygons_multipolygons_and_points_become_zones() {
             x: -3.5,
             y: 40.25,
             radius: 250.0,
-            name: None
+            name: Some("tower".into())
         }
     );
     // Positions go through the conversion as (lat, lon).
@@ -155,12 +155,13 @@ fn polygons_multipolygons_and_points_become_zones() {
             x: 96.5,
             y: 80.5,
             radius: 250.0,
-            name: None
+            name: Some("tower".into())
         }
     );
-    // The front file's form round-trips.
+    // The front file's form round-trips, the name with it.
     let json = serde_json::to_string(&zones).unwrap();
     assert!(json.contains(r#""kind":"circle""#), "{json}");
+    assert!(json.contains(r#""name":"tower""#), "{json}");
     assert_eq!(serde_json::from_str::<Vec<Zone>>(&json).unwrap(), zones);
 }
 

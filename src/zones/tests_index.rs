@@ -272,14 +272,16 @@ fn ten_rings_of_ten_thousand_vertices_cost_a_near_linear_number_of_tests() {
     assert!(search.pair.is_none());
     // Each edge's box meets its two neighbours' (they share a vertex) and,
     // at a tooth, the short edge joining two long ones: at most 3 pairs an
-    // edge. The tree's tests grow as n log n: 2 log2(n) nodes a query is 34.
+    // edge. The tree's tests grow as n log n: a query descends its 14
+    // levels (log2 of n / 8) along the few paths to the boxes it meets,
+    // testing the nodes beside them too: about 130 boxes an edge.
     assert!(
         search.pairs <= 3 * n,
         "{} pairs for {n} edges",
         search.pairs
     );
     assert!(
-        search.boxes <= 60 * n,
+        search.boxes <= 200 * n,
         "{} boxes for {n} edges",
         search.boxes
     );
