@@ -219,7 +219,8 @@ fn quoted(name: &str) -> String {
         format!("{name:?}")
     } else {
         let cut: String = name.chars().take(57).collect();
-        format!("{:?}", format!("{cut}..."))
+        let cut = format!("{cut}...");
+        format!("{cut:?}")
     }
 }
 
