@@ -176,19 +176,22 @@ impl Reader<'_> {
         })
     }
 
+    /// The `properties.name` of feature `f` (number `i`), if it has one.
+    fn name(&self, f: &Value, i: usize) -> Result<Option<String>> {
+        match f.get("properties").and_then(|p| p.get("name")) {
+            None | Some(Value::Null) => Ok(None),
+            Some(Value::String(n)) => Ok(Some(n.clone())),
+            Some(other) => Err(self.error(
+                &format!("features[{i}].properties.name"),
+                shown(other),
+                "a zone's name must be a string",
+            )),
+        }
+    }
+
     /// The zones of feature `i`.
     fn feature(&mut self, f: &Value, i: usize, zones: &mut Vec<Zone>) -> Result<()> {
-        let zone_name = match f.get("properties").and_then(|p| p.get("name")) {
-            None | Some(Value::Null) => None,
-            Some(Value::String(n)) => Some(n.clone()),
-            Some(other) => {
-                return Err(self.error(
-                    &format!("features[{i}].properties.name"),
-                    shown(other),
-                    "a zone's name must be a string",
-                ));
-            }
-        };
+        let zone_name = self.name(f, i)?;
         // Messages name the feature by its index and, if it has one, its name.
         let name = format!(
             "features[{i}]{}",
