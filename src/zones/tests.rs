@@ -21,12 +21,14 @@ fn near(a: f64, b: f64) {
 fn ten() -> Zone {
     Zone::Polygon {
         rings: vec![square(0.0, 0.0, 10.0, 10.0)],
+        name: None,
     }
 }
 
 fn ten_with_hole() -> Zone {
     Zone::Polygon {
         rings: vec![square(0.0, 0.0, 10.0, 10.0), square(3.0, 3.0, 7.0, 7.0)],
+        name: None,
     }
 }
 
@@ -68,6 +70,7 @@ fn gap_to_a_circle_is_the_distance_to_its_axis_less_the_radius() {
         x: 0.0,
         y: 0.0,
         radius: 3.0,
+        name: None,
     };
     near(z.gap(at(-10.0, 5.0), at(10.0, 5.0)), 2.0);
     // The axis is nearest the end (6, 8): 10 - 3.
@@ -131,7 +134,8 @@ fn polygons_multipolygons_and_points_become_zones() {
     assert_eq!(
         zones[2],
         Zone::Polygon {
-            rings: vec![vec![[20.0, 0.0], [30.0, 0.0], [20.0, 10.0], [20.0, 0.0]]]
+            rings: vec![vec![[20.0, 0.0], [30.0, 0.0], [20.0, 10.0], [20.0, 0.0]]],
+            name: None
         }
     );
     assert_eq!(
@@ -139,7 +143,8 @@ fn polygons_multipolygons_and_points_become_zones() {
         Zone::Circle {
             x: -3.5,
             y: 40.25,
-            radius: 250.0
+            radius: 250.0,
+            name: Some("tower".into())
         }
     );
     // Positions go through the conversion as (lat, lon).
@@ -149,12 +154,14 @@ fn polygons_multipolygons_and_points_become_zones() {
         Zone::Circle {
             x: 96.5,
             y: 80.5,
-            radius: 250.0
+            radius: 250.0,
+            name: Some("tower".into())
         }
     );
-    // The front file's form round-trips.
+    // The front file's form round-trips, the name with it.
     let json = serde_json::to_string(&zones).unwrap();
     assert!(json.contains(r#""kind":"circle""#), "{json}");
+    assert!(json.contains(r#""name":"tower""#), "{json}");
     assert_eq!(serde_json::from_str::<Vec<Zone>>(&json).unwrap(), zones);
 }
 
@@ -164,6 +171,7 @@ fn ten_with_hole_ccw_hole_cw() -> Zone {
             square(0.0, 0.0, 10.0, 10.0),
             vec![[3.0, 3.0], [3.0, 7.0], [7.0, 7.0], [7.0, 3.0], [3.0, 3.0]],
         ],
+        name: None,
     }
 }
 
@@ -371,6 +379,7 @@ fn check_refuses_tampered_zones() {
             x: 1.0,
             y: 2.0,
             radius: 3.0,
+            name: None,
         },
     ];
     check(&ok, "f.json", "problem.zones", 1e9).unwrap();
@@ -385,6 +394,7 @@ fn check_refuses_tampered_zones() {
             x: f64::NAN,
             y: 0.0,
             radius: 1.0,
+            name: None,
         },
         "problem.zones[1]",
     );
@@ -393,14 +403,24 @@ fn check_refuses_tampered_zones() {
             x: 0.0,
             y: 0.0,
             radius: 0.0,
+            name: None,
         },
         "problem.zones[1]",
     );
-    bad(Zone::Polygon { rings: vec![] }, "problem.zones[1]");
+    bad(
+        Zone::Polygon {
+            rings: vec![],
+            name: None,
+        },
+        "problem.zones[1]",
+    );
     let mut open = square(0.0, 0.0, 1.0, 1.0);
     open.pop();
     bad(
-        Zone::Polygon { rings: vec![open] },
+        Zone::Polygon {
+            rings: vec![open],
+            name: None,
+        },
         "problem.zones[1].rings[0]",
     );
     bad(
@@ -412,18 +432,21 @@ fn check_refuses_tampered_zones() {
                 [0.0, 1.0],
                 [0.0, 0.0],
             ]],
+            name: None,
         },
         "problem.zones[1].rings[0]",
     );
     bad(
         Zone::Polygon {
             rings: vec![vec![[0.0, 0.0], [2e9, 0.0], [1.0, 1.0], [0.0, 0.0]]],
+            name: None,
         },
         "problem.zones[1].rings[0][1]",
     );
     bad(
         Zone::Polygon {
             rings: vec![square(0.0, 0.0, 1.0, 1.0), square(5.0, 5.0, 6.0, 6.0)],
+            name: None,
         },
         "problem.zones[1].rings[1]",
     );
