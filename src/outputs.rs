@@ -69,7 +69,18 @@ pub fn front_terrain(front: &FrontFile, path: &Path, data_dir: Option<&Path>) ->
                     p
                 }
             });
-            let source = terrain::locate(name, data_dir, dir)?;
+            let source = terrain::locate(name, data_dir, dir).map_err(|e| match e {
+                Error::DemNotFound { .. } => Error::field(
+                    path.display().to_string(),
+                    "problem.terrain",
+                    name,
+                    format!(
+                        "{e}; pass --data-dir DIR (or set {}) to the directory that holds it",
+                        terrain::DATA_DIR_ENV
+                    ),
+                ),
+                e => e,
+            })?;
             if let Some(ground) = front_ground(front, path, &source, name)? {
                 check_front_area(front, path, &source, &ground)?;
                 return Ok(Terrain::Raster(ground.raster));

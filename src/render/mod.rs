@@ -19,6 +19,7 @@ use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use top::top_view;
 
+mod spans;
 mod top;
 mod view3d;
 pub use view3d::{
@@ -34,6 +35,8 @@ pub const TOP_MAP_WIDTH: u32 = 800;
 pub const PROFILE_SIZE: (u32, u32) = (1000, 500);
 /// Scatter matrix size, pixels.
 pub const PARETO_SIZE: (u32, u32) = (1000, 1000);
+/// Right margin of each scatter panel, pixels: half the widest tick label.
+const PARETO_RIGHT_MARGIN: u32 = 28;
 /// Top view: left (labels), right (colour bar), top (caption), bottom (labels) margins.
 const TOP_MARGINS: (u32, u32, u32, u32) = (80, 150, 50, 60);
 
@@ -130,12 +133,13 @@ impl Scene<'_> {
 /// The side profile of the picked path: the ground under the whole
 /// polyline as (distance along the path in metres, ground height) steps,
 /// one per DEM cell each segment crosses (the cells the terrain check
-/// uses), the waypoints' distances, and the distance of the path's lowest
-/// point above ground with its clearance.
+/// uses), the waypoints' distances, and the path's lowest and highest
+/// points above ground as (distance, altitude, height above ground).
 struct ProfileData {
     ground: Vec<(f64, f64)>,
     at: Vec<f64>,
     lowest: Option<(f64, f64, f64)>,
+    highest: Option<(f64, f64, f64)>,
 }
 
 fn profile_data(s: &Scene) -> ProfileData {
@@ -156,13 +160,28 @@ fn profile_data(s: &Scene) -> ProfileData {
         d += len;
         at.push(d);
     }
-    // The lowest point as the front file records it, measured along the path.
-    let lowest = sol.clearance().and_then(|(min, low, _, _)| {
-        let (a, start) = (*w.get(low.segment)?, *at.get(low.segment)?);
-        Some((start + horizontal(a, low.point), low.point[2], min))
-    });
-    ProfileData { ground, at, lowest }
+    // The extremes as the front file records them, measured along the path.
+    let place = |rec: &crate::front::PointRecord, agl: f64| {
+        let (a, start) = (*w.get(rec.segment)?, *at.get(rec.segment)?);
+        Some((start + horizontal(a, rec.point), rec.point[2], agl))
+    };
+    let (lowest, highest) = match sol.clearance() {
+        Some((min, low, max, high)) => (place(&low, min), place(&high, max)),
+        None => (None, None),
+    };
+    ProfileData {
+        ground,
+        at,
+        lowest,
+        highest,
+    }
 }
+
+/// The colour of a point of the profile outside the altitude band.
+pub const OUT_OF_BAND_COLOUR: RGBColor = RGBColor(230, 0, 180);
+/// Heights above ground within this of the band's floor or ceiling count
+/// as in the band (the front file keeps about 16 digits).
+const BAND_SLACK: f64 = 1e-6;
 
 /// The side profile's chart: distance along the path against altitude.
 type ProfileChart<'a, DB> = ChartContext<
@@ -181,7 +200,12 @@ fn profile<DB: DrawingBackend>(
     root.fill(&WHITE)?;
     let p = &s.front.problem;
     let sol = &s.front.solutions[s.picked];
-    let ProfileData { ground, at, lowest } = profile_data(s);
+    let ProfileData {
+        ground,
+        at,
+        lowest,
+        highest,
+    } = profile_data(s);
     let alt: Vec<(f64, f64)> = at
         .iter()
         .zip(&sol.waypoints)
@@ -191,7 +215,8 @@ fn profile<DB: DrawingBackend>(
     let (g_min, top) = profile_heights(p.altitude_max, &ground, &alt);
     let mut chart = profile_chart(s, root, length, (g_min, top))?;
     draw_band_and_ground(&mut chart, s, ground, g_min)?;
-    draw_path_altitude(&mut chart, alt, lowest)?;
+    draw_path_altitude(&mut chart, alt)?;
+    draw_extremes(&mut chart, (p.altitude_min, p.altitude_max), lowest, highest)?;
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
@@ -281,12 +306,10 @@ fn draw_band_and_ground<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The path's altitude `alt` at its waypoints, and a cross at its
-/// `lowest` point (distance, altitude, clearance), each with its legend entry.
+/// The path's altitude `alt` at its waypoints, with its legend entry.
 fn draw_path_altitude<DB: DrawingBackend>(
     chart: &mut ProfileChart<'_, DB>,
     alt: Vec<(f64, f64)>,
-    lowest: Option<(f64, f64, f64)>,
 ) -> DrawResult<DB> {
     let blue = RGBColor(20, 60, 230);
     chart
@@ -294,12 +317,42 @@ fn draw_path_altitude<DB: DrawingBackend>(
         .label("path altitude")
         .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], blue.stroke_width(3)));
     chart.draw_series(alt.into_iter().map(|c| Circle::new(c, 4, blue.filled())))?;
-    if let Some((d, z, clearance)) = lowest {
-        let red = RGBColor(210, 30, 30);
+    Ok(())
+}
+
+/// A cross at the path's `lowest` point above ground (distance, altitude,
+/// height above ground), red in the altitude band `(floor, ceiling)` and
+/// [`OUT_OF_BAND_COLOUR`] with "below the band" under its floor; and one
+/// at its `highest` point when that is above the ceiling. Each has its
+/// legend entry.
+fn draw_extremes<DB: DrawingBackend>(
+    chart: &mut ProfileChart<'_, DB>,
+    (floor, ceiling): (f64, f64),
+    lowest: Option<(f64, f64, f64)>,
+    highest: Option<(f64, f64, f64)>,
+) -> DrawResult<DB> {
+    let mut mark = |(d, z): (f64, f64), colour: RGBColor, label: String| {
         chart
-            .draw_series([Cross::new((d, z), 7, red.stroke_width(3))])?
-            .label(format!("lowest point: {clearance:.1} m above ground"))
-            .legend(move |(x, y)| Cross::new((x + 8, y), 5, red.stroke_width(2)));
+            .draw_series([Cross::new((d, z), 7, colour.stroke_width(3))])
+            .map(|series| {
+                series
+                    .label(label)
+                    .legend(move |(x, y)| Cross::new((x + 8, y), 5, colour.stroke_width(2)));
+            })
+    };
+    if let Some((d, z, agl)) = lowest {
+        if agl < floor - BAND_SLACK {
+            let label = format!("lowest point: {agl:.1} m above ground, below the band ({floor} m)");
+            mark((d, z), OUT_OF_BAND_COLOUR, label)?;
+        } else {
+            mark((d, z), RGBColor(210, 30, 30), format!("lowest point: {agl:.1} m above ground"))?;
+        }
+    }
+    if let Some((d, z, agl)) = highest
+        && agl > ceiling + BAND_SLACK
+    {
+        let label = format!("highest point: {agl:.1} m above ground, above the band ({ceiling} m)");
+        mark((d, z), OUT_OF_BAND_COLOUR, label)?;
     }
     Ok(())
 }
@@ -356,8 +409,11 @@ fn pareto<DB: DrawingBackend>(
             continue;
         }
         let ((xl, xh), (yl, yh)) = (range(col), range(row));
+        // Room on the right for half the last x tick label, which is
+        // centred on its tick and may sit at the axis' end.
         let mut chart = ChartBuilder::on(panel)
             .margin(6)
+            .margin_right(PARETO_RIGHT_MARGIN)
             .x_label_area_size(28)
             .y_label_area_size(48)
             .build_cartesian_2d(padded(xl, xh), padded(yl, yh))?;

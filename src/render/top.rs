@@ -2,6 +2,7 @@
 //! zones with their danger zones, every Pareto path thin and the picked one
 //! bold, start and goal, and a colour bar.
 
+use super::spans::{self, Coverage, PixelGrid, ZonePixel};
 use super::{DrawResult, FLAT_SHADE, Scene, TOP_MARGINS, height_range, rgb, terrain_rgb};
 use crate::problem::Terrain;
 use crate::zones::Zone;
@@ -92,7 +93,7 @@ pub(super) fn top_view<DB: DrawingBackend>(
     let mut chart = top_chart(s, &map_area)?;
     let (lo, hi) = height_range(s.terrain);
     draw_terrain_cells(s, &mut chart, cell, (lo, hi))?;
-    draw_threats(s, &mut chart)?;
+    draw_threats(s, &mut chart, cell)?;
     draw_zones(s, &mut chart, cell)?;
     draw_paths(s, &mut chart)?;
     draw_start_and_goal(s, &mut chart)?;
@@ -190,97 +191,111 @@ fn draw_terrain_cells<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Each threat's danger zone and collision core; the first one labels both
-/// in the legend.
-fn draw_threats<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) -> DrawResult<DB> {
+/// Each threat's danger zone and collision core, and the legend entries
+/// of both. In a PNG (`cell` 1) the danger zones are filled as one layer,
+/// then their outlines, then the cores ([`spans`]), so the work is the
+/// rows each disk spans, never the map per threat; an SVG holds one
+/// polygon per disk.
+fn draw_threats<DB: DrawingBackend>(
+    s: &Scene,
+    chart: &mut TopChart<DB>,
+    cell: u32,
+) -> DrawResult<DB> {
     let p = &s.front.problem;
-    let danger = RGBColor(255, 150, 0);
-    for (k, t) in p.threats.iter().enumerate() {
-        let zone = circle(s, t.x, t.y, t.radius + p.uav_size + p.danger_distance);
-        chart.draw_series([Polygon::new(zone.clone(), danger.mix(0.25))])?;
-        let series = chart.draw_series([PathElement::new(zone, danger.stroke_width(1))])?;
-        if k == 0 {
-            series.label("danger zone").legend(move |(x, y)| {
-                Rectangle::new([(x, y - 5), (x + 16, y + 5)], danger.mix(0.4).filled())
-            });
-        }
-        let core =
-            chart.draw_series([Polygon::new(circle(s, t.x, t.y, t.radius), RED.mix(0.55))])?;
-        if k == 0 {
-            core.label("threat").legend(|(x, y)| {
-                Rectangle::new([(x, y - 5), (x + 16, y + 5)], RED.mix(0.6).filled())
-            });
-        }
+    if p.threats.is_empty() {
+        return Ok(());
     }
-    Ok(())
+    let danger = RGBColor(255, 150, 0);
+    let none = std::iter::empty::<Circle<(f64, f64), i32>>;
+    chart
+        .draw_series(none())?
+        .label("danger zone")
+        .legend(move |(x, y)| {
+            Rectangle::new([(x, y - 5), (x + 16, y + 5)], danger.mix(0.4).filled())
+        });
+    chart
+        .draw_series(none())?
+        .label("threat")
+        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], RED.mix(0.6).filled()));
+    let reach = p.uav_size + p.danger_distance;
+    if cell > 1 {
+        for t in &p.threats {
+            let zone = circle(s, t.x, t.y, t.radius + reach);
+            chart.draw_series([Polygon::new(zone.clone(), danger.mix(0.25))])?;
+            chart.draw_series([PathElement::new(zone, danger.stroke_width(1))])?;
+            chart.draw_series([Polygon::new(circle(s, t.x, t.y, t.radius), RED.mix(0.55))])?;
+        }
+        return Ok(());
+    }
+    let grid = pixel_grid(s, chart);
+    let area = chart.plotting_area().strip_coord_spec();
+    let (mut zones, mut cores) = (Coverage::new(grid), Coverage::new(grid));
+    for t in &p.threats {
+        zones.add_disk(t.x, s.vy(t.y), t.radius + reach);
+        cores.add_disk(t.x, s.vy(t.y), t.radius);
+    }
+    spans::paint(&area, &zones.runs(), danger, 0.25)?;
+    for t in &p.threats {
+        let zone = circle(s, t.x, t.y, t.radius + reach);
+        chart.draw_series([PathElement::new(zone, danger.stroke_width(1))])?;
+    }
+    spans::paint(&area, &cores.runs(), RED, 0.55)
+}
+
+/// The plot area's pixels, mapped as the chart maps them.
+fn pixel_grid<DB: DrawingBackend>(s: &Scene, chart: &TopChart<DB>) -> PixelGrid {
+    let [[x0, x1], _] = s.front.problem.map;
+    PixelGrid::new(
+        chart.plotting_area().dim_in_pixel(),
+        (x0, x1),
+        plotted_y_range(s),
+    )
 }
 
 /// Each no-fly zone filled (its holes left open) with its danger band, the
 /// ground where a segment would pay in F2 (gap under `D + S`), and its
-/// rings outlined. The fill is drawn in square cells, each coloured by the
-/// zone's gap at its centre ([`Zone::gap`]), so holes and the band's
-/// rounded corners come out as F2 sees them. Only the cells in the zone's
-/// box grown by the band are looked at; cells are at least 4 pixels (the
-/// terrain's `cell` if larger), coarser for a zone of many vertices so one
-/// zone costs at most [`ZONE_FILL_BUDGET`] vertex visits, and a zone too
-/// large even for 64-pixel cells is outlined only.
+/// rings outlined. The fill and the band are rasterised row by row
+/// ([`spans::zone_rows`]): a pixel is filled when its centre is, the
+/// band's edge is the exact rounded offset of the rings, and every pixel
+/// is blended once. In an SVG the rows are 2 pixels high.
 fn draw_zones<DB: DrawingBackend>(
     s: &Scene,
     chart: &mut TopChart<DB>,
     cell: u32,
 ) -> DrawResult<DB> {
     let p = &s.front.problem;
-    let [[x0, x1], _] = p.map;
-    let (ya, yb) = plotted_y_range(s);
-    let (pw, ph) = chart.plotting_area().dim_in_pixel();
     let band = p.uav_size + p.danger_distance;
     let (purple, danger) = (RGBColor(120, 40, 160), RGBColor(255, 150, 0));
+    let full = pixel_grid(s, chart);
+    // An SVG samples every other row and draws each 2 pixels high.
+    let step = if cell > 1 { 2 } else { 1 };
+    let area = chart.plotting_area().strip_coord_spec();
     for (k, zone) in p.zones.iter().enumerate() {
-        let b = zone.bbox();
-        let (lo_y, hi_y) = (s.vy(b.y[0] - band), s.vy(b.y[1] + band));
-        let (lo_y, hi_y) = (lo_y.min(hi_y), lo_y.max(hi_y));
-        let vertices = zone.vertices() as f64;
-        let mut size = cell.max(4);
-        loop {
-            let (nx, ny) = (pw.div_ceil(size).max(1), ph.div_ceil(size).max(1));
-            let (dx, dy) = ((x1 - x0) / f64::from(nx), (yb - ya) / f64::from(ny));
-            // The cells (i, j) of this grid that the grown box covers.
-            let span = |lo: f64, hi: f64, origin: f64, step: f64, n: u32| {
-                let first = ((lo - origin) / step).floor().clamp(0.0, f64::from(n));
-                let last = ((hi - origin) / step).ceil().clamp(0.0, f64::from(n));
-                (first as u32, last as u32)
-            };
-            let (i0, i1) = span(b.x[0] - band, b.x[1] + band, x0, dx, nx);
-            let (j0, j1) = span(lo_y, hi_y, ya, dy, ny);
-            let count = f64::from(i1.saturating_sub(i0)) * f64::from(j1.saturating_sub(j0));
-            if count * vertices > ZONE_FILL_BUDGET {
-                if size >= 64 {
-                    break;
-                }
-                size *= 2;
-                continue;
+        let rows = match zone {
+            Zone::Circle { x, y, radius } => {
+                spans::circle_rows(&full, (*x, s.vy(*y), *radius), band)
             }
-            let mut cells = Vec::new();
-            for j in j0..j1 {
-                for i in i0..i1 {
-                    let (ax, ay) = (x0 + f64::from(i) * dx, ya + f64::from(j) * dy);
-                    let (cx, cy) = (ax + dx / 2.0, s.vy(ay + dy / 2.0));
-                    let g = zone.gap([cx, cy, 0.0], [cx, cy, 0.0]);
-                    let colour = if g == 0.0 {
-                        purple.mix(0.45)
-                    } else if g < band {
-                        danger.mix(0.25)
-                    } else {
-                        continue;
-                    };
-                    cells.push(Rectangle::new(
-                        [(ax, ay), (ax + dx, ay + dy)],
-                        colour.filled(),
-                    ));
-                }
+            Zone::Polygon { rings } => {
+                let rings: Vec<Vec<[f64; 2]>> = rings
+                    .iter()
+                    .map(|r| r.iter().map(|v| [v[0], s.vy(v[1])]).collect())
+                    .collect();
+                spans::zone_rows(&full, &rings, band)
             }
-            chart.draw_series(cells)?;
-            break;
+        };
+        let rows: Vec<_> = rows.into_iter().filter(|r| r.0 % step == 0).collect();
+        for (what, colour, alpha) in [
+            (ZonePixel::Inside, purple, 0.45),
+            (ZonePixel::Band, danger, 0.25),
+        ] {
+            for (j, i0, i1, _) in spans::zone_runs(&rows, what) {
+                let (j, i0, i1) = (j as i32, i0 as i32, i1 as i32);
+                // A filled rectangle's far corner is exclusive.
+                area.draw(&Rectangle::new(
+                    [(i0, j), (i1 + 1, j + step as i32)],
+                    colour.mix(alpha).filled(),
+                ))?;
+            }
         }
         let rings: Vec<Vec<(f64, f64)>> = match zone {
             Zone::Circle { x, y, radius } => vec![circle(s, *x, *y, *radius)],
@@ -300,9 +315,6 @@ fn draw_zones<DB: DrawingBackend>(
     }
     Ok(())
 }
-
-/// Most vertex visits one zone's fill in the top view may take.
-const ZONE_FILL_BUDGET: f64 = 2e7;
 
 /// Every Pareto path thin and grey, then the picked one bold with its
 /// waypoints.
@@ -359,12 +371,26 @@ fn draw_start_and_goal<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) 
     Ok(())
 }
 
-/// The colour bar of terrain height `lo..hi` beside the map.
+/// The colour bar of terrain height `lo..hi` beside the map; flat ground
+/// has one height, shown as one swatch labelled with it.
 fn draw_colour_bar<DB: DrawingBackend>(
     s: &Scene,
     bar_area: &DrawingArea<DB, Shift>,
     (lo, hi): (f64, f64),
 ) -> DrawResult<DB> {
+    if let Terrain::Flat(h) = s.terrain {
+        let (x, y) = (10, TOP_MARGINS.2 as i32 + 10);
+        let swatch = [(x, y), (x + 22, y + 22)];
+        bar_area.draw(&Rectangle::new(
+            swatch,
+            rgb(terrain_rgb(FLAT_SHADE), 1.0).filled(),
+        ))?;
+        bar_area.draw(&Rectangle::new(swatch, BLACK.stroke_width(1)))?;
+        let label = ("sans-serif", 12).into_font().color(&BLACK);
+        bar_area.draw_text("terrain height (m)", &label, (x, y + 32))?;
+        bar_area.draw_text(&format!("flat ground, {h} m"), &label, (x, y + 50))?;
+        return Ok(());
+    }
     let mut bar = ChartBuilder::on(bar_area)
         .margin_top(TOP_MARGINS.2 + 10)
         .margin_bottom(TOP_MARGINS.3)

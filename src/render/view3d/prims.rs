@@ -273,12 +273,42 @@ fn ring_of_circle(x: f64, y: f64, r: f64, sides: usize) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Most pixels the translucent walls of all threats (and, apart, of all
+/// zones) may fill: about 20 layers over the whole picture.
+pub const WALL_FILL_BUDGET: f64 = 2e7;
+
+/// Move `prims` into `out`; past [`WALL_FILL_BUDGET`] pixels of fill in
+/// all, their walls are left unfilled (their outlines stay), so a crowd of
+/// large cylinders costs its outlines, not its area many times over.
+fn bounded_fill(mut prims: Vec<Prim>, out: &mut Vec<Prim>) {
+    let area: f64 = prims
+        .iter()
+        .map(|p| match &p.shape {
+            Shape::Polygon(pts, _) => {
+                let twice: i64 = pts
+                    .iter()
+                    .zip(pts.iter().cycle().skip(1))
+                    .map(|(a, b)| i64::from(a.0) * i64::from(b.1) - i64::from(b.0) * i64::from(a.1))
+                    .sum();
+                twice.unsigned_abs() as f64 / 2.0
+            }
+            _ => 0.0,
+        })
+        .sum();
+    if area > WALL_FILL_BUDGET {
+        prims.retain(|p| !matches!(p.shape, Shape::Polygon(..)));
+    }
+    out.append(&mut prims);
+}
+
 pub(super) fn threat_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
     let p = &s.front.problem;
     let sides = cylinder_sides(p.threats.len());
+    let mut walls = Vec::new();
     for t in &p.threats {
-        prism(l, &ring_of_circle(t.x, t.y, t.radius, sides), THREAT, out);
+        prism(l, &ring_of_circle(t.x, t.y, t.radius, sides), THREAT, &mut walls);
     }
+    bounded_fill(walls, out);
 }
 
 /// Most zone wall edges in all; rings with more vertices are thinned.
@@ -289,6 +319,9 @@ pub(super) fn zone_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
     let sides = cylinder_sides(zones.len());
     let vertices: usize = zones.iter().map(|z| z.vertices()).sum();
     let stride = vertices.div_ceil(ZONE_EDGE_BUDGET).max(1);
+    let mut walls = Vec::new();
+    let out_all = out;
+    let out = &mut walls;
     for zone in zones {
         match zone {
             Zone::Circle { x, y, radius } => {
@@ -308,6 +341,7 @@ pub(super) fn zone_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
             }
         }
     }
+    bounded_fill(walls, out_all);
 }
 
 /// The point a fraction `t` of the way from `a` to `b`.
