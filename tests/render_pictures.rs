@@ -64,8 +64,10 @@ fn top_view(dir: &Path, front: &Value, name: &str) -> Image {
     Image::read(&dir.join(pics).join("field-top.png"))
 }
 
-/// The plot area of a flat-ground top view: the box of the pixels of its
-/// most common colour (the ground), and that colour.
+/// The plot area of a flat-ground top view: the ground's extent (its most
+/// common colour) along the middle row and along a column just inside the
+/// left edge, and that colour. (The colour bar's swatch has the ground's
+/// colour too, but lies above the middle row.)
 fn plot_area(img: &Image) -> ((usize, usize, usize, usize), [u8; 3]) {
     let mut counts = std::collections::HashMap::new();
     for y in 0..img.h {
@@ -74,15 +76,10 @@ fn plot_area(img: &Image) -> ((usize, usize, usize, usize), [u8; 3]) {
         }
     }
     let ground = *counts.iter().max_by_key(|e| e.1).unwrap().0;
-    let (mut x0, mut x1, mut y0, mut y1) = (usize::MAX, 0, usize::MAX, 0);
-    for y in 0..img.h {
-        for x in 0..img.w {
-            if img.at(x, y) == ground {
-                (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-            }
-        }
-    }
-    ((x0, x1, y0, y1), ground)
+    let row: Vec<usize> = (0..img.w).filter(|&x| img.at(x, img.h / 2) == ground).collect();
+    let (x0, x1) = (row[0], row[row.len() - 1]);
+    let col: Vec<usize> = (0..img.h).filter(|&y| img.at(x0 + 3, y) == ground).collect();
+    ((x0, x1, col[0], col[col.len() - 1]), ground)
 }
 
 /// One blend of `src` at `alpha` over `dst`, as the PNG backend does it
@@ -129,10 +126,11 @@ fn threats_are_filled_as_their_disks_with_overlaps_counted() {
         {"x": single.0, "y": single.1, "radius": single.2},
     ]);
     let img = top_view(dir, &front, "four.json");
-    // Pixels more than `slack` metres (1.5 pixels) from any circle must be
+    // Pixels more than `slack` metres (2.5 pixels: the outline is a
+    // 72-gon stroked on whole pixels) from any circle must be
     // the colour of n successive blends, within 3 levels: the danger zone
     // (orange 0.25) n times, then the core (red 0.55) n times.
-    let slack = 1.5 * 100.0 / (area.1 - area.0) as f64;
+    let slack = 2.5 * 100.0 / (area.1 - area.0) as f64;
     let expected = |n: usize, core: bool| {
         let mut c = ground;
         for _ in 0..n {
@@ -143,7 +141,7 @@ fn threats_are_filled_as_their_disks_with_overlaps_counted() {
         }
         c
     };
-    let (mut checked, mut wrong) = (0, 0);
+    let (mut checked, mut wrong) = (0, Vec::new());
     for j in area.2..=area.3 {
         for i in area.0..=area.1 {
             let (x, y) = frame_of(area, i, j);
@@ -169,12 +167,12 @@ fn threats_are_filled_as_their_disks_with_overlaps_counted() {
             checked += 1;
             let want = class.unwrap_or(ground);
             if !near(img.at(i, j), want, 3) {
-                wrong += 1;
+                wrong.push((i, j, img.at(i, j), want));
             }
         }
     }
     assert!(checked > 60_000, "{checked} pixels checked");
-    assert_eq!(wrong, 0, "{wrong} of {checked} pixels off");
+    assert!(wrong.is_empty(), "{} of {checked} pixels off, e.g. {:?}", wrong.len(), &wrong[..wrong.len().min(5)]);
 }
 
 #[test]
@@ -182,12 +180,13 @@ fn ten_thousand_map_sized_threats_saturate_the_map_red() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let mut front = field_front(dir);
-    // Radius 150 from anywhere on a 100 m map covers all of it, 10,000 times.
+    // Radius 100 (the largest the front allows: the map's size) around
+    // each point of a 1 m lattice over the 100 m map: every point of the
+    // map lies within 100 m of thousands of them.
     let threats: Vec<Value> = (0..10_000)
-        .map(|k| json!({"x": f64::from(k % 100), "y": f64::from(k / 100), "radius": 150.0}))
+        .map(|k| json!({"x": f64::from(k % 100), "y": f64::from(k / 100), "radius": 100.0}))
         .collect();
     front["problem"]["threats"] = Value::Array(threats);
-    front["problem"]["threats"][0] = json!({"x": 50.0, "y": 50.0, "radius": 150.0});
     let mut bare = front.clone();
     bare["problem"]["threats"] = json!([]);
     let base = top_view(dir, &bare, "bare.json");
@@ -230,7 +229,7 @@ fn zones_and_their_bands_are_filled_smooth_and_even() {
     let p = &front["problem"];
     let band = p["uav_size"].as_f64().unwrap() + p["danger_distance"].as_f64().unwrap();
     // In the map's middle, away from the legend's corner.
-    let (cx, cy, r) = (50.0, 25.0, 7.0);
+    let (cx, cy, r) = (50.0, 20.0, 7.0);
     let (a, b) = (42.0, 62.0);
     front["problem"]["zones"] = json!([
         {"kind": "circle", "x": cx, "y": cy, "radius": r},
@@ -239,10 +238,10 @@ fn zones_and_their_bands_are_filled_smooth_and_even() {
     let img = top_view(dir, &front, "zones.json");
     let inside = blend(ground, PURPLE, 0.45);
     let in_band = blend(ground, ORANGE, 0.25);
-    // Away from every edge (2 pixels, for the outline's 2 px stroke and the
-    // pixel grid), each pixel is exactly one blend: no staircase past the
-    // true rounded offset, no line blended twice.
-    let slack = 2.5 * 100.0 / (area.1 - area.0) as f64;
+    // Away from every edge (3 pixels, for the outline's 2 px stroke of a
+    // 72-gon and the pixel grid), each pixel is exactly one blend: no
+    // staircase past the true rounded offset, no line blended twice.
+    let slack = 3.0 * 100.0 / (area.1 - area.0) as f64;
     let (mut checked, mut wrong) = (0, Vec::new());
     for j in area.2..=area.3 {
         for i in area.0..=area.1 {
@@ -415,5 +414,5 @@ fn a_front_away_from_its_dem_names_the_paths_and_data_dir() {
     }
     assert_eq!(std::fs::read_dir(&away).unwrap().count(), 1, "no picture");
     ok(&nmopso(&away, &["render", "f.json", "--quiet", "--data-dir", "../dems"]));
-    assert!(away.join("island-top.png").exists());
+    assert!(away.join("christmas-1-top.png").exists());
 }

@@ -80,7 +80,8 @@ pub(super) struct Coverage {
 }
 
 /// Coverage past this count blends as fully opaque to within 1/256 for
-/// the alphas drawn (0.25 and above), so counts are capped there.
+/// the alphas drawn (0.25 and above, 0.75^24 < 1/256), so counts are
+/// capped there and a capped pixel is painted opaque.
 const COUNT_CAP: i32 = 24;
 
 impl Coverage {
@@ -150,7 +151,12 @@ pub(super) fn paint<DB: DrawingBackend>(
     alpha: f64,
 ) -> super::DrawResult<DB> {
     for &(j, i0, i1, n) in runs {
-        let a = 1.0 - (1.0 - alpha).powi(n);
+        // At the cap what is left of the colour below is under 1/256.
+        let a = if n >= COUNT_CAP {
+            1.0
+        } else {
+            1.0 - (1.0 - alpha).powi(n)
+        };
         let (j, i0, i1) = (j as i32, i0 as i32, i1 as i32);
         // A filled rectangle's far corner is exclusive.
         area.draw(&Rectangle::new([(i0, j), (i1 + 1, j + 1)], colour.mix(a).filled()))?;
