@@ -16,8 +16,17 @@ fn field_front(dir: &Path) -> Value {
     ok(&nmopso(
         dir,
         &[
-            "plan", "field", "--particles", "10", "--iterations", "5", "--seed", "1", "--quiet",
-            "--out", "plain.json",
+            "plan",
+            "field",
+            "--particles",
+            "10",
+            "--iterations",
+            "5",
+            "--seed",
+            "1",
+            "--quiet",
+            "--out",
+            "plain.json",
         ],
     ));
     let mut front: Value =
@@ -60,7 +69,10 @@ impl Image {
 fn top_view(dir: &Path, front: &Value, name: &str) -> Image {
     std::fs::write(dir.join(name), front.to_string()).unwrap();
     let pics = format!("{name}.pics");
-    ok(&nmopso(dir, &["render", name, "--out-dir", &pics, "--quiet"]));
+    ok(&nmopso(
+        dir,
+        &["render", name, "--out-dir", &pics, "--quiet"],
+    ));
     Image::read(&dir.join(pics).join("field-top.png"))
 }
 
@@ -76,9 +88,13 @@ fn plot_area(img: &Image) -> ((usize, usize, usize, usize), [u8; 3]) {
         }
     }
     let ground = *counts.iter().max_by_key(|e| e.1).unwrap().0;
-    let row: Vec<usize> = (0..img.w).filter(|&x| img.at(x, img.h / 2) == ground).collect();
+    let row: Vec<usize> = (0..img.w)
+        .filter(|&x| img.at(x, img.h / 2) == ground)
+        .collect();
     let (x0, x1) = (row[0], row[row.len() - 1]);
-    let col: Vec<usize> = (0..img.h).filter(|&y| img.at(x0 + 3, y) == ground).collect();
+    let col: Vec<usize> = (0..img.h)
+        .filter(|&y| img.at(x0 + 3, y) == ground)
+        .collect();
     ((x0, x1, col[0], col[col.len() - 1]), ground)
 }
 
@@ -172,7 +188,12 @@ fn threats_are_filled_as_their_disks_with_overlaps_counted() {
         }
     }
     assert!(checked > 60_000, "{checked} pixels checked");
-    assert!(wrong.is_empty(), "{} of {checked} pixels off, e.g. {:?}", wrong.len(), &wrong[..wrong.len().min(5)]);
+    assert!(
+        wrong.is_empty(),
+        "{} of {checked} pixels off, e.g. {:?}",
+        wrong.len(),
+        &wrong[..wrong.len().min(5)]
+    );
 }
 
 #[test]
@@ -203,7 +224,10 @@ fn ten_thousand_map_sized_threats_saturate_the_map_red() {
             }
         }
     }
-    assert!(red * 100 >= bare_px * 95, "{red} of {bare_px} bare pixels pure red");
+    assert!(
+        red * 100 >= bare_px * 95,
+        "{red} of {bare_px} bare pixels pure red"
+    );
 }
 
 /// Distance from `(x, y)` to the axis-aligned square `[a, b]^2`'s boundary
@@ -274,7 +298,12 @@ fn zones_and_their_bands_are_filled_smooth_and_even() {
         }
     }
     assert!(checked > 60_000, "{checked} pixels checked");
-    assert!(wrong.is_empty(), "{} pixels off, e.g. {:?}", wrong.len(), &wrong[..wrong.len().min(5)]);
+    assert!(
+        wrong.is_empty(),
+        "{} pixels off, e.g. {:?}",
+        wrong.len(),
+        &wrong[..wrong.len().min(5)]
+    );
 }
 
 /// The text of every `<text>` element of an SVG.
@@ -310,9 +339,18 @@ fn pareto_tick_labels_stay_inside_the_image() {
     for scenario in ["field", "christmas-3"] {
         ok(&nmopso(
             dir,
-            &["plan", scenario, "--quiet", "--out", &format!("{scenario}.json")],
+            &[
+                "plan",
+                scenario,
+                "--quiet",
+                "--out",
+                &format!("{scenario}.json"),
+            ],
         ));
-        ok(&nmopso(dir, &["render", &format!("{scenario}.json"), "--quiet"]));
+        ok(&nmopso(
+            dir,
+            &["render", &format!("{scenario}.json"), "--quiet"],
+        ));
         let img = Image::read(&dir.join(format!("{scenario}-pareto.png")));
         // Nothing is drawn in the outer 3 pixels: a label cut by the
         // image's edge would touch them.
@@ -335,7 +373,10 @@ fn profile_flags_points_outside_the_altitude_band() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     // christmas-3 checks the band at the nodes only, so segments may leave it.
-    ok(&nmopso(dir, &["plan", "christmas-3", "--quiet", "--out", "c3.json"]));
+    ok(&nmopso(
+        dir,
+        &["plan", "christmas-3", "--quiet", "--out", "c3.json"],
+    ));
     let front: Value =
         serde_json::from_slice(&std::fs::read(dir.join("c3.json")).unwrap()).unwrap();
     let (lo, hi) = (
@@ -353,7 +394,16 @@ fn profile_flags_points_outside_the_altitude_band() {
         let out = format!("p{k}");
         ok(&nmopso(
             dir,
-            &["render", "c3.json", "--svg", "--quiet", "--out-dir", &out, "--pick", &format!("index:{k}")],
+            &[
+                "render",
+                "c3.json",
+                "--svg",
+                "--quiet",
+                "--out-dir",
+                &out,
+                "--pick",
+                &format!("index:{k}"),
+            ],
         ));
         std::fs::read_to_string(dir.join(out).join("christmas-3-profile.svg")).unwrap()
     };
@@ -390,8 +440,15 @@ fn a_front_away_from_its_dem_names_the_paths_and_data_dir() {
     ok(&nmopso(
         dir,
         &[
-            "plan", "dems/island.json", "--particles", "10", "--iterations", "3", "--quiet",
-            "--out", "dems/island.front.json",
+            "plan",
+            "dems/island.json",
+            "--particles",
+            "10",
+            "--iterations",
+            "3",
+            "--quiet",
+            "--out",
+            "dems/island.front.json",
         ],
     ));
     let away = dir.join("away");
@@ -413,6 +470,9 @@ fn a_front_away_from_its_dem_names_the_paths_and_data_dir() {
         assert!(err.contains(needle), "{needle} in {err}");
     }
     assert_eq!(std::fs::read_dir(&away).unwrap().count(), 1, "no picture");
-    ok(&nmopso(&away, &["render", "f.json", "--quiet", "--data-dir", "../dems"]));
+    ok(&nmopso(
+        &away,
+        &["render", "f.json", "--quiet", "--data-dir", "../dems"],
+    ));
     assert!(away.join("christmas-1-top.png").exists());
 }

@@ -216,7 +216,12 @@ fn profile<DB: DrawingBackend>(
     let mut chart = profile_chart(s, root, length, (g_min, top))?;
     draw_band_and_ground(&mut chart, s, ground, g_min)?;
     draw_path_altitude(&mut chart, alt)?;
-    draw_extremes(&mut chart, (p.altitude_min, p.altitude_max), lowest, highest)?;
+    draw_extremes(
+        &mut chart,
+        (p.altitude_min, p.altitude_max),
+        lowest,
+        highest,
+    )?;
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
@@ -342,10 +347,15 @@ fn draw_extremes<DB: DrawingBackend>(
     };
     if let Some((d, z, agl)) = lowest {
         if agl < floor - BAND_SLACK {
-            let label = format!("lowest point: {agl:.1} m above ground, below the band ({floor} m)");
+            let label =
+                format!("lowest point: {agl:.1} m above ground, below the band ({floor} m)");
             mark((d, z), OUT_OF_BAND_COLOUR, label)?;
         } else {
-            mark((d, z), RGBColor(210, 30, 30), format!("lowest point: {agl:.1} m above ground"))?;
+            mark(
+                (d, z),
+                RGBColor(210, 30, 30),
+                format!("lowest point: {agl:.1} m above ground"),
+            )?;
         }
     }
     if let Some((d, z, agl)) = highest

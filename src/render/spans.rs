@@ -58,7 +58,7 @@ impl PixelGrid {
         let first = lo.ceil().max(0.0);
         let last = hi.floor().min(n as f64 - 1.0);
         (first.is_finite() && last.is_finite() && first <= last)
-            .then(|| (first as usize, last as usize))
+            .then_some((first as usize, last as usize))
     }
 
     /// The columns whose centres lie in plotted `[a, b]`.
@@ -100,7 +100,7 @@ impl Coverage {
 
     /// Cover the disk of plotted radius `r` around plotted `(cx, cy)`.
     pub fn add_disk(&mut self, cx: f64, cy: f64, r: f64) {
-        if !(r >= 0.0) {
+        if r.is_nan() || r < 0.0 {
             return;
         }
         let Some((j0, j1)) = self.grid.rows(cy - r, cy + r) else {
@@ -159,7 +159,10 @@ pub(super) fn paint<DB: DrawingBackend>(
         };
         let (j, i0, i1) = (j as i32, i0 as i32, i1 as i32);
         // A filled rectangle's far corner is exclusive.
-        area.draw(&Rectangle::new([(i0, j), (i1 + 1, j + 1)], colour.mix(a).filled()))?;
+        area.draw(&Rectangle::new(
+            [(i0, j), (i1 + 1, j + 1)],
+            colour.mix(a).filled(),
+        ))?;
     }
     Ok(())
 }
@@ -274,7 +277,8 @@ pub(super) fn zone_rows(
         };
         if band > 0.0 {
             for e in rings.iter().flat_map(|ring| ring.windows(2)) {
-                if (e[0][1].min(e[1][1]) - band) <= y && y <= e[0][1].max(e[1][1]) + band
+                if (e[0][1].min(e[1][1]) - band) <= y
+                    && y <= e[0][1].max(e[1][1]) + band
                     && let Some((a, b)) = capsule_cut(e[0], e[1], band, y)
                 {
                     mark(a, b, ZonePixel::Band);
@@ -353,9 +357,15 @@ mod tests {
     fn capsule_cut_of_a_horizontal_segment() {
         // Segment (0,0)-(10,0), radius 2: at y = 0 the cut is -2..12; at
         // y = 2 exactly 0..10 widened by the end disks' zero half-width.
-        assert_eq!(capsule_cut([0.0, 0.0], [10.0, 0.0], 2.0, 0.0), Some((-2.0, 12.0)));
+        assert_eq!(
+            capsule_cut([0.0, 0.0], [10.0, 0.0], 2.0, 0.0),
+            Some((-2.0, 12.0))
+        );
         let (a, b) = capsule_cut([0.0, 0.0], [10.0, 0.0], 2.0, 2.0).unwrap();
-        assert!((a - 0.0).abs() < 1e-12 && (b - 10.0).abs() < 1e-12, "{a} {b}");
+        assert!(
+            (a - 0.0).abs() < 1e-12 && (b - 10.0).abs() < 1e-12,
+            "{a} {b}"
+        );
         assert_eq!(capsule_cut([0.0, 0.0], [10.0, 0.0], 2.0, 2.5), None);
     }
 
@@ -365,7 +375,10 @@ mod tests {
         // distance 1 from the line y = x are x = 5 +- sqrt(2).
         let (a, b) = capsule_cut([0.0, 0.0], [10.0, 10.0], 1.0, 5.0).unwrap();
         let s = 2f64.sqrt();
-        assert!((a - (5.0 - s)).abs() < 1e-12 && (b - (5.0 + s)).abs() < 1e-12, "{a} {b}");
+        assert!(
+            (a - (5.0 - s)).abs() < 1e-12 && (b - (5.0 + s)).abs() < 1e-12,
+            "{a} {b}"
+        );
     }
 
     #[test]

@@ -306,7 +306,12 @@ pub(super) fn threat_prims(s: &Scene, l: &Layout, out: &mut Vec<Prim>) {
     let sides = cylinder_sides(p.threats.len());
     let mut walls = Vec::new();
     for t in &p.threats {
-        prism(l, &ring_of_circle(t.x, t.y, t.radius, sides), THREAT, &mut walls);
+        prism(
+            l,
+            &ring_of_circle(t.x, t.y, t.radius, sides),
+            THREAT,
+            &mut walls,
+        );
     }
     bounded_fill(walls, out);
 }
