@@ -272,10 +272,10 @@ fn draw_zones<DB: DrawingBackend>(
     let area = chart.plotting_area().strip_coord_spec();
     for (k, zone) in p.zones.iter().enumerate() {
         let rows = match zone {
-            Zone::Circle { x, y, radius } => {
+            Zone::Circle { x, y, radius, .. } => {
                 spans::circle_rows(&full, (*x, s.vy(*y), *radius), band)
             }
-            Zone::Polygon { rings } => {
+            Zone::Polygon { rings, .. } => {
                 let rings: Vec<Vec<[f64; 2]>> = rings
                     .iter()
                     .map(|r| r.iter().map(|v| [v[0], s.vy(v[1])]).collect())
