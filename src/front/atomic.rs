@@ -220,7 +220,7 @@ fn running(pid: u32) -> bool {
         // `PID (COMM) STATE ...`; COMM may hold spaces and parentheses.
         Ok(stat) => stat
             .rsplit_once(')')
-            .is_none_or(|(_, rest)| rest.trim_start().chars().next() != Some('Z')),
+            .is_none_or(|(_, rest)| !rest.trim_start().starts_with('Z')),
         Err(_) => Path::new(&format!("/proc/{pid}")).exists(),
     }
 }
