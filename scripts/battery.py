@@ -138,7 +138,7 @@ CASES = [
         run("N export g.json --mission m.plan", d))[2],
      lambda c, e, t, d: one_line(c, e, 2) and not os.path.exists(os.path.join(d, "m.plan"))),
     ("sweep 1..1000 in 1000 steps", lambda d: (json.dump(
-        {"scenarios": ["field"], "algorithms": ["nmopso"], "seeds": {"from": 1, "to": 1},
+        {"scenarios": ["field"], "algorithms": ["nmopso"], "seeds": 1,
          "params": {"particles": [5], "iterations": {"from": 1, "to": 1000, "steps": 1000}}},
         open(os.path.join(d, "s.json"), "w")), run("N sweep s.json --out r.jsonl --shard 0/1000", d))[1],
      lambda c, e, t, d: c == 0),
@@ -149,7 +149,7 @@ CASES = [
         "N4 plan field --particles 1000 --nodes 10000 --iterations 1 --out o.json", d),
      lambda c, e, t, d: c in (0, 2, 3) and t < 20),
     ("kill -9 render --svg, then render", lambda d: (
-        front(d), run(f"{BIN} render f.json --svg --quiet & sleep 0.3; kill -9 $!; wait; "
+        front(d), run(f"{BIN} render f.json --svg --quiet & sleep 0.08; kill -9 $!; wait; "
                       f"ls -a; {BIN} render f.json --quiet", d))[1],
      lambda c, e, t, d: c == 0 and temporaries(d) == []),
 ]
