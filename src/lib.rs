@@ -32,6 +32,7 @@ pub mod render;
 pub mod run;
 pub mod scenario;
 pub mod seeds;
+pub mod simulate;
 pub mod sweep;
 pub mod terrain;
 pub mod types;

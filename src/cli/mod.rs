@@ -8,6 +8,7 @@ pub mod evaluate;
 pub mod outputs;
 pub mod progress;
 pub mod scenarios;
+pub mod simulate;
 pub mod sweep;
 
 use args::{ParamArgs, PickArg, names};
@@ -67,6 +68,9 @@ pub enum Command {
     /// Score paths (waypoints, or decision vectors of either encoding) from
     /// a JSON list under the scenario's F1..F4 and print them as JSON.
     Evaluate(evaluate::EvaluateArgs),
+    /// Fly a front file's path as an ArduPilot Copter would (a kinematic
+    /// model) and check the flown trajectory against the ground, threats and zones.
+    Simulate(simulate::SimulateArgs),
 }
 
 #[derive(Debug, Args)]
@@ -127,6 +131,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Compare(args) => compare::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Evaluate(args) => evaluate::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
     }
 }
 
