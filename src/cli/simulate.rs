@@ -143,13 +143,20 @@ fn summary(r: &Report) -> Vec<String> {
         Some(false) => "the planned path leaves it",
         None => "the front file does not say whether the planned path keeps it",
     };
-    let flown = if r.flown_in_band { "the flown one keeps it" } else { "the flown one leaves it" };
+    let flown = if r.flown_in_band {
+        "the flown one keeps it"
+    } else {
+        "the flown one leaves it"
+    };
     out.push(format!(
         "altitude band {}..{} m above ground: {planned}, {flown} (flown {:.1}..{:.1} m)",
         r.band[0], r.band[1], r.min_clearance.value, r.max_agl.value
     ));
     if let Some(w) = r.min_threat_gap {
-        out.push(format!("closest threat edge {:.1} m away at t {:.1} s", w.value, w.t));
+        out.push(format!(
+            "closest threat edge {:.1} m away at t {:.1} s",
+            w.value, w.t
+        ));
     }
     if let Some(w) = r.first_in_zone {
         out.push(format!(

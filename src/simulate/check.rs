@@ -18,7 +18,11 @@ pub struct Worst {
 
 impl Worst {
     fn none(value: f64) -> Worst {
-        Worst { value, t: 0.0, at: [0.0; 3] }
+        Worst {
+            value,
+            t: 0.0,
+            at: [0.0; 3],
+        }
     }
 
     fn json(&self) -> Value {
@@ -79,7 +83,11 @@ fn at_time(pieces: &[Piece], start: &[f64], k: &mut usize, t: f64) -> ([f64; 3],
         *k += 1;
     }
     let p = &pieces[*k];
-    let f = if p.duration > 0.0 { ((t - start[*k]) / p.duration).clamp(0.0, 1.0) } else { 1.0 };
+    let f = if p.duration > 0.0 {
+        ((t - start[*k]) / p.duration).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
     (super::lerp(p.a, p.b, f), p.phase)
 }
 
@@ -104,7 +112,14 @@ struct Scan {
 }
 
 /// Check one sample at `t`, metres `m`, frame `f`.
-fn scan_sample(scan: &mut Scan, front: &FrontFile, terrain: &Terrain, axes: Axes, plan: &[[f64; 3]], sample: (f64, [f64; 3], Phase)) {
+fn scan_sample(
+    scan: &mut Scan,
+    front: &FrontFile,
+    terrain: &Terrain,
+    axes: Axes,
+    plan: &[[f64; 3]],
+    sample: (f64, [f64; 3], Phase),
+) {
     let (t, m, phase) = sample;
     let f = axes.to_frame(m);
     let here = |value| Worst { value, t, at: f };
@@ -119,7 +134,10 @@ fn scan_sample(scan: &mut Scan, front: &FrontFile, terrain: &Terrain, axes: Axes
         }
         scan.out_of_band |= agl < p.altitude_min || agl > p.altitude_max;
     }
-    let cross = plan.windows(2).map(|s| to_segment(m, s[0], s[1])).fold(f64::INFINITY, f64::min);
+    let cross = plan
+        .windows(2)
+        .map(|s| to_segment(m, s[0], s[1]))
+        .fold(f64::INFINITY, f64::min);
     if cross > scan.cross.value {
         scan.cross = here(cross);
     }
@@ -137,7 +155,15 @@ fn scan_sample(scan: &mut Scan, front: &FrontFile, terrain: &Terrain, axes: Axes
 }
 
 /// Sample `pieces` and check every sample.
-pub(super) fn report(front: &FrontFile, index: usize, terrain: &Terrain, model: &Model, axes: Axes, plan: &[[f64; 3]], pieces: &[Piece]) -> Report {
+pub(super) fn report(
+    front: &FrontFile,
+    index: usize,
+    terrain: &Terrain,
+    model: &Model,
+    axes: Axes,
+    plan: &[[f64; 3]],
+    pieces: &[Piece],
+) -> Report {
     let mut start = Vec::with_capacity(pieces.len());
     let mut total = 0.0;
     let mut phase_s = [0.0; 3];

@@ -91,7 +91,12 @@ impl Model {
         ];
         for (flag, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::field("command line", flag, v, "must be a number > 0"));
+                return Err(Error::field(
+                    "command line",
+                    flag,
+                    v,
+                    "must be a number > 0",
+                ));
             }
         }
         let at_least_zero = [
@@ -102,11 +107,21 @@ impl Model {
         ];
         for (flag, v) in at_least_zero {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(Error::field("command line", flag, v, "must be a number >= 0"));
+                return Err(Error::field(
+                    "command line",
+                    flag,
+                    v,
+                    "must be a number >= 0",
+                ));
             }
         }
         if self.rate > 1000.0 {
-            return Err(Error::field("command line", "--rate", self.rate, "must be at most 1000 samples a second"));
+            return Err(Error::field(
+                "command line",
+                "--rate",
+                self.rate,
+                "must be at most 1000 samples a second",
+            ));
         }
         let [e, n] = self.wind;
         if !(e.is_finite() && n.is_finite()) || e.hypot(n) >= self.speed {
@@ -114,7 +129,10 @@ impl Model {
                 "command line",
                 "--wind",
                 format!("{e},{n}"),
-                format!("must be finite and slower than the airspeed --speed {} m/s", self.speed),
+                format!(
+                    "must be finite and slower than the airspeed --speed {} m/s",
+                    self.speed
+                ),
             ));
         }
         Ok(())
@@ -210,7 +228,10 @@ fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
 pub fn cruise_vertices(points: &[[f64; 3]], radius: f64) -> Vec<[f64; 3]> {
     let mut pts: Vec<[f64; 3]> = Vec::with_capacity(points.len());
     for &p in points {
-        if pts.last().is_none_or(|&q| horizontal(q, p).hypot(p[2] - q[2]) > 1e-3) {
+        if pts
+            .last()
+            .is_none_or(|&q| horizontal(q, p).hypot(p[2] - q[2]) > 1e-3)
+        {
             pts.push(p);
         }
     }
@@ -238,20 +259,45 @@ pub fn cruise_vertices(points: &[[f64; 3]], radius: f64) -> Vec<[f64; 3]> {
 pub fn fly(points: &[[f64; 3]], model: &Model) -> Result<Vec<Piece>> {
     let n = points.len();
     if n < 3 {
-        return Err(Error::field("front", "waypoints", n, "a path needs at least one waypoint"));
+        return Err(Error::field(
+            "front",
+            "waypoints",
+            n,
+            "a path needs at least one waypoint",
+        ));
     }
     let wind = model.wind[0].hypot(model.wind[1]);
     let mut pieces = Vec::new();
     let (ground0, first) = (points[0], points[1]);
-    let takeoff_rate = if first[2] >= ground0[2] { model.speed_up } else { model.speed_dn };
-    vertical(&mut pieces, [ground0, first], takeoff_rate, Phase::Takeoff, wind);
+    let takeoff_rate = if first[2] >= ground0[2] {
+        model.speed_up
+    } else {
+        model.speed_dn
+    };
+    vertical(
+        &mut pieces,
+        [ground0, first],
+        takeoff_rate,
+        Phase::Takeoff,
+        wind,
+    );
     for pair in cruise_vertices(&points[1..n - 1], model.radius).windows(2) {
         pieces.push(leg(pair[0], pair[1], model));
     }
     let (last, ground_n) = (points[n - 2], points[n - 1]);
-    let low = [last[0], last[1], (ground_n[2] + model.land_alt_low).min(last[2])];
+    let low = [
+        last[0],
+        last[1],
+        (ground_n[2] + model.land_alt_low).min(last[2]),
+    ];
     vertical(&mut pieces, [last, low], model.speed_dn, Phase::Land, wind);
-    vertical(&mut pieces, [low, ground_n], model.land_speed, Phase::Land, wind);
+    vertical(
+        &mut pieces,
+        [low, ground_n],
+        model.land_speed,
+        Phase::Land,
+        wind,
+    );
     Ok(pieces)
 }
 
@@ -259,7 +305,13 @@ pub fn fly(points: &[[f64; 3]], model: &Model) -> Result<Vec<Piece>> {
 fn vertical(pieces: &mut Vec<Piece>, [a, b]: [[f64; 3]; 2], rate: f64, phase: Phase, wind: f64) {
     let dz = (b[2] - a[2]).abs();
     if dz > 0.0 {
-        pieces.push(Piece { a, b, duration: dz / rate, phase, airspeed: wind });
+        pieces.push(Piece {
+            a,
+            b,
+            duration: dz / rate,
+            phase,
+            airspeed: wind,
+        });
     }
 }
 
@@ -268,11 +320,21 @@ fn vertical(pieces: &mut Vec<Piece>, [a, b]: [[f64; 3]; 2], rate: f64, phase: Ph
 fn leg(a: [f64; 3], b: [f64; 3], model: &Model) -> Piece {
     let h = horizontal(a, b);
     let dz = b[2] - a[2];
-    let limit = if dz >= 0.0 { model.speed_up } else { model.speed_dn };
+    let limit = if dz >= 0.0 {
+        model.speed_up
+    } else {
+        model.speed_dn
+    };
     if h < 1e-9 {
         let wind = model.wind[0].hypot(model.wind[1]);
         let duration = dz.abs() / limit;
-        return Piece { a, b, duration, phase: Phase::Cruise, airspeed: wind };
+        return Piece {
+            a,
+            b,
+            duration,
+            phase: Phase::Cruise,
+            airspeed: wind,
+        };
     }
     let u = [(b[0] - a[0]) / h, (b[1] - a[1]) / h];
     let [we, wn] = model.wind;
@@ -284,7 +346,13 @@ fn leg(a: [f64; 3], b: [f64; 3], model: &Model) -> Piece {
         ground = ground.min(limit * h / dz.abs());
     }
     let air = (ground * u[0] - we).hypot(ground * u[1] - wn);
-    Piece { a, b, duration: h / ground, phase: Phase::Cruise, airspeed: air }
+    Piece {
+        a,
+        b,
+        duration: h / ground,
+        phase: Phase::Cruise,
+        airspeed: air,
+    }
 }
 
 /// Energy of the flight, Wh: power over time plus m g of every climb.
@@ -297,12 +365,18 @@ pub fn energy_wh(pieces: &[Piece], model: &Model) -> f64 {
 }
 
 /// Simulate solution `index` of `front` over `terrain`.
-pub fn simulate(front: &FrontFile, index: usize, terrain: &Terrain, model: &Model) -> Result<Report> {
+pub fn simulate(
+    front: &FrontFile,
+    index: usize,
+    terrain: &Terrain,
+    model: &Model,
+) -> Result<Report> {
     model.check()?;
     let s = &front.solutions[index];
     let axes = Axes::of(front);
     let plan = planned(&s.waypoints, &s.agl, axes);
     let pieces = fly(&plan, model)?;
-    Ok(check::report(front, index, terrain, model, axes, &plan, &pieces))
+    Ok(check::report(
+        front, index, terrain, model, axes, &plan, &pieces,
+    ))
 }
-
