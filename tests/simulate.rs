@@ -218,6 +218,8 @@ fn bad_input_is_one_line_and_exit_2() {
         (vec!["--wind", "12,0"], "--wind"),
         (vec!["--wind", "4"], "--wind"),
         (vec!["--vehicle", "fixed-wing"], "not implemented yet"),
+        // 100 000 s at 1000 Hz: more samples than a simulation takes.
+        (vec!["--speed", "0.001", "--rate", "1000"], "--rate"),
     ] {
         let mut all = vec!["simulate", front, "--json", "bad.json"];
         all.extend_from_slice(&args);

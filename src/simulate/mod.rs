@@ -28,6 +28,9 @@ use crate::problem::Terrain;
 use crate::types::Frame;
 use crate::{Error, Result};
 
+/// Most samples one simulation takes.
+pub const MAX_SAMPLES: f64 = 1e7;
+
 /// Standard gravity, m/s².
 pub const G: f64 = 9.80665;
 
@@ -376,6 +379,17 @@ pub fn simulate(
     let axes = Axes::of(front);
     let plan = planned(&s.waypoints, &s.agl, axes);
     let pieces = fly(&plan, model)?;
+    let total: f64 = pieces.iter().map(|p| p.duration).sum();
+    if !(total * model.rate <= MAX_SAMPLES) {
+        return Err(Error::field(
+            "command line",
+            "--rate",
+            model.rate,
+            format!(
+                "the flight takes {total:.0} s, more than {MAX_SAMPLES} samples at this rate; give a lower --rate"
+            ),
+        ));
+    }
     Ok(check::report(
         front, index, terrain, model, axes, &plan, &pieces,
     ))
