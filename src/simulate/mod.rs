@@ -380,7 +380,8 @@ pub fn simulate(
     let plan = planned(&s.waypoints, &s.agl, axes);
     let pieces = fly(&plan, model)?;
     let total: f64 = pieces.iter().map(|p| p.duration).sum();
-    if !(total * model.rate <= MAX_SAMPLES) {
+    let samples = total * model.rate;
+    if samples.is_nan() || samples > MAX_SAMPLES {
         return Err(Error::field(
             "command line",
             "--rate",
