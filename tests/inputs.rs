@@ -185,13 +185,18 @@ fn endless_stdin_is_refused_at_its_cap() {
     one_error_line(code, &err, 2, &["error: -: cannot read", "256 MiB"]);
 }
 
-/// A copy of `christmas-geo` in `dir` whose zones are `zones`.
-fn geo_with_zones(dir: &Path, zones: &str) {
+/// A copy of `christmas-geo` in `dir`, as `geo.json`, changed by `edit`.
+fn geo_copy(dir: &Path, edit: impl FnOnce(&mut serde_json::Value)) {
     let text = std::fs::read_to_string(Path::new(SCENARIOS).join("christmas-geo.json"))
         .expect("christmas-geo");
     let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
-    v["no_fly"] = zones.into();
+    edit(&mut v);
     std::fs::write(dir.join("geo.json"), v.to_string()).expect("write");
+}
+
+/// A copy of `christmas-geo` in `dir` whose zones are `zones`.
+fn geo_with_zones(dir: &Path, zones: &str) {
+    geo_copy(dir, |v| v["no_fly"] = zones.into());
 }
 
 #[test]
@@ -221,12 +226,10 @@ fn a_fifo_zone_file_is_refused_without_blocking() {
 
 /// A copy of `christmas-geo` in `dir` whose DEM is the file `dem` there.
 fn geo_with_dem(dir: &Path, dem: &str) {
-    let text = std::fs::read_to_string(Path::new(SCENARIOS).join("christmas-geo.json"))
-        .expect("christmas-geo");
-    let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
-    v["terrain"]["dem"] = dir.join(dem).to_string_lossy().as_ref().into();
-    v.as_object_mut().expect("object").remove("no_fly");
-    std::fs::write(dir.join("geo.json"), v.to_string()).expect("write");
+    geo_copy(dir, |v| {
+        v["terrain"]["dem"] = dir.join(dem).to_string_lossy().as_ref().into();
+        v.as_object_mut().expect("object").remove("no_fly");
+    });
 }
 
 #[test]
