@@ -692,7 +692,7 @@ pub fn geojson(front: &FrontFile, picked: usize, origin: &str) -> Result<Value> 
             "max_agl": s.max_agl,
             "agl": s.agl,
         });
-        for (key, v) in crate::objective::keys().zip(s.objectives) {
+        for (key, v) in crate::objective::keys(s.objectives.len()).zip(&s.objectives) {
             properties[key.to_lowercase()] = json!(v);
         }
         features.push(json!({

@@ -7,14 +7,23 @@
 //! serialise ([`front_metrics`], [`FrontMetrics`]). This module only measures
 //! fronts; the optimiser's own archive grid lives elsewhere.
 
-use crate::types::{OBJECTIVES, Objectives};
+use crate::types::MAX_OBJECTIVES;
 use serde::{Deserialize, Serialize};
 
 /// Number of hypergrid divisions `M` per objective used for `s_d` in reports.
 pub const SD_DIVISIONS: usize = 7;
 
-/// Reference point of the hypervolume for the four normalised objectives.
-pub const HV_REFERENCE: Objectives = [1.0; OBJECTIVES];
+/// Reference point of the hypervolume for the normalised objectives: 1 in
+/// each; the first `m` for a set of `m` ([`hv_reference`]).
+pub const HV_REFERENCE: [f64; MAX_OBJECTIVES] = [1.0; MAX_OBJECTIVES];
+
+/// The hypervolume's reference point for `points`: [`HV_REFERENCE`] in as
+/// many objectives as they have (none for no points, whose hypervolume is 0).
+pub fn hv_reference<P: AsRef<[f64]>>(points: &[P]) -> &'static [f64] {
+    &HV_REFERENCE[..points
+        .first()
+        .map_or(0, |p| p.as_ref().len().min(MAX_OBJECTIVES))]
+}
 
 /// Summary of one objective over a front.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -377,7 +386,7 @@ mod tests {
     fn hv_empty_is_zero() {
         let none: Vec<Vec<f64>> = Vec::new();
         assert_eq!(hypervolume(&none, &[1.0, 1.0]), 0.0);
-        assert_eq!(hypervolume(&none, &HV_REFERENCE), 0.0);
+        assert_eq!(hypervolume(&none, &HV_REFERENCE[..4]), 0.0);
         // Empty reference (d = 0): nothing to measure.
         assert_eq!(hypervolume(&[[0.5]], &[]), 0.0);
     }
@@ -424,7 +433,7 @@ mod tests {
     fn hv_four_dimensions() {
         // 0.5^4 = 0.0625.
         let single = [[0.5; 4]];
-        assert!(close(hypervolume(&single, &HV_REFERENCE), 0.0625));
+        assert!(close(hypervolume(&single, &HV_REFERENCE[..4]), 0.0625));
 
         let a = vec![0.1, 0.5, 0.6, 0.2];
         let b = vec![0.4, 0.3, 0.2, 0.5];
@@ -433,7 +442,7 @@ mod tests {
         // a∩b from (0.4, 0.5, 0.6, 0.5): 0.6*0.5*0.4*0.5 = 0.06;
         // union 0.144 + 0.168 - 0.06 = 0.252.
         let two = vec![a.clone(), b.clone()];
-        assert!(close(hypervolume(&two, &HV_REFERENCE), 0.252));
+        assert!(close(hypervolume(&two, &HV_REFERENCE[..4]), 0.252));
 
         // Adding c: |c| = 0.3*0.3*0.9*0.1 = 0.0081,
         // a∩c from (0.7,0.7,0.6,0.9): 0.3*0.3*0.4*0.1 = 0.0036,
@@ -441,7 +450,7 @@ mod tests {
         // a∩b∩c from (0.7,0.7,0.6,0.9): 0.0036;
         // 0.144 + 0.168 + 0.0081 - 0.06 - 0.0036 - 0.0072 + 0.0036 = 0.2529.
         let three = vec![a.clone(), b.clone(), c.clone()];
-        assert!(close(hypervolume(&three, &HV_REFERENCE), 0.2529));
+        assert!(close(hypervolume(&three, &HV_REFERENCE[..4]), 0.2529));
 
         // A point dominated by a, a duplicate of b, and points outside the
         // reference (beyond, on it, NaN, infinite, wrong length) leave
@@ -459,7 +468,7 @@ mod tests {
             vec![0.0, f64::NEG_INFINITY, 0.0, 0.0],
             vec![0.0, 0.0, 0.0],
         ];
-        assert!(close(hypervolume(&more, &HV_REFERENCE), 0.2529));
+        assert!(close(hypervolume(&more, &HV_REFERENCE[..4]), 0.2529));
     }
 
     #[test]
@@ -588,13 +597,13 @@ mod tests {
                 w.iter().map(|x| x / s).collect()
             })
             .collect();
-        let v = hypervolume(&pts, &HV_REFERENCE);
-        let expected = hv_by_prefix_minima(&pts, &HV_REFERENCE);
+        let v = hypervolume(&pts, &HV_REFERENCE[..4]);
+        let expected = hv_by_prefix_minima(&pts, &HV_REFERENCE[..4]);
         assert!((v - expected).abs() < 1e-10, "{v} vs {expected}");
         assert!(v > 0.0 && v < 1.0);
         pts.extend((0..150).map(|_| (0..4).map(|_| rng.random::<f64>()).collect()));
-        let v = hypervolume(&pts, &HV_REFERENCE);
-        let expected = hv_by_prefix_minima(&pts, &HV_REFERENCE);
+        let v = hypervolume(&pts, &HV_REFERENCE[..4]);
+        let expected = hv_by_prefix_minima(&pts, &HV_REFERENCE[..4]);
         assert!((v - expected).abs() < 1e-10, "{v} vs {expected}");
     }
 
@@ -752,7 +761,7 @@ mod tests {
     #[test]
     fn front_metrics_empty() {
         let none: Vec<Vec<f64>> = Vec::new();
-        let m = front_metrics(&none, SD_DIVISIONS, &HV_REFERENCE);
+        let m = front_metrics(&none, SD_DIVISIONS, &HV_REFERENCE[..4]);
         assert_eq!(
             m,
             FrontMetrics {

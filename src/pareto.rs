@@ -2,13 +2,14 @@
 //! hypergrid of eq. (GridLocation), roulette selection over its cells, and the
 //! bounded repository of non-dominated solutions with crowding-driven deletion.
 
-use crate::types::{OBJECTIVES, Objectives};
+use crate::types::{MAX_OBJECTIVES, Objectives};
 use rand::Rng;
 
 /// Whether every objective is finite.
 #[inline]
 pub fn feasible(f: &Objectives) -> bool {
-    f.iter().all(|v| v.is_finite())
+    // Over every slot (the unused ones hold 0): a loop of fixed length.
+    f.slots().iter().all(|v| v.is_finite())
 }
 
 /// The weighted sum F = F1 + F2 + F3 + F4 (all weights 1, paper eq. (F));
@@ -16,7 +17,8 @@ pub fn feasible(f: &Objectives) -> bool {
 #[inline]
 pub fn weighted_sum(f: &Objectives) -> f64 {
     if feasible(f) {
-        f.iter().sum()
+        // The unused slots add 0, which changes no sum of values >= 0.
+        f.slots().iter().sum()
     } else {
         f64::INFINITY
     }
@@ -26,7 +28,8 @@ pub fn weighted_sum(f: &Objectives) -> f64 {
 #[inline]
 pub fn dominates(a: &Objectives, b: &Objectives) -> bool {
     let mut better = false;
-    for (x, y) in a.iter().zip(b) {
+    // Over every slot, a loop of fixed length: the unused ones are 0 in both.
+    for (x, y) in a.slots().iter().zip(b.slots()) {
         if !x.is_finite() || x > y {
             return false;
         }
@@ -38,11 +41,14 @@ pub fn dominates(a: &Objectives, b: &Objectives) -> bool {
 /// The adaptive hypergrid over a set of objective vectors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
-    lower: Objectives,
-    upper: Objectives,
+    // Over every slot of the objective vectors (the unused ones are 0 in
+    // all, so their extent is 0 and their coordinate 0: the cells are those
+    // of the set's own objectives).
+    lower: [f64; MAX_OBJECTIVES],
+    upper: [f64; MAX_OBJECTIVES],
     /// The members' minimum and maximum per objective (for the exact form).
-    min: Objectives,
-    max: Objectives,
+    min: [f64; MAX_OBJECTIVES],
+    max: [f64; MAX_OBJECTIVES],
     divisions: usize,
     exact: bool,
 }
@@ -53,18 +59,18 @@ pub type Cell = u64;
 impl Grid {
     /// `G_L = min - eps`, `G_U = max + eps`, `eps = (max - min) / (2 (M - 1))`.
     pub fn new<'a>(costs: impl IntoIterator<Item = &'a Objectives>, divisions: usize) -> Grid {
-        let mut min = [f64::INFINITY; OBJECTIVES];
-        let mut max = [f64::NEG_INFINITY; OBJECTIVES];
+        let mut min = [f64::INFINITY; MAX_OBJECTIVES];
+        let mut max = [f64::NEG_INFINITY; MAX_OBJECTIVES];
         for c in costs {
-            for i in 0..OBJECTIVES {
-                min[i] = min[i].min(c[i]);
-                max[i] = max[i].max(c[i]);
+            for i in 0..MAX_OBJECTIVES {
+                min[i] = min[i].min(c.slots()[i]);
+                max[i] = max[i].max(c.slots()[i]);
             }
         }
-        let mut lower = [0.0; OBJECTIVES];
-        let mut upper = [0.0; OBJECTIVES];
+        let mut lower = [0.0; MAX_OBJECTIVES];
+        let mut upper = [0.0; MAX_OBJECTIVES];
         let m1 = divisions.saturating_sub(1).max(1) as f64;
-        for i in 0..OBJECTIVES {
+        for i in 0..MAX_OBJECTIVES {
             let eps = (max[i] - min[i]) / (2.0 * m1);
             lower[i] = min[i] - eps;
             upper[i] = max[i] + eps;
@@ -92,8 +98,9 @@ impl Grid {
 
     /// Per-objective coordinates `c_i = round(M (F_i - G_L) / (G_U - G_L))`;
     /// a dimension with `G_U == G_L` (max equal to min) gets 0.
-    pub fn coordinates(&self, f: &Objectives) -> [u64; OBJECTIVES] {
+    pub fn coordinates(&self, f: &Objectives) -> [u64; MAX_OBJECTIVES] {
         let m = self.divisions as f64;
+        let f = f.slots();
         // Each objective's coordinate is computed whatever its extent and
         // then zeroed where it has none: no branch per objective.
         if self.exact {
@@ -419,7 +426,7 @@ mod tests {
                 });
                 Member {
                     position: vec![i as f64],
-                    cost: [f[0], f[1], f[2], 3.0 - f[0] - f[1] - f[2]],
+                    cost: Objectives::from([f[0], f[1], f[2], 3.0 - f[0] - f[1] - f[2]]),
                 }
             })
             .collect()

@@ -1,5 +1,6 @@
 //! Choosing the one Pareto solution that a mission file, a highlighted path
-//! or a side profile shows: `--pick knee|min-f1..min-f4|index:N|weights:a,b,c,d`.
+//! or a side profile shows: `--pick knee|min-f1..min-f5|index:N|weights:a,b,..`
+//! (`min-f5` and a fifth weight for a front that plans the flight time F5).
 //!
 //! Objectives are first normalised over the front, `(F_i - min_i) / (max_i -
 //! min_i)` (0 for an objective that is the same for every member). The knee is
@@ -9,7 +10,6 @@
 
 use crate::front::FrontFile;
 use crate::problem::Objectives;
-use crate::types::OBJECTIVES;
 use crate::{Error, Result};
 use std::fmt;
 use std::str::FromStr;
@@ -30,7 +30,10 @@ impl fmt::Display for Pick {
             Pick::Knee => write!(f, "knee"),
             Pick::Min(i) => write!(f, "min-f{}", i + 1),
             Pick::Index(n) => write!(f, "index:{n}"),
-            Pick::Weights(w) => write!(f, "weights:{},{},{},{}", w[0], w[1], w[2], w[3]),
+            Pick::Weights(w) => {
+                let w: Vec<String> = w.iter().map(f64::to_string).collect();
+                write!(f, "weights:{}", w.join(","))
+            }
         }
     }
 }
@@ -39,10 +42,10 @@ impl FromStr for Pick {
     type Err = String;
 
     fn from_str(s: &str) -> std::result::Result<Pick, String> {
-        let usage = "expected knee, min-f1 .. min-f4, index:N or weights:a,b,c,d";
+        let usage = "expected knee, min-f1 .. min-f5, index:N or weights:a,b,c,d[,e]";
         match s {
             "knee" => return Ok(Pick::Knee),
-            "min-f1" | "min-f2" | "min-f3" | "min-f4" => {
+            "min-f1" | "min-f2" | "min-f3" | "min-f4" | "min-f5" => {
                 return Ok(Pick::Min(usize::from(s.as_bytes()[5] - b'1')));
             }
             _ => {}
@@ -58,10 +61,11 @@ impl FromStr for Pick {
                 .split(',')
                 .map(|v| v.trim().parse::<f64>())
                 .collect::<std::result::Result<_, _>>()
-                .map_err(|_| format!("`{list}` is not four numbers; {usage}"))?;
-            let w: Objectives = w
-                .try_into()
-                .map_err(|_| format!("`{list}` is not four numbers; {usage}"))?;
+                .map_err(|_| format!("`{list}` is not four or five numbers; {usage}"))?;
+            if !(crate::objective::PAPER..=crate::types::MAX_OBJECTIVES).contains(&w.len()) {
+                return Err(format!("`{list}` is not four or five numbers; {usage}"));
+            }
+            let w = Objectives::new(&w);
             if w.iter().any(|v| !v.is_finite() || *v < 0.0) || w.iter().sum::<f64>() <= 0.0 {
                 return Err(format!(
                     "weights `{list}` must be finite, >= 0 and not all 0"
@@ -75,10 +79,11 @@ impl FromStr for Pick {
 
 /// Each member's objectives normalised over the front (see the module doc).
 pub fn normalised(costs: &[Objectives]) -> Vec<Objectives> {
-    let mut lo = [f64::INFINITY; OBJECTIVES];
-    let mut hi = [f64::NEG_INFINITY; OBJECTIVES];
+    let m = costs.first().map_or(0, |c| c.len());
+    let mut lo = Objectives::filled(m, f64::INFINITY);
+    let mut hi = Objectives::filled(m, f64::NEG_INFINITY);
     for c in costs {
-        for i in 0..OBJECTIVES {
+        for i in 0..m {
             lo[i] = lo[i].min(c[i]);
             hi[i] = hi[i].max(c[i]);
         }
@@ -86,14 +91,16 @@ pub fn normalised(costs: &[Objectives]) -> Vec<Objectives> {
     costs
         .iter()
         .map(|c| {
-            std::array::from_fn(|i| {
+            let mut n = *c;
+            for i in 0..m {
                 let span = hi[i] - lo[i];
-                if span > 0.0 {
+                n[i] = if span > 0.0 {
                     (c[i] - lo[i]) / span
                 } else {
                     0.0
-                }
-            })
+                };
+            }
+            n
         })
         .collect()
 }
@@ -120,6 +127,23 @@ impl Pick {
                 "solutions",
                 "[]",
                 "the front is empty",
+            ));
+        }
+        let m = costs[0].len();
+        let fits = match self {
+            Pick::Min(i) => *i < m,
+            Pick::Weights(w) => w.len() == m,
+            _ => true,
+        };
+        if !fits {
+            return Err(Error::field(
+                origin,
+                "--pick",
+                self,
+                format!(
+                    "the front has {m} objectives ({})",
+                    crate::objective::keys(m).collect::<Vec<_>>().join(", ")
+                ),
             ));
         }
         let norm = normalised(costs);

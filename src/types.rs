@@ -17,13 +17,110 @@ pub struct Bounds {
     pub h: [f64; 2],
 }
 
-/// How many objectives every problem has: the length of
-/// [`crate::objective::SET`], which is declared with it.
-pub const OBJECTIVES: usize = 4;
+/// Most objectives a problem may have: the paper's F1..F4 and the flight
+/// time F5 ([`crate::objective::ALL`]).
+pub const MAX_OBJECTIVES: usize = 5;
 
-/// The objective values in the order of [`crate::objective::SET`], all
-/// minimised; `inf` marks an infeasible path.
-pub type Objectives = [f64; OBJECTIVES];
+/// The objective values of a path, all minimised, in the order of its
+/// problem's objective set ([`crate::objective::Set`]); `inf` marks an
+/// infeasible path. It reads as a slice of its `len` values. The slots past
+/// `len` hold 0, so that comparisons over all [`MAX_OBJECTIVES`] slots (a
+/// loop of fixed length, [`Objectives::slots`]) give the same answer as over
+/// the set's own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Objectives {
+    values: [f64; MAX_OBJECTIVES],
+    len: u8,
+}
+
+impl Objectives {
+    /// `len` objectives, each `value`.
+    ///
+    /// # Panics
+    /// If `len` exceeds [`MAX_OBJECTIVES`] (an objective set never does).
+    #[inline]
+    pub fn filled(len: usize, value: f64) -> Objectives {
+        assert!(len <= MAX_OBJECTIVES, "{len} objectives");
+        let mut values = [0.0; MAX_OBJECTIVES];
+        values[..len].fill(value);
+        Objectives {
+            values,
+            len: len as u8,
+        }
+    }
+
+    /// The objectives `values`, in order.
+    ///
+    /// # Panics
+    /// If there are more than [`MAX_OBJECTIVES`].
+    #[inline]
+    pub fn new(values: &[f64]) -> Objectives {
+        let mut f = Objectives::filled(values.len(), 0.0);
+        f.copy_from_slice(values);
+        f
+    }
+
+    /// Every slot, those past the set's own holding 0.
+    #[inline]
+    pub fn slots(&self) -> &[f64; MAX_OBJECTIVES] {
+        &self.values
+    }
+}
+
+impl<const N: usize> From<[f64; N]> for Objectives {
+    #[inline]
+    fn from(values: [f64; N]) -> Objectives {
+        Objectives::new(&values)
+    }
+}
+
+impl std::ops::Deref for Objectives {
+    type Target = [f64];
+    #[inline]
+    fn deref(&self) -> &[f64] {
+        &self.values[..self.len as usize]
+    }
+}
+
+impl std::ops::DerefMut for Objectives {
+    #[inline]
+    fn deref_mut(&mut self) -> &mut [f64] {
+        &mut self.values[..self.len as usize]
+    }
+}
+
+impl<'a> IntoIterator for &'a Objectives {
+    type Item = &'a f64;
+    type IntoIter = std::slice::Iter<'a, f64>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
+impl AsRef<[f64]> for Objectives {
+    fn as_ref(&self) -> &[f64] {
+        self
+    }
+}
+
+impl Serialize for Objectives {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        (**self).serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Objectives {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Objectives, D::Error> {
+        let values = Vec::<f64>::deserialize(d)?;
+        if !(1..=MAX_OBJECTIVES).contains(&values.len()) {
+            return Err(serde::de::Error::invalid_length(
+                values.len(),
+                &"1 to 5 objective values",
+            ));
+        }
+        Ok(Objectives::new(&values))
+    }
+}
 
 /// Coordinate frame of a scenario (SPEC section 1, "Frames").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

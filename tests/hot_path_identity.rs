@@ -25,8 +25,8 @@ use std::path::Path;
 /// The crate's own DEMs.
 const DATA_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data");
 
-fn bits(f: [f64; 4]) -> [u64; 4] {
-    f.map(f64::to_bits)
+fn bits(f: impl AsRef<[f64]>) -> Vec<u64> {
+    f.as_ref().iter().map(|v| v.to_bits()).collect()
 }
 
 /// F2 as first written: every segment-threat pair, no cull.

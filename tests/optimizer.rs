@@ -19,15 +19,15 @@ use rand::Rng;
 
 #[test]
 fn dominance_needs_better_somewhere_and_finite() {
-    let a = [0.1, 0.2, 0.3, 0.4];
-    assert!(dominates(&a, &[0.1, 0.2, 0.3, 0.5]));
+    let a = o([0.1, 0.2, 0.3, 0.4]);
+    assert!(dominates(&a, &o([0.1, 0.2, 0.3, 0.5])));
     assert!(!dominates(&a, &a)); // equal: not better anywhere
-    assert!(!dominates(&a, &[0.0, 0.3, 0.3, 0.4])); // trade-off
-    assert!(dominates(&a, &[f64::INFINITY, 0.2, 0.3, 0.4]));
+    assert!(!dominates(&a, &o([0.0, 0.3, 0.3, 0.4]))); // trade-off
+    assert!(dominates(&a, &o([f64::INFINITY, 0.2, 0.3, 0.4])));
     // An infeasible solution never dominates, even a worse one.
     assert!(!dominates(
-        &[f64::INFINITY, 0.0, 0.0, 0.0],
-        &[f64::INFINITY, 1.0, 1.0, 1.0]
+        &o([f64::INFINITY, 0.0, 0.0, 0.0]),
+        &o([f64::INFINITY, 1.0, 1.0, 1.0])
     ));
 }
 
@@ -36,18 +36,18 @@ fn grid_cells_follow_the_rounding_formula() {
     // M = 7 over F1 in [0, 1]: eps = 1/12, G_L = -1/12, G_U = 13/12, span 7/6.
     // c = round(7 (F + 1/12) / (7/6)) = round(6F + 0.5): 0 -> 1, 0.5 -> 4 (3.5 rounds up), 1 -> 7,
     // 0.3 -> round(2.3) = 2. The other objectives are constant: cell 0.
-    let pts: Vec<Objectives> = [0.0, 0.5, 1.0, 0.3]
+    let pts: Vec<Objectives> = o([0.0, 0.5, 1.0, 0.3])
         .iter()
-        .map(|&f| [f, 0.2, 0.2, 0.2])
+        .map(|&f| o([f, 0.2, 0.2, 0.2]))
         .collect();
     let grid = Grid::new(&pts, 7);
-    assert_eq!(grid.coordinates(&pts[0]), [1, 0, 0, 0]);
-    assert_eq!(grid.coordinates(&pts[1]), [4, 0, 0, 0]);
-    assert_eq!(grid.coordinates(&pts[2]), [7, 0, 0, 0]);
-    assert_eq!(grid.coordinates(&pts[3]), [2, 0, 0, 0]);
+    assert_eq!(grid.coordinates(&pts[0]), [1, 0, 0, 0, 0]);
+    assert_eq!(grid.coordinates(&pts[1]), [4, 0, 0, 0, 0]);
+    assert_eq!(grid.coordinates(&pts[2]), [7, 0, 0, 0, 0]);
+    assert_eq!(grid.coordinates(&pts[3]), [2, 0, 0, 0, 0]);
     // Same coordinates, same cell; different, different.
     assert_ne!(grid.cell(&pts[0]), grid.cell(&pts[1]));
-    assert_eq!(grid.cell(&[0.01, 0.2, 0.2, 0.2]), grid.cell(&pts[0]));
+    assert_eq!(grid.cell(&o([0.01, 0.2, 0.2, 0.2])), grid.cell(&pts[0]));
 }
 
 #[test]
@@ -64,15 +64,15 @@ fn the_exact_grid_puts_min_and_max_in_cells_1_and_m_where_the_spec_form_rounds_d
     let mid = 0.5 * (min + max);
     let pts: Vec<Objectives> = [min, max, mid]
         .iter()
-        .map(|&f| [f, 0.2, 0.2, 0.2])
+        .map(|&f| o([f, 0.2, 0.2, 0.2]))
         .collect();
     let spec = Grid::new(&pts, 7);
-    assert_eq!(spec.coordinates(&pts[0]), [0, 0, 0, 0]);
-    assert_eq!(spec.coordinates(&pts[1]), [6, 0, 0, 0]);
+    assert_eq!(spec.coordinates(&pts[0]), [0, 0, 0, 0, 0]);
+    assert_eq!(spec.coordinates(&pts[1]), [6, 0, 0, 0, 0]);
     let exact = Grid::new(&pts, 7).exact(true);
-    assert_eq!(exact.coordinates(&pts[0]), [1, 0, 0, 0]);
-    assert_eq!(exact.coordinates(&pts[1]), [7, 0, 0, 0]);
-    assert_eq!(exact.coordinates(&pts[2]), [4, 0, 0, 0]);
+    assert_eq!(exact.coordinates(&pts[0]), [1, 0, 0, 0, 0]);
+    assert_eq!(exact.coordinates(&pts[1]), [7, 0, 0, 0, 0]);
+    assert_eq!(exact.coordinates(&pts[2]), [4, 0, 0, 0, 0]);
     // The exact form is metrics::grid_cells's, point for point.
     let cells = nmopso::metrics::grid_cells(&pts, 7);
     for (p, c) in pts.iter().zip(&cells) {
@@ -104,10 +104,10 @@ fn four_member_repository() -> (Repository, [Objectives; 4]) {
     // F1 cells round(6 F1 + 0.5), F2 likewise: a (1, 7), d (7, 1),
     // b = (0.40, 0.60) -> (round 2.9, round 4.1) = (3, 4), c = (0.42, 0.58) -> (3.02, 3.98) = (3, 4).
     let pts = [
-        [0.0, 1.0, 0.5, 0.5],
-        [0.40, 0.60, 0.5, 0.5],
-        [0.42, 0.58, 0.5, 0.5],
-        [1.0, 0.0, 0.5, 0.5],
+        o([0.0, 1.0, 0.5, 0.5]),
+        o([0.40, 0.60, 0.5, 0.5]),
+        o([0.42, 0.58, 0.5, 0.5]),
+        o([1.0, 0.0, 0.5, 0.5]),
     ];
     let positions: Vec<Vec<f64>> = (0..4).map(|i| vec![i as f64]).collect();
     let mut repo = Repository::new(10, 7, 2.0);
@@ -153,8 +153,8 @@ fn leader_selection_favours_sparse_cells() {
 fn repository_keeps_only_feasible_non_dominated_and_no_duplicates() {
     let (mut repo, pts) = four_member_repository();
     let mut rng = stream(1, 2, 0);
-    let dominated = [0.5, 0.7, 0.6, 0.6]; // dominated by b
-    let infeasible = [0.0, 0.0, f64::INFINITY, 0.0];
+    let dominated = o([0.5, 0.7, 0.6, 0.6]); // dominated by b
+    let infeasible = o([0.0, 0.0, f64::INFINITY, 0.0]);
     let duplicate = pts[0];
     let extra: Vec<(Vec<f64>, Objectives)> = vec![
         (vec![10.0], dominated),
@@ -165,7 +165,7 @@ fn repository_keeps_only_feasible_non_dominated_and_no_duplicates() {
     let positions: Vec<f64> = repo.members().iter().map(|m| m.position[0]).collect();
     assert_eq!(positions, vec![0.0, 1.0, 2.0, 3.0]);
     // A newcomer that dominates b and c replaces both.
-    let better = [0.3, 0.5, 0.4, 0.4];
+    let better = o([0.3, 0.5, 0.4, 0.4]);
     repo.update([(&[20.0][..], &better)], 2.0, &mut rng);
     let positions: Vec<f64> = repo.members().iter().map(|m| m.position[0]).collect();
     assert_eq!(positions, vec![0.0, 3.0, 20.0]);
@@ -179,38 +179,38 @@ fn insertion_keeps_the_members_mutually_non_dominated() {
     assert!(insert_non_dominated(
         &mut members,
         &[1.0],
-        &[0.2, 0.8, 0.5, 0.5]
+        &o([0.2, 0.8, 0.5, 0.5])
     ));
     assert!(insert_non_dominated(
         &mut members,
         &[2.0],
-        &[0.8, 0.2, 0.5, 0.5]
+        &o([0.8, 0.2, 0.5, 0.5])
     ));
     // Refused: dominated by 1 (worse F3), equal to 2, infeasible.
     assert!(!insert_non_dominated(
         &mut members,
         &[3.0],
-        &[0.2, 0.8, 0.6, 0.5]
+        &o([0.2, 0.8, 0.6, 0.5])
     ));
     assert!(!insert_non_dominated(
         &mut members,
         &[4.0],
-        &[0.8, 0.2, 0.5, 0.5]
+        &o([0.8, 0.2, 0.5, 0.5])
     ));
     assert!(!insert_non_dominated(
         &mut members,
         &[5.0],
-        &[0.0, 0.0, f64::INFINITY, 0.0]
+        &o([0.0, 0.0, f64::INFINITY, 0.0])
     ));
     assert_eq!(ids(&members), vec![1.0, 2.0]);
     // (0.2, 0.2, 0.5, 0.5) dominates both: it alone remains.
     assert!(insert_non_dominated(
         &mut members,
         &[6.0],
-        &[0.2, 0.2, 0.5, 0.5]
+        &o([0.2, 0.2, 0.5, 0.5])
     ));
     assert_eq!(ids(&members), vec![6.0]);
-    assert_eq!(members[0].cost, [0.2, 0.2, 0.5, 0.5]);
+    assert_eq!(members[0].cost, o([0.2, 0.2, 0.5, 0.5]));
 }
 
 #[test]
@@ -227,7 +227,7 @@ fn repository_size_is_capped() {
             ];
             let s: f64 = v.iter().sum();
             v.iter_mut().for_each(|x| *x /= s);
-            v
+            o(v)
         })
         .collect();
     let positions: Vec<Vec<f64>> = (0..200).map(|i| vec![i as f64]).collect();
@@ -252,12 +252,12 @@ fn mutation_gain_is_tanh_of_delta_over_occupied_cells() {
 
 #[test]
 fn mutation_changes_one_component_and_stays_in_bounds() {
-    let lower = [0.0, -1.0, -1.0, 0.0];
-    let upper = [10.0, 1.0, 1.0, 10.0];
-    let best = [9.0, 0.9, -0.9, 5.0];
+    let lower = o([0.0, -1.0, -1.0, 0.0]);
+    let upper = o([10.0, 1.0, 1.0, 10.0]);
+    let best = o([9.0, 0.9, -0.9, 5.0]);
     let mut rng = stream(5, 0, 0);
     for _ in 0..10_000 {
-        let start = [5.0, 0.0, 0.5, 9.9];
+        let start = o([5.0, 0.0, 0.5, 9.9]);
         let mut x = start;
         mutate(&mut x, &best, &lower, &upper, 1.0, &mut rng);
         let changed = x.iter().zip(&start).filter(|(a, b)| a != b).count();
@@ -446,4 +446,9 @@ fn scenario_files_equal_the_built_ins() {
         let file: Scenario = serde_json::from_str(&text).expect("parses");
         assert_eq!(Some(file), builtin(name), "{path}");
     }
+}
+
+/// Four objective values.
+fn o(v: [f64; 4]) -> nmopso::types::Objectives {
+    v.into()
 }

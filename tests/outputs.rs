@@ -260,11 +260,11 @@ fn pick_parses_every_form_and_rejects_others() {
     assert_eq!("index:7".parse::<Pick>(), Ok(Pick::Index(7)));
     assert_eq!(
         "weights:1,0,0.5,2".parse::<Pick>(),
-        Ok(Pick::Weights([1.0, 0.0, 0.5, 2.0]))
+        Ok(Pick::Weights(o([1.0, 0.0, 0.5, 2.0])))
     );
     for bad in [
         "",
-        "min-f5",
+        "min-f6",
         "index:-1",
         "index:x",
         "weights:1,2,3",
@@ -281,9 +281,9 @@ fn pick_selects_by_hand_worked_examples() {
     // Normalised over the front: F1 spans 0..10, F2 0..1, F3 and F4 constant (0).
     // Knee distances: a sqrt(1 + 0) = 1, b sqrt(1 + 0) = 1 , c sqrt(0.16 + 0.25) = 0.64.
     let costs = [
-        [0.0, 1.0, 0.3, 0.2],  // a
-        [10.0, 0.0, 0.3, 0.2], // b
-        [4.0, 0.5, 0.3, 0.2],  // c
+        o([0.0, 1.0, 0.3, 0.2]),  // a
+        o([10.0, 0.0, 0.3, 0.2]), // b
+        o([4.0, 0.5, 0.3, 0.2]),  // c
     ];
     assert_eq!(Pick::Knee.select(&costs, "t").unwrap(), 2);
     assert_eq!(Pick::Min(0).select(&costs, "t").unwrap(), 0);
@@ -292,14 +292,14 @@ fn pick_selects_by_hand_worked_examples() {
     assert_eq!(Pick::Min(2).select(&costs, "t").unwrap(), 2);
     // weights 1,1: sums a 1, b 1, c 0.9.
     assert_eq!(
-        Pick::Weights([1.0, 1.0, 0.0, 0.0])
+        Pick::Weights(o([1.0, 1.0, 0.0, 0.0]))
             .select(&costs, "t")
             .unwrap(),
         2
     );
     // weights 1,3: a 3, b 1, c 1.9.
     assert_eq!(
-        Pick::Weights([1.0, 3.0, 0.0, 0.0])
+        Pick::Weights(o([1.0, 3.0, 0.0, 0.0]))
             .select(&costs, "t")
             .unwrap(),
         1
@@ -1005,7 +1005,7 @@ fn bad_input_gives_one_line_exit_2_and_no_file() {
         ],
     );
     assert_eq!(out.status.code(), Some(2), "clap rejects a bad --pick");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("four numbers"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("four or five numbers"));
     assert_eq!(
         extra_files(dir, &known),
         Vec::<String>::new(),
@@ -1087,4 +1087,9 @@ fn a_crs_proj4rs_does_not_know_costs_the_latitudes_not_the_plan() {
         &run(dir, &["export", "odd.front.json", "--mission", "o.plan"]),
         &["not georeferenced"],
     );
+}
+
+/// Four objective values.
+fn o(v: [f64; 4]) -> nmopso::types::Objectives {
+    v.into()
 }

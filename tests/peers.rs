@@ -249,7 +249,7 @@ fn committed_pymoo_fronts_score_as_recorded_under_our_objectives_and_hypervolume
                     assert!(!dominates, "{at}: {a:?} dominates {b:?}");
                 }
             }
-            let ours = hypervolume(&points, &HV_REFERENCE);
+            let ours = hypervolume(&points, &HV_REFERENCE[..4]);
             let recorded = run["hypervolume"].as_f64().unwrap();
             assert!(
                 (ours - recorded).abs() <= 1e-12,

@@ -61,7 +61,7 @@ proptest! {
         enc.decode(&vector(&enc, &u), &mut nodes);
         let mut abs = Vec::new();
         let f = problem.evaluate(&nodes, &mut abs);
-        for v in f {
+        for &v in &f {
             prop_assert!(v == f64::INFINITY || (0.0..=1.0).contains(&v), "{f:?}");
         }
         let shuffled = Problem {
@@ -79,10 +79,12 @@ proptest! {
         front in proptest::collection::vec(proptest::array::uniform4(0.0f64..1.2), 0..12),
         extra in proptest::array::uniform4(0.0f64..1.2),
     ) {
-        let before = hypervolume(&front, &HV_REFERENCE);
+        let front: Vec<Objectives> = front.into_iter().map(Objectives::from).collect();
+        let reference = &HV_REFERENCE[..4];
+        let before = hypervolume(&front, reference);
         let mut more: Vec<Objectives> = front.clone();
-        more.push(extra);
-        let after = hypervolume(&more, &HV_REFERENCE);
+        more.push(extra.into());
+        let after = hypervolume(&more, reference);
         prop_assert!(after >= before - 1e-12, "{before} -> {after}");
         prop_assert!((0.0..=1.0 + 1e-12).contains(&after));
     }

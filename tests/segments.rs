@@ -59,7 +59,7 @@ fn flat_with_tall_cell(
     .with_terrain_check(check)
 }
 
-fn evaluate(p: &Problem, node: [f64; 3]) -> [f64; 4] {
+fn evaluate(p: &Problem, node: [f64; 3]) -> nmopso::types::Objectives {
     let mut abs = Vec::new();
     p.evaluate(&[node], &mut abs)
 }

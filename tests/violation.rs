@@ -49,7 +49,7 @@ fn flat(threats: Vec<Threat>, check: TerrainCheck) -> Problem {
 }
 
 /// Objectives and violation of the path through the one interior `node`.
-fn measure(p: &Problem, node: Point) -> ([f64; 4], f64) {
+fn measure(p: &Problem, node: Point) -> (nmopso::types::Objectives, f64) {
     let mut abs = Vec::new();
     let cost = p.evaluate(&[node], &mut abs);
     let v = violation(p, &[node], &abs, &cost);

@@ -156,7 +156,7 @@ fn a_circle_zone_is_the_same_cylinder_as_a_threat() {
         let want = as_threats.evaluate(&nodes, &mut abs);
         for p in [&mixed, &only_zones] {
             let got = p.evaluate(&nodes, &mut abs);
-            assert_eq!(want.map(f64::to_bits), got.map(f64::to_bits), "{nodes:?}");
+            assert_eq!(bits(&want), bits(&got), "{nodes:?}");
         }
         if want[1].is_finite() {
             finite += usize::from(want[1] > 0.0);
@@ -192,7 +192,7 @@ fn no_zones_leave_f2_as_the_threats_alone_give_it() {
             f[1].to_bits()
         );
         let g = empty.evaluate(&nodes, &mut abs);
-        assert_eq!(f.map(f64::to_bits), g.map(f64::to_bits));
+        assert_eq!(bits(&f), bits(&g));
     }
 }
 
@@ -954,4 +954,9 @@ fn a_polygon_of_ten_rings_of_ten_thousand_vertices_validates_and_plans() {
             && err.contains("crosses itself"),
         "{err}"
     );
+}
+
+/// The objectives' bits, to compare them exactly.
+fn bits(f: &[f64]) -> Vec<u64> {
+    f.iter().map(|v| v.to_bits()).collect()
 }

@@ -132,9 +132,33 @@ fn load_problems(args: &CompareArgs, params: &Params) -> Result<(Vec<Problem>, V
                 format!("scenario `{}` is given twice", problem.name),
             ));
         }
+        if let Some(first) = problems.first()
+            && first.objective_count() != problem.objective_count()
+        {
+            return Err(Error::field(
+                "command line",
+                "SCENARIO",
+                name,
+                format!(
+                    "scenario `{}` plans {} objectives and `{}` {}: a comparison's tables need one objective set",
+                    problem.name,
+                    problem.objective_count(),
+                    first.name,
+                    first.objective_count()
+                ),
+            ));
+        }
         problems.push(problem);
     }
     Ok((problems, geos))
+}
+
+/// How many objectives the compared scenarios plan (one set, checked by
+/// [`load_problems`]).
+fn objective_count(problems: &[Problem]) -> usize {
+    problems
+        .first()
+        .map_or(nmopso::objective::PAPER, Problem::objective_count)
 }
 
 /// What a comparison's runs gave: its outcomes and their summaries per
@@ -160,6 +184,7 @@ fn write_tables(args: &CompareArgs, r: &Results) -> Result<()> {
         iterations: c.params.iterations,
         threads: rayon::current_num_threads(),
         seconds: r.seconds,
+        objectives: objective_count(c.problems),
     };
     let (names, per_scenario) = (r.names, r.per_scenario);
     let all: Vec<&Outcome> = r.outcomes.iter().collect();
@@ -170,7 +195,7 @@ fn write_tables(args: &CompareArgs, r: &Results) -> Result<()> {
     )?;
     write_atomic(
         &out.join("compare.csv"),
-        report::csv(names, per_scenario).as_bytes(),
+        report::csv(names, header.objectives, per_scenario).as_bytes(),
     )?;
     write_atomic(
         &out.join("runs.csv"),

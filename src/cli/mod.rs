@@ -276,7 +276,10 @@ pub fn summary(
          {:<12}{:>10}{:>10}{:>10}{:>10}\n",
         params.particles, params.iterations, metrics.size, "objective", "min", "max", "mean", "std"
     );
-    for (name, o) in nmopso::objective::labels().iter().zip(&metrics.objectives) {
+    for (name, o) in nmopso::objective::labels(metrics.objectives.len())
+        .iter()
+        .zip(&metrics.objectives)
+    {
         s += &format!(
             "{name:<12}{:>10.4}{:>10.4}{:>10.4}{:>10.4}\n",
             o.min, o.max, o.mean, o.std

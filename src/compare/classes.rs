@@ -416,6 +416,7 @@ pub fn generate(k: u64, options: &Options) -> Result<Generated> {
 const GRID_UAV: Uav = Uav {
     size: 1.0,
     danger_distance: 10.0,
+    speeds: None,
 };
 
 /// A `rugged` scenario (band, heights and name still to set) and its DEM.
@@ -439,6 +440,7 @@ fn rugged(k: u64, options: &Options) -> Result<Generated> {
             let uav = Uav {
                 size: GRID_UAV.size * CELL,
                 danger_distance: GRID_UAV.danger_distance * CELL,
+                speeds: None,
             };
             (Frame::Map, uav)
         }
@@ -461,6 +463,7 @@ fn rugged(k: u64, options: &Options) -> Result<Generated> {
         no_fly: None,
         nodes: 10,
         terrain_check: TerrainCheck::Nodes,
+        objectives: None,
     };
     Ok(Generated {
         scenario,

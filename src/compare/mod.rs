@@ -17,7 +17,7 @@ pub mod report;
 use crate::front::georeference;
 use crate::front::{FrontFile, check_writable};
 use crate::geo::Geo;
-use crate::metrics::{self, HV_REFERENCE};
+use crate::metrics;
 use crate::optim::{Algorithm, Evaluator, run_algorithm};
 use crate::params::Params;
 use crate::problem::{Objectives, Problem};
@@ -132,7 +132,7 @@ impl Comparison<'_> {
         let mut checkpoints = Vec::with_capacity(CHECKPOINTS + 1);
         let hypervolume = |archive: &[crate::pareto::Member]| {
             let costs: Vec<Objectives> = archive.iter().map(|m| m.cost).collect();
-            metrics::hypervolume(&costs, &HV_REFERENCE)
+            metrics::hypervolume(&costs, metrics::hv_reference(&costs))
         };
         let result = run_algorithm(
             algorithm,

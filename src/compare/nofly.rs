@@ -145,6 +145,7 @@ mod tests {
     const UAV: Uav = Uav {
         size: 30.0,
         danger_distance: 300.0,
+        speeds: None,
     };
 
     fn ends() -> [[f64; 2]; 2] {

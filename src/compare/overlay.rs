@@ -14,7 +14,7 @@ use super::Outcome;
 use super::plot::COLOURS;
 use crate::Result;
 use crate::front::FrontFile;
-use crate::metrics::{HV_REFERENCE, hypervolume};
+use crate::metrics::{hv_reference, hypervolume};
 use crate::optim::Algorithm;
 use crate::problem::{Frame, Problem};
 use std::fmt::Write;
@@ -31,7 +31,7 @@ pub fn chosen_paths(outcomes: &[&Outcome], algorithms: &[Algorithm]) -> Result<V
         let mut runs: Vec<(f64, &Outcome)> = outcomes
             .iter()
             .filter(|o| o.algorithm == a && !o.front.is_empty())
-            .map(|o| (hypervolume(&o.front, &HV_REFERENCE), *o))
+            .map(|o| (hypervolume(&o.front, hv_reference(&o.front)), *o))
             .collect();
         runs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.seed.cmp(&y.1.seed)));
         let path = match runs.get(runs.len().saturating_sub(1) / 2) {

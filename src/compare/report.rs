@@ -8,12 +8,11 @@
 
 use super::ranksum::rank_sum;
 use super::{Algorithm, Budget, CHECKPOINTS, Outcome};
-use crate::metrics::{self, HV_REFERENCE, SD_DIVISIONS};
+use crate::metrics::{self, SD_DIVISIONS};
 use crate::objective;
 use crate::optim::baseline::weighted_sum;
 use crate::pareto::dominates;
 use crate::problem::Objectives;
-use crate::types::OBJECTIVES;
 use std::fmt::Write;
 
 /// Files written into the output directory besides the fronts and pictures.
@@ -28,7 +27,7 @@ pub struct RunMetrics {
     pub igd: f64,
     pub sd: f64,
     /// Per objective: max, min, mean, std over the front (None when empty).
-    pub stats: Option<[[f64; 4]; OBJECTIVES]>,
+    pub stats: Option<Vec<[f64; 4]>>,
     /// The member with the smallest F = F1 + F2 + F3 + F4.
     pub best: Option<Objectives>,
 }
@@ -49,13 +48,10 @@ pub fn non_dominated(points: &[Objectives]) -> Vec<Objectives> {
 }
 
 pub fn run_metrics(front: &[Objectives], reference: &[Objectives]) -> RunMetrics {
-    let m = metrics::front_metrics(front, SD_DIVISIONS, &HV_REFERENCE);
+    let m = metrics::front_metrics(front, SD_DIVISIONS, metrics::hv_reference(front));
     let stats = (!front.is_empty()).then(|| {
-        let mut s = [[0.0; 4]; OBJECTIVES];
-        for (row, o) in s.iter_mut().zip(&m.objectives) {
-            *row = [o.max, o.min, o.mean, o.std];
-        }
-        s
+        let row = |o: &metrics::ObjectiveStats| [o.max, o.min, o.mean, o.std];
+        m.objectives.iter().map(row).collect()
     });
     let best = front
         .iter()
@@ -143,7 +139,7 @@ impl Summary {
     /// Over the feasible runs: statistic `k` (max, min, mean, std) of objective `i`.
     pub fn stat(&self, i: usize, k: usize) -> Vec<f64> {
         self.feasible_metrics()
-            .filter_map(|m| m.stats.map(|s| s[i][k]))
+            .filter_map(|m| m.stats.as_ref().map(|s| s[i][k]))
             .collect()
     }
     /// Over the feasible runs: objective `i` of the best-F member (i = 4 is F).
@@ -261,6 +257,8 @@ pub struct Header<'a> {
     pub iterations: usize,
     pub threads: usize,
     pub seconds: f64,
+    /// How many objectives every scenario plans (one set for all).
+    pub objectives: usize,
 }
 
 fn seeds_text(seeds: &[u64]) -> String {
@@ -428,7 +426,7 @@ fn write_single_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<
         s,
         "## Comparison with single-objective algorithms (the paper's first table)\n"
     );
-    let sum: Vec<&str> = objective::keys().collect();
+    let sum: Vec<&str> = objective::keys(h.objectives).collect();
     let _ = writeln!(
         s,
         "Objectives of each algorithm's best path (for NMOPSO: the member of its front with the \
@@ -445,7 +443,7 @@ fn write_single_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<
     }
     let _ = writeln!(s);
     for (name, sums) in h.scenarios.iter().zip(per_scenario) {
-        for (i, obj) in objective::keys().chain(["F"]).enumerate() {
+        for (i, obj) in objective::keys(h.objectives).chain(["F"]).enumerate() {
             let _ = write!(s, "| {} | {obj} |", if i == 0 { name.as_str() } else { "" });
             for a in &singles {
                 let cell = sums
@@ -478,8 +476,8 @@ fn write_multi_objective_table(s: &mut String, h: &Header, per_scenario: &[Vec<S
         "Per-front max, min, mean and std of each objective, and s_d (M = 7), each averaged over the feasible runs (± std over them).\n"
     );
     let _ = write!(s, "| Scen. | Alg. |");
-    let m = objective::SET.len();
-    for f in objective::keys() {
+    let m = h.objectives;
+    for f in objective::keys(m) {
         for k in ["max", "min", "mean", "std"] {
             let _ = write!(s, " {f} {k} |");
         }
@@ -536,12 +534,12 @@ fn cell(v: f64) -> String {
 }
 
 /// `compare.csv`: one row per (scenario, algorithm), every column of both tables.
-pub fn csv(scenarios: &[String], per_scenario: &[Vec<Summary>]) -> String {
+pub fn csv(scenarios: &[String], objectives: usize, per_scenario: &[Vec<Summary>]) -> String {
     let mut header: Vec<String> = "scenario,algorithm,encoding,population,runs,feasible_runs,front_size_mean,hv_median,hv_mean,hv_std,hv_p_vs_nmopso,igd_mean,igd_std,sd_mean,sd_std"
         .split(',')
         .map(String::from)
         .collect();
-    let keys: Vec<String> = objective::keys().map(str::to_lowercase).collect();
+    let keys: Vec<String> = objective::keys(objectives).map(str::to_lowercase).collect();
     for f in &keys {
         for k in ["max", "min", "mean", "std"] {
             header.extend([format!("{f}_{k}_mean"), format!("{f}_{k}_std")]);
@@ -664,7 +662,8 @@ mod tests {
             [0.5, 0.1, 0.0, 0.0],
             [0.2, 0.6, 0.0, 0.0], // dominated by the first
             [0.1, 0.5, 0.0, 0.0], // duplicate
-        ];
+        ]
+        .map(Objectives::from);
         let nd = non_dominated(&pts);
         assert_eq!(nd.len(), 2);
         assert!(nd.contains(&pts[0]) && nd.contains(&pts[1]));

@@ -239,7 +239,11 @@ impl FrontFile {
             },
             evaluations: run.evaluations,
             elapsed_seconds: run.elapsed_seconds,
-            metrics: metrics::front_metrics(&costs, metrics::SD_DIVISIONS, &metrics::HV_REFERENCE),
+            metrics: metrics::front_metrics(
+                &costs,
+                metrics::SD_DIVISIONS,
+                metrics::hv_reference(&costs),
+            ),
             solutions,
         }
     }

@@ -112,14 +112,16 @@ fn diagnose(costs: &[Objectives], zones: bool) -> String {
     } else {
         "F2 (inside a threat's collision zone)"
     };
-    let names: [&str; crate::types::OBJECTIVES] = [
+    let names = [
         "F1 (a segment shorter than r_min)",
         f2,
         "F3 (outside the altitude band)",
         "F4",
+        "F5 (a segment shorter than r_min)",
     ];
     let n = costs.len().max(1) as f64;
-    let reasons: Vec<String> = (0..crate::types::OBJECTIVES)
+    let m = costs.first().map_or(0, |c| c.len());
+    let reasons: Vec<String> = (0..m)
         .filter_map(|k| {
             let bad = costs.iter().filter(|c| !c[k].is_finite()).count();
             (bad > 0).then(|| format!("{} in {:.0}% of them", names[k], 100.0 * bad as f64 / n))
@@ -352,7 +354,7 @@ mod tests {
     fn the_diagnosis_names_no_fly_zones_only_when_the_problem_has_some() {
         // Half the paths collide (F2 infinite), every one is outside the band.
         let inf = f64::INFINITY;
-        let costs = [[0.1, inf, inf, 0.1], [0.1, 0.2, inf, 0.1]];
+        let costs = [[0.1, inf, inf, 0.1], [0.1, 0.2, inf, 0.1]].map(Objectives::from);
         let with = diagnose(&costs, true);
         assert!(
             with.contains("a threat's or a no-fly zone's collision zone) in 50%"),
@@ -373,16 +375,19 @@ mod tests {
 
     #[test]
     fn weighted_sum_is_inf_when_any_objective_is() {
-        assert_eq!(weighted_sum(&[0.1, 0.2, 0.3, 0.4]), 1.0);
-        assert_eq!(weighted_sum(&[0.0, f64::INFINITY, 0.0, 0.0]), f64::INFINITY);
+        assert_eq!(weighted_sum(&Objectives::from([0.1, 0.2, 0.3, 0.4])), 1.0);
+        assert_eq!(
+            weighted_sum(&Objectives::from([0.0, f64::INFINITY, 0.0, 0.0])),
+            f64::INFINITY
+        );
     }
 
     #[test]
     fn scores_rank_feasible_first_then_by_violation_then_by_f() {
-        let feasible_bad = Score::new(&[0.5, 0.5, 0.5, 0.5], 0.0);
-        let feasible_good = Score::new(&[0.1, 0.1, 0.1, 0.1], 0.0);
-        let shallow = Score::new(&[f64::INFINITY, 0.0, 0.0, 0.0], 0.5);
-        let deep = Score::new(&[0.0, f64::INFINITY, 0.0, 0.0], 7.0);
+        let feasible_bad = Score::new(&Objectives::from([0.5, 0.5, 0.5, 0.5]), 0.0);
+        let feasible_good = Score::new(&Objectives::from([0.1, 0.1, 0.1, 0.1]), 0.0);
+        let shallow = Score::new(&Objectives::from([f64::INFINITY, 0.0, 0.0, 0.0]), 0.5);
+        let deep = Score::new(&Objectives::from([0.0, f64::INFINITY, 0.0, 0.0]), 7.0);
         assert!(feasible_good.better(&feasible_bad));
         assert!(feasible_bad.better(&shallow));
         assert!(shallow.better(&deep));
@@ -401,15 +406,15 @@ mod tests {
     fn personal_bests_follow_the_better_score() {
         let mut best_x = vec![vec![0.0], vec![1.0]];
         let mut best_s = vec![
-            Score::new(&[f64::INFINITY; 4], 3.0),
-            Score::new(&[0.1; 4], 0.0),
+            Score::new(&Objectives::from([f64::INFINITY; 4]), 3.0),
+            Score::new(&Objectives::from([0.1; 4]), 0.0),
         ];
         let x = vec![vec![5.0], vec![6.0]];
         // Particle 0: a shallower infeasible position is taken. Particle 1:
         // an infeasible one never replaces a feasible best.
         let s = [
-            Score::new(&[f64::INFINITY; 4], 1.0),
-            Score::new(&[f64::INFINITY; 4], 0.1),
+            Score::new(&Objectives::from([f64::INFINITY; 4]), 1.0),
+            Score::new(&Objectives::from([f64::INFINITY; 4]), 0.1),
         ];
         update_personal_bests(&mut best_x, &mut best_s, &x, &s);
         assert_eq!(best_x, vec![vec![5.0], vec![1.0]]);
@@ -419,11 +424,11 @@ mod tests {
     #[test]
     fn an_infeasible_path_never_becomes_the_best() {
         let mut best = Best::new();
-        assert!(!best.offer(&[1.0], &[f64::INFINITY, 0.0, 0.0, 0.0]));
+        assert!(!best.offer(&[1.0], &Objectives::from([f64::INFINITY, 0.0, 0.0, 0.0])));
         assert!(best.archive().is_empty());
-        assert!(best.offer(&[2.0], &[0.5, 0.5, 0.5, 0.5]));
-        assert!(!best.offer(&[3.0], &[0.5, 0.5, 0.5, 0.5])); // equal is not better
-        assert!(best.offer(&[4.0], &[0.1, 0.5, 0.5, 0.5]));
+        assert!(best.offer(&[2.0], &Objectives::from([0.5, 0.5, 0.5, 0.5])));
+        assert!(!best.offer(&[3.0], &Objectives::from([0.5, 0.5, 0.5, 0.5]))); // equal is not better
+        assert!(best.offer(&[4.0], &Objectives::from([0.1, 0.5, 0.5, 0.5])));
         assert_eq!(best.position(), Some(&[4.0][..]));
         assert!((best.value() - 1.6).abs() < 1e-12);
     }

@@ -56,10 +56,14 @@ pub trait Optimizer {
 }
 
 fn status(opt: &dyn Optimizer, iteration: usize) -> IterationStatus {
-    let mut best = [f64::INFINITY; crate::types::OBJECTIVES];
+    let m = opt
+        .archive()
+        .first()
+        .map_or(crate::objective::PAPER, |m| m.cost.len());
+    let mut best = Objectives::filled(m, f64::INFINITY);
     for m in opt.archive() {
-        for (b, c) in best.iter_mut().zip(m.cost) {
-            *b = b.min(c);
+        for (b, c) in best.iter_mut().zip(&m.cost) {
+            *b = b.min(*c);
         }
     }
     IterationStatus {

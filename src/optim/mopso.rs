@@ -370,9 +370,9 @@ mod tests {
     fn constrained_replacement_prefers_feasible_then_less_violation() {
         const INF: f64 = f64::INFINITY;
         let mut rng = stream(4, 0, 0);
-        let good = [0.1, 0.1, 0.1, 0.1];
-        let worse = [0.2, 0.2, 0.2, 0.2];
-        let bad = [INF, 0.0, 0.0, 0.0];
+        let good = Objectives::from([0.1, 0.1, 0.1, 0.1]);
+        let worse = Objectives::from([0.2, 0.2, 0.2, 0.2]);
+        let bad = Objectives::from([INF, 0.0, 0.0, 0.0]);
         for _ in 0..100 {
             // Feasible against infeasible, either way round.
             assert!(keep_constrained(&good, 0.0, &bad, 5.0, &mut rng));
@@ -381,7 +381,7 @@ mod tests {
             assert!(keep_constrained(
                 &bad,
                 1.0,
-                &[0.0, INF, 0.0, 0.0],
+                &[0.0, INF, 0.0, 0.0].into(),
                 2.0,
                 &mut rng
             ));

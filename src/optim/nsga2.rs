@@ -180,7 +180,8 @@ pub fn crowding_distance(costs: &[Objectives], front: &[usize]) -> Vec<f64> {
         return d;
     }
     let mut order: Vec<usize> = (0..front.len()).collect();
-    for m in 0..crate::types::OBJECTIVES {
+    let objectives = front.first().map_or(0, |&i| costs[i].len());
+    for m in 0..objectives {
         order.sort_by(|&a, &b| costs[front[a]][m].total_cmp(&costs[front[b]][m]));
         let (first, last) = (order[0], order[order.len() - 1]);
         let span = costs[front[last]][m] - costs[front[first]][m];
@@ -502,7 +503,8 @@ mod tests {
             [0.5, 0.95, 0.0, 0.0],
             [0.95, 0.96, 0.0, 0.0],
             [0.0, 0.0, INF, 0.0],
-        ];
+        ]
+        .map(Objectives::from);
         assert_eq!(non_dominated_ranks(&costs), vec![0, 0, 1, 2, 3]);
     }
 
@@ -516,7 +518,8 @@ mod tests {
             [INF, 0.0, 0.0, 0.0],
             [0.1, 0.1, 0.1, 0.1],
             [0.0, 0.0, INF, 0.0],
-        ];
+        ]
+        .map(Objectives::from);
         let violation = [5.0, 0.0, 0.5, 0.0, 2.0];
         let (keep, rank, crowd) = survivors(&costs, &violation, 4);
         assert_eq!(keep, vec![3, 1, 2, 4]);
@@ -528,8 +531,8 @@ mod tests {
 
     #[test]
     fn constrained_domination_is_debs() {
-        let (good, worse) = ([0.1; 4], [0.2; 4]);
-        let bad = [INF, 0.0, 0.0, 0.0];
+        let (good, worse) = (Objectives::from([0.1; 4]), Objectives::from([0.2; 4]));
+        let bad = Objectives::from([INF, 0.0, 0.0, 0.0]);
         assert!(constrained_dominates(&worse, 0.0, &bad, 0.1));
         assert!(!constrained_dominates(&bad, 0.1, &worse, 0.0));
         assert!(constrained_dominates(&bad, 0.1, &bad, 0.2));
@@ -586,7 +589,8 @@ mod tests {
             [0.0, 1.0, 0.0, 0.0],
             [1.0, 0.0, 0.0, 0.0],
             [0.2, 0.8, 0.0, 0.0],
-        ];
+        ]
+        .map(Objectives::from);
         let d = crowding_distance(&costs, &[0, 1, 2, 3]);
         assert!((d[0] - 1.6).abs() < 1e-12);
         assert_eq!(d[1], INF);
@@ -604,7 +608,8 @@ mod tests {
             [1.0, 0.0, 0.0, 0.0],
             [0.2, 0.8, 0.0, 0.0],
             [0.6, 0.6, 0.1, 0.0],
-        ];
+        ]
+        .map(Objectives::from);
         let zero = [0.0; 5];
         let (keep, rank, _) = survivors(&costs, &zero, 3);
         assert_eq!(keep, vec![1, 2, 0]);

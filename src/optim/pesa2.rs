@@ -270,7 +270,12 @@ mod tests {
         let mut a = Archive::new(7);
         let mut rng = stream(0, 0, 0);
         for (i, f1) in [0.0, 0.4, 0.41, 0.42, 1.0].into_iter().enumerate() {
-            assert!(a.insert(&[i as f64], &[f1, 1.0 - f1, 0.0, 0.0], 10, &mut rng));
+            assert!(a.insert(
+                &[i as f64],
+                &Objectives::from([f1, 1.0 - f1, 0.0, 0.0]),
+                10,
+                &mut rng
+            ));
         }
         a
     }
@@ -303,16 +308,26 @@ mod tests {
         let mut rng = stream(2, 0, 0);
         // A sixth non-dominated point in a box of its own; capacity 5: one of
         // the three crowded members must go, never a lone one.
-        assert!(a.insert(&[5.0], &[0.7, 0.3, 0.0, 0.0], 5, &mut rng));
+        assert!(a.insert(&[5.0], &Objectives::from([0.7, 0.3, 0.0, 0.0]), 5, &mut rng));
         let kept: Vec<usize> = a.members().iter().map(|m| m.position[0] as usize).collect();
         assert_eq!(kept.len(), 5);
         assert!(kept.contains(&0) && kept.contains(&4) && kept.contains(&5));
         // Dominated, duplicate and infeasible points are refused.
-        assert!(!a.insert(&[6.0], &[0.75, 0.3, 0.0, 0.0], 5, &mut rng));
-        assert!(!a.insert(&[7.0], &[0.7, 0.3, 0.0, 0.0], 5, &mut rng));
-        assert!(!a.insert(&[8.0], &[0.0, 0.0, f64::INFINITY, 0.0], 5, &mut rng));
+        assert!(!a.insert(
+            &[6.0],
+            &Objectives::from([0.75, 0.3, 0.0, 0.0]),
+            5,
+            &mut rng
+        ));
+        assert!(!a.insert(&[7.0], &Objectives::from([0.7, 0.3, 0.0, 0.0]), 5, &mut rng));
+        assert!(!a.insert(
+            &[8.0],
+            &Objectives::from([0.0, 0.0, f64::INFINITY, 0.0]),
+            5,
+            &mut rng
+        ));
         // A point that dominates members replaces them.
-        assert!(a.insert(&[9.0], &[0.6, 0.2, 0.0, 0.0], 5, &mut rng));
+        assert!(a.insert(&[9.0], &Objectives::from([0.6, 0.2, 0.0, 0.0]), 5, &mut rng));
         assert!(!a.members().iter().any(|m| m.position[0] == 5.0));
     }
 }

@@ -10,6 +10,7 @@ pub use crate::objective::danger::{distance_to_segment, threat_and_zone_cost, th
 pub use crate::objective::length::path_length_cost;
 use crate::objective::smoothness::{TURNS, add_turns, turn_arguments};
 pub use crate::objective::smoothness::{angle_between, smoothness_cost};
+use crate::objective::time::{Speeds, flight_time_cost};
 use crate::objective::{Inputs, is_zero, norm, sub};
 use crate::path::{NavEncoding, segment_limits};
 use crate::raster::Raster;
@@ -217,6 +218,9 @@ pub struct Problem {
     /// No-fly zones, vertical prisms that count in F2 like the threats
     /// (empty unless [`Problem::with_zones`] gives some).
     pub zones: ZoneSet,
+    /// The vehicle's speeds when the problem plans the flight time F5 too
+    /// ([`Problem::with_flight_time`]); `None`: the paper's F1..F4.
+    pub flight_time: Option<Speeds>,
 }
 
 /// What [`Problem::new`] assembles a problem from: its fields that do not
@@ -292,7 +296,20 @@ impl Problem {
             terrain_check: TerrainCheck::default(),
             georef: None,
             zones: ZoneSet::default(),
+            flight_time: None,
         }
+    }
+
+    /// The same problem planning the flight time F5 at `speeds` as well.
+    pub fn with_flight_time(mut self, speeds: Speeds) -> Self {
+        self.flight_time = Some(speeds);
+        self
+    }
+
+    /// How many objectives the problem plans: its objective vectors' length.
+    #[inline]
+    pub fn objective_count(&self) -> usize {
+        crate::objective::PAPER + usize::from(self.flight_time.is_some())
     }
 
     /// The same problem placed on the Earth by `georef`.
@@ -389,6 +406,8 @@ impl Problem {
             uav_size: self.uav_size,
             danger_distance: self.danger_distance,
             band: self.bounds.h,
+            speeds: self.flight_time.unwrap_or_default(),
+            m: self.objective_count(),
         }
     }
 
@@ -418,7 +437,12 @@ impl Problem {
         {
             f3 = f64::INFINITY;
         }
-        [f1, f2, f3, f4]
+        match &self.flight_time {
+            None => Objectives::from([f1, f2, f3, f4]),
+            Some(speeds) => {
+                Objectives::from([f1, f2, f3, f4, flight_time_cost(abs, self.r_min, speeds)])
+            }
+        }
     }
 
     /// [`Terrain::path_in_band`] of the polyline `abs` through the interior

@@ -395,7 +395,8 @@ fn pareto<DB: DrawingBackend>(
         (20, 10),
     )?;
     let costs: Vec<Objectives> = s.front.solutions.iter().map(|x| x.objectives).collect();
-    let (names, m) = (crate::objective::labels(), crate::objective::SET.len());
+    let m = costs.first().map_or(crate::objective::PAPER, |c| c.len());
+    let names = crate::objective::labels(m);
     let range = |i: usize| {
         let lo = costs.iter().map(|c| c[i]).fold(f64::INFINITY, f64::min);
         let hi = costs.iter().map(|c| c[i]).fold(f64::NEG_INFINITY, f64::max);

@@ -43,6 +43,7 @@ fn christmas(
         uav: Uav {
             size: 1.0,
             danger_distance: 10.0,
+            speeds: None,
         },
         threats: threats(list),
         area: None,
@@ -51,6 +52,7 @@ fn christmas(
         // The paper's model, so results compare with the paper's and the
         // authors' code.
         terrain_check: TerrainCheck::Nodes,
+        objectives: None,
     }
 }
 
@@ -78,6 +80,7 @@ fn field() -> Scenario {
         uav: Uav {
             size: 0.5,
             danger_distance: 5.0,
+            speeds: None,
         },
         threats: threats(&[
             (30.0, 28.0, 8.0),
@@ -89,6 +92,7 @@ fn field() -> Scenario {
         no_fly: None,
         nodes: 10,
         terrain_check: TerrainCheck::Segments,
+        objectives: None,
     }
 }
 
@@ -117,6 +121,7 @@ fn christmas_geo() -> Scenario {
         uav: Uav {
             size: 5.0,
             danger_distance: 50.0,
+            speeds: None,
         },
         threats: vec![
             threat(-10.474213, 105.580689, 350.0),
@@ -130,6 +135,7 @@ fn christmas_geo() -> Scenario {
         no_fly: Some(CHRISTMAS_GEO_ZONES.to_string()),
         nodes: 10,
         terrain_check: TerrainCheck::Segments,
+        objectives: None,
     }
 }
 

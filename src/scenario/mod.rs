@@ -54,6 +54,11 @@ pub struct Scenario {
     /// or at the nodes only (the paper's model).
     #[serde(default, skip_serializing_if = "TerrainCheck::is_default")]
     pub terrain_check: TerrainCheck,
+    /// The objectives planned, by key: the paper's `["F1", "F2", "F3",
+    /// "F4"]` (the default) or those and `"F5"`, the flight time at
+    /// `uav.speeds` (metric frames only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objectives: Option<Vec<String>>,
 }
 
 /// A start or goal: `[x, y, agl]` in the frame, or latitude / longitude
@@ -243,6 +248,10 @@ pub struct Uav {
     pub size: f64,
     /// Danger distance S, frame units.
     pub danger_distance: f64,
+    /// The speeds the flight time F5 times a path at (default: ArduPilot
+    /// Copter's); only with F5 among the `objectives`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speeds: Option<crate::objective::time::Speeds>,
 }
 
 /// A scenario together with where it came from.
@@ -329,6 +338,10 @@ impl Source {
         })
         .with_terrain_check(s.terrain_check)
         .with_zones(placed.zones);
+        let problem = match validate::objective_count(s, o)? {
+            crate::objective::PAPER => problem,
+            _ => problem.with_flight_time(s.uav.speeds.unwrap_or_default()),
+        };
         Ok(match placed.georef {
             Some(g) => problem.with_georef(g),
             None => problem,

@@ -261,6 +261,53 @@ fn check_uav(s: &Scenario, o: &str) -> Result<()> {
     Ok(())
 }
 
+/// How many objectives the scenario plans (its `objectives`, the paper's
+/// four by default), with the speeds F5 needs checked: F5 only in a metric
+/// frame, `uav.speeds` only with F5, each speed finite and > 0.
+pub(super) fn objective_count(s: &Scenario, o: &str) -> Result<usize> {
+    let m = match &s.objectives {
+        None => crate::objective::PAPER,
+        Some(keys) => crate::objective::parse_keys(keys)
+            .map_err(|why| Error::field(o, "objectives", format!("{keys:?}"), why))?,
+    };
+    let timed = m > crate::objective::PAPER;
+    if timed && !s.frame.is_metric() {
+        return Err(Error::field(
+            o,
+            "objectives",
+            "F5",
+            "the flight time needs a metric frame (`local`, `map` or `geo`), not `grid`",
+        ));
+    }
+    let Some(speeds) = s.uav.speeds else {
+        return Ok(m);
+    };
+    if !timed {
+        return Err(Error::field(
+            o,
+            "uav.speeds",
+            "{..}",
+            "is for the flight time F5: add \"F5\" to `objectives`",
+        ));
+    }
+    let named = [
+        ("uav.speeds.cruise", speeds.cruise),
+        ("uav.speeds.climb", speeds.climb),
+        ("uav.speeds.descent", speeds.descent),
+    ];
+    for (field, v) in named {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::field(
+                o,
+                field,
+                v,
+                "must be a finite number > 0 (m/s)",
+            ));
+        }
+    }
+    Ok(m)
+}
+
 /// A map with room to fly, and lengths no larger than it: what `plan`
 /// accepts, the front-file reader (and so `render` and `export`) accepts.
 fn check_map_size(s: &Scenario, o: &str, placed: &Placed) -> Result<()> {

@@ -180,17 +180,25 @@ fn draw_is_uniform_on_centre_plus_minus_scale_half_range_clamped() {
 
 #[test]
 fn keep_rule_takes_the_dominating_keeps_the_dominated_else_a_fair_coin() {
-    let old = [0.2, 0.2, 0.2, 0.2];
+    let old = Objectives::from([0.2, 0.2, 0.2, 0.2]);
     // Dominance decides without a draw: the empty script would panic.
     let mut none = Script::uniform(&[]);
-    assert!(keep_new(&[0.1, 0.2, 0.2, 0.2], &old, &mut none));
-    assert!(!keep_new(&[0.3, 0.2, 0.2, 0.2], &old, &mut none));
+    assert!(keep_new(&[0.1, 0.2, 0.2, 0.2].into(), &old, &mut none));
+    assert!(!keep_new(&[0.3, 0.2, 0.2, 0.2].into(), &old, &mut none));
     // An infeasible new one that is worse where the old one is finite
     // is dominated: kept out.
-    assert!(!keep_new(&[f64::INFINITY, 0.3, 0.2, 0.2], &old, &mut none));
+    assert!(!keep_new(
+        &[f64::INFINITY, 0.3, 0.2, 0.2].into(),
+        &old,
+        &mut none
+    ));
     // Neither dominates (a trade-off, an equal vector, or an infeasible
     // one better elsewhere, which dominates nothing): a fair coin.
-    let undecided = [[0.1, 0.3, 0.2, 0.2], old, [f64::INFINITY, 0.1, 0.1, 0.1]];
+    let undecided = [
+        [0.1, 0.3, 0.2, 0.2].into(),
+        old,
+        [f64::INFINITY, 0.1, 0.1, 0.1].into(),
+    ];
     let mut rng = stream(3, 0, 0);
     let n = 100_000;
     for new in undecided {
