@@ -17,7 +17,15 @@
 use crate::front::{FrontFile, PointRecord, ProblemRecord, SolutionRecord};
 use crate::geo::{Geo, Georef};
 use crate::problem::{Frame, TerrainCheck};
-use crate::zones::Zone;
+use crate::types::VerticalDatum;
+use crate::zones::{Limits, Zone};
+
+/// True if a 2D exclusion fence says what the zone says: its floor is the
+/// ground ([`Limits::floor_on_ground`]) and it has no ceiling.
+pub fn fence_expresses(zone: &Zone) -> bool {
+    let l = zone.limits();
+    l.floor_on_ground() && l.upper.is_none()
+}
 use crate::{Error, Result};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
@@ -213,10 +221,15 @@ impl Fence {
     /// QGroundControl's fence polygons have no holes, so a polygon zone is
     /// fenced by its outer ring alone: the conservative fence, which also
     /// covers the holes. [`Fence::hole_warnings`] says when that matters.
+    ///
+    /// A zone with a floor above the ground or a ceiling
+    /// ([`fence_expresses`]) is left out: QGroundControl's fence has no
+    /// heights, and fencing such a zone would forbid the flight over or
+    /// under it that the plan may take. [`Fence::left_out_warning`] names them.
     pub fn of_problem(problem: &ProblemRecord, geo: &Geo) -> Result<Fence> {
         let mut fence = Fence::of_threats(problem, geo)?;
         let mut outer = Vec::new();
-        for zone in &problem.zones {
+        for zone in problem.zones.iter().filter(|z| fence_expresses(z)) {
             match zone {
                 Zone::Circle { x, y, radius, .. } => {
                     let [lat, lon] = geo.to_wgs84(*x, *y)?;
@@ -237,6 +250,30 @@ impl Fence {
         Ok(fence)
     }
 
+    /// One warning naming the zones of `problem` that the fence leaves out
+    /// ([`fence_expresses`]), with their limits; None if it leaves out none.
+    pub fn left_out_warning(problem: &ProblemRecord) -> Option<String> {
+        let left: Vec<String> = problem
+            .zones
+            .iter()
+            .enumerate()
+            .filter(|(_, z)| !fence_expresses(z))
+            .map(|(i, z)| {
+                let l = z.limits();
+                let floor = l.lower.map_or("the ground".to_string(), |v| v.describe());
+                let ceiling = l.upper.map_or("no ceiling".to_string(), |v| v.describe());
+                format!("problem.zones[{i}]{} (from {floor} to {ceiling})", z.label())
+            })
+            .collect();
+        (!left.is_empty()).then(|| {
+            format!(
+                "the geofence leaves out {} zone(s) with a floor above the ground or a ceiling, which QGroundControl's fence (no heights) cannot express: {}; the planned path keeps clear of their volumes, but the vehicle's fence does not guard them",
+                left.len(),
+                left.join(", ")
+            )
+        })
+    }
+
     /// One warning per polygon zone of `problem` with holes, whose fence
     /// ([`Fence::of_problem`]) is its outer ring and so also covers the
     /// holes: a firm one when the path `waypoints` (`[x, y, z]`, frame)
@@ -248,12 +285,16 @@ impl Fence {
             let Zone::Polygon { rings, .. } = zone else {
                 continue;
             };
+            if !fence_expresses(zone) {
+                continue;
+            }
             let (Some(ring), true) = (rings.first(), rings.len() > 1) else {
                 continue;
             };
             let outer = Zone::Polygon {
                 rings: vec![ring.clone()],
                 name: None,
+                limits: Limits::NONE,
             };
             let zone = format!("problem.zones[{i}]{}", zone.label());
             let holes = rings.len() - 1;
@@ -344,6 +385,9 @@ impl Fence {
 pub struct Mission {
     pub home: Item,
     pub frame: AltFrame,
+    /// The vertical datum of the front's heights, if its scenario stated it:
+    /// what `amsl` altitudes are above.
+    pub datum: Option<VerticalDatum>,
     /// Takeoff at the start, one waypoint per path point (start and goal
     /// included), then the end item if any.
     pub steps: Vec<Step>,
@@ -351,6 +395,22 @@ pub struct Mission {
     /// What the fence could not say as the problem does (zones' holes),
     /// for the user to read before flying.
     pub warnings: Vec<String>,
+}
+
+/// The warning an `amsl` mission needs about the datum of its heights: the
+/// DEM's datum not stated (the altitudes assume its heights are above sea
+/// level), or the ellipsoid (MAVLink's global frame is above sea level, so
+/// they are off by the geoid undulation). None otherwise.
+pub fn datum_warning(frame: AltFrame, datum: Option<VerticalDatum>) -> Option<String> {
+    match (frame, datum) {
+        (AltFrame::Amsl, None) => Some(
+            "--alt-frame amsl assumes the DEM's heights are above mean sea level, but the scenario does not state its vertical datum (vertical_datum: egm96, egm2008 or ellipsoid); over a DEM above the WGS84 ellipsoid the altitudes would be off by the geoid undulation, tens of metres".into(),
+        ),
+        (AltFrame::Amsl, Some(VerticalDatum::Ellipsoid)) => Some(
+            "--alt-frame amsl writes the DEM's heights, which are above the WGS84 ellipsoid (vertical_datum \"ellipsoid\"), where MAVLink's global frame is above mean sea level: the altitudes are off by the geoid undulation, tens of metres; use --alt-frame relative or terrain".into(),
+        ),
+        _ => None,
+    }
 }
 
 /// The `geo` points of solution `index` (as many as its waypoints, which
@@ -442,13 +502,17 @@ impl Mission {
             End::None => {}
         }
         let fence = Fence::of_problem(&front.problem, &front_geo(front, origin, "a mission")?)?;
-        let warnings = Fence::hole_warnings(&front.problem, &s.waypoints)
+        let datum = front.problem.vertical_datum;
+        let warnings = Fence::left_out_warning(&front.problem)
             .into_iter()
+            .chain(Fence::hole_warnings(&front.problem, &s.waypoints))
+            .chain(datum_warning(frame, datum))
             .map(|w| format!("{origin}: solutions[{index}]: {w}"))
             .collect();
         Ok(Mission {
             home,
             frame,
+            datum,
             steps,
             fence,
             warnings,

@@ -95,3 +95,29 @@ pub struct Threat {
     pub y: f64,
     pub radius: f64,
 }
+
+/// The vertical datum of a DEM's heights (a scenario's `vertical_datum`):
+/// which surface its zero is. Heights above the EGM96 or EGM2008 geoid are
+/// what aviation calls AMSL; heights above the WGS84 ellipsoid differ from
+/// them by the geoid undulation N (tens of metres, -106..+85 m over the Earth).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VerticalDatum {
+    /// Above the EGM96 geoid (SRTM, most DEMs from NASA and the USGS).
+    Egm96,
+    /// Above the EGM2008 geoid (Copernicus DEM).
+    Egm2008,
+    /// Above the WGS84 ellipsoid (GNSS heights, some lidar products).
+    Ellipsoid,
+}
+
+impl VerticalDatum {
+    /// Its name in scenario and front files: `egm96`, `egm2008`, `ellipsoid`.
+    pub fn name(self) -> &'static str {
+        match self {
+            VerticalDatum::Egm96 => "egm96",
+            VerticalDatum::Egm2008 => "egm2008",
+            VerticalDatum::Ellipsoid => "ellipsoid",
+        }
+    }
+}

@@ -72,13 +72,18 @@ pub fn threat_depth(problem: &Problem, abs: &[[f64; 3]]) -> f64 {
 }
 
 /// Sum over segment-zone pairs of `D - g` where it is positive (`g` the
-/// zone's gap to the segment, a circle's `d - R`).
+/// zone's gap to the segment, a circle's `d - R`, the 3D gap for a zone
+/// with a floor or a ceiling).
 pub fn zone_depth(problem: &Problem, abs: &[[f64; 3]]) -> f64 {
     let size = problem.uav_size;
     let mut sum = 0.0;
     for (k, (zone, _)) in problem.zones.with_boxes().enumerate() {
         for w in abs.windows(2) {
             let g = match *zone {
+                // A zone with a floor or a ceiling: its 3D gap, as F2's.
+                _ if !zone.limits().is_none() => {
+                    problem.zones.gap_3d(k, w[0], w[1], &problem.terrain)
+                }
                 Zone::Circle { x, y, radius, .. } => distance_to_segment(x, y, w[0], w[1]) - radius,
                 Zone::Polygon { .. } => problem.zones.gap(k, w[0], w[1]),
             };

@@ -183,6 +183,7 @@ fn a_path_through_a_no_fly_zone_violates_by_its_depth() {
             [40.0, 52.0],
         ]],
         name: None,
+        limits: nmopso::zones::Limits::NONE,
     };
     let (cost, v) = measure(&with(square), [50.0, 50.0, 30.0]);
     assert_eq!(cost[1], f64::INFINITY);
@@ -192,6 +193,7 @@ fn a_path_through_a_no_fly_zone_violates_by_its_depth() {
         y: 53.0,
         radius: 2.5,
         name: None,
+        limits: nmopso::zones::Limits::NONE,
     };
     assert!(close(measure(&with(circle), [50.0, 50.0, 30.0]).1, 5.0));
 }

@@ -18,6 +18,7 @@ fn ten() -> Zone {
     Zone::Polygon {
         rings: vec![square(0.0, 0.0, 10.0, 10.0)],
         name: None,
+        limits: nmopso::zones::Limits::NONE,
     }
 }
 
@@ -33,11 +34,11 @@ fn a_polygon_zone_costs_one_less_its_gap_over_the_danger_distance() {
     let zones = ZoneSet::new(vec![ten()]);
     // Five right of the edge x = 10: 1 - (5 - D) / S = 0.6.
     let one = [[15.0, -5.0, 150.0], [15.0, 20.0, 150.0]];
-    near(threat_and_zone_cost(&one, &[], &zones, D, S), 0.6);
+    near(threat_and_zone_cost(&one, &[], &zones, D, S, &0.0), 0.6);
     // Then along y = 20 from x = 15 to 40: the corner (10, 10) is
     // sqrt(5^2 + 10^2) = 11.18 > D + S away, no cost; 0.6 over two segments.
     let two = [one[0], one[1], [40.0, 20.0, 150.0]];
-    near(threat_and_zone_cost(&two, &[], &zones, D, S), 0.3);
+    near(threat_and_zone_cost(&two, &[], &zones, D, S, &0.0), 0.3);
     // A threat of radius 2 at (50, 20), 10 from the end of segment 1:
     // 1 - (10 - 2 - D) / S = 0.3; (0.6 + 0.3) over 2 x 2 pairs.
     let threat = [Threat {
@@ -45,19 +46,19 @@ fn a_polygon_zone_costs_one_less_its_gap_over_the_danger_distance() {
         y: 20.0,
         radius: 2.0,
     }];
-    near(threat_and_zone_cost(&two, &threat, &zones, D, S), 0.225);
+    near(threat_and_zone_cost(&two, &threat, &zones, D, S, &0.0), 0.225);
     // Just outside the UAV size (gap 1.5), and inside it (gap 0.5).
     let close = [[11.5, -5.0, 150.0], [11.5, 20.0, 150.0]];
-    near(threat_and_zone_cost(&close, &[], &zones, D, S), 0.95);
+    near(threat_and_zone_cost(&close, &[], &zones, D, S, &0.0), 0.95);
     let touching = [[10.5, -5.0, 150.0], [10.5, 20.0, 150.0]];
     assert_eq!(
-        threat_and_zone_cost(&touching, &[], &zones, D, S),
+        threat_and_zone_cost(&touching, &[], &zones, D, S, &0.0),
         f64::INFINITY
     );
     // Through the zone: inf, even though both ends are far outside it.
     let through = [[-20.0, 5.0, 150.0], [30.0, 5.0, 150.0]];
     assert_eq!(
-        threat_and_zone_cost(&through, &[], &zones, D, S),
+        threat_and_zone_cost(&through, &[], &zones, D, S, &0.0),
         f64::INFINITY
     );
 }
@@ -70,16 +71,17 @@ fn a_path_through_a_hole_pays_only_for_the_hole_s_edge() {
             square(20.0, 20.0, 80.0, 80.0),
         ],
         name: None,
+        limits: nmopso::zones::Limits::NONE,
     }]);
     // In the hole, 20 from every edge: free.
     let middle = [[40.0, 50.0, 150.0], [60.0, 50.0, 150.0]];
-    assert_eq!(threat_and_zone_cost(&middle, &[], &zones, D, S), 0.0);
+    assert_eq!(threat_and_zone_cost(&middle, &[], &zones, D, S, &0.0), 0.0);
     // In the hole, 5 from its edge x = 20: 1 - (5 - 1) / 10.
     let edge = [[25.0, 50.0, 150.0], [25.0, 60.0, 150.0]];
-    near(threat_and_zone_cost(&edge, &[], &zones, D, S), 0.6);
+    near(threat_and_zone_cost(&edge, &[], &zones, D, S, &0.0), 0.6);
     // Out of the hole into the filled band.
     let out = [[50.0, 50.0, 150.0], [50.0, 90.0, 150.0]];
-    assert_eq!(threat_and_zone_cost(&out, &[], &zones, D, S), f64::INFINITY);
+    assert_eq!(threat_and_zone_cost(&out, &[], &zones, D, S, &0.0), f64::INFINITY);
 }
 
 fn problem(threats: Vec<Threat>) -> Problem {
@@ -128,6 +130,7 @@ fn circle(t: Threat) -> Zone {
         y: t.y,
         radius: t.radius,
         name: None,
+        limits: nmopso::zones::Limits::NONE,
     }
 }
 
@@ -188,7 +191,7 @@ fn no_zones_leave_f2_as_the_threats_alone_give_it() {
         let f = plain.evaluate(&nodes, &mut abs);
         assert_eq!(f[1].to_bits(), threat_cost(&abs, &threats, D, S).to_bits());
         assert_eq!(
-            threat_and_zone_cost(&abs, &threats, &ZoneSet::default(), D, S).to_bits(),
+            threat_and_zone_cost(&abs, &threats, &ZoneSet::default(), D, S, &0.0).to_bits(),
             f[1].to_bits()
         );
         let g = empty.evaluate(&nodes, &mut abs);
@@ -502,12 +505,14 @@ fn planned_paths_keep_clear_of_every_zone_and_the_front_records_them() {
         Zone::Polygon {
             rings: vec![block.clone()],
             name: None,
+            limits: nmopso::zones::Limits::NONE,
         },
         Zone::Circle {
             x: 85.0,
             y: 60.0,
             radius: 4.0,
             name: None,
+            limits: nmopso::zones::Limits::NONE,
         },
     ];
     let problem = Source::load("field")

@@ -7,6 +7,7 @@ use nmopso::export::{AltFrame, End, Mission, Step, clearance_verdict, geojson};
 use nmopso::front::{FrontFile, check_writable, write_all_atomic};
 use nmopso::outputs::front_terrain;
 use nmopso::render::{Scene, render_all};
+use nmopso::types::VerticalDatum;
 use nmopso::{Error, Result};
 use std::path::{Path, PathBuf};
 
@@ -209,7 +210,19 @@ fn alt_frame_line(mission: &Mission) -> String {
     const STRAIGHT: &str =
         "between waypoints the vehicle flies the straight segment the planner checked";
     match mission.frame {
-        AltFrame::Amsl => format!("--alt-frame amsl: heights above sea level; {STRAIGHT}"),
+        AltFrame::Amsl => {
+            let above = match mission.datum {
+                None => "heights above sea level".to_string(),
+                Some(d @ (VerticalDatum::Egm96 | VerticalDatum::Egm2008)) => format!(
+                    "heights above sea level (the {} geoid, the DEM's datum)",
+                    d.name().to_uppercase()
+                ),
+                Some(VerticalDatum::Ellipsoid) => {
+                    "heights above the WGS84 ellipsoid (the DEM's datum), not sea level".to_string()
+                }
+            };
+            format!("--alt-frame amsl: {above}; {STRAIGHT}")
+        }
         AltFrame::Relative => {
             let land = mission.steps.iter().find_map(|s| match s {
                 Step::Land(item) => Some(item.alt),

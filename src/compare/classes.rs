@@ -461,6 +461,7 @@ fn rugged(k: u64, options: &Options) -> Result<Generated> {
         no_fly: None,
         nodes: 10,
         terrain_check: TerrainCheck::Nodes,
+        vertical_datum: None,
     };
     Ok(Generated {
         scenario,

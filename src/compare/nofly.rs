@@ -63,6 +63,7 @@ fn draw(rng: &mut impl Rng, geo: &Geo, i: usize) -> Result<Drawn> {
                 y,
                 radius,
                 name: Some(name),
+                limits: crate::zones::Limits::NONE,
             },
         });
     }
@@ -92,6 +93,7 @@ fn draw(rng: &mut impl Rng, geo: &Geo, i: usize) -> Result<Drawn> {
         zone: Zone::Polygon {
             rings: vec![ring],
             name: Some(name),
+            limits: crate::zones::Limits::NONE,
         },
     })
 }

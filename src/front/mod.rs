@@ -11,6 +11,7 @@ use crate::problem::{
 };
 use crate::run::{AlgorithmRun, Budget};
 use crate::scenario::TerrainSpec;
+use crate::types::VerticalDatum;
 use crate::zones::{self, Zone};
 use crate::{Error, Result};
 use atomic::write_error;
@@ -112,6 +113,11 @@ pub struct ProblemRecord {
     /// written with `georef`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frame_definition: Option<String>,
+    /// The vertical datum of the terrain's heights, when the scenario
+    /// stated it (`vertical_datum`); the datum of `z_abs` and of AMSL
+    /// exports.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_datum: Option<VerticalDatum>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -236,6 +242,7 @@ impl FrontFile {
                 terrain: Some(terrain_spec(problem)),
                 georef: None,
                 frame_definition: None,
+                vertical_datum: problem.vertical_datum,
             },
             evaluations: run.evaluations,
             elapsed_seconds: run.elapsed_seconds,

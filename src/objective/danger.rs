@@ -3,7 +3,7 @@
 
 use super::{Inputs, Objective};
 use crate::types::Threat;
-use crate::zones::{Zone, ZoneSet};
+use crate::zones::{Ground, Zone, ZoneSet};
 
 /// F2, the threat-danger objective (threats and no-fly zones).
 pub struct Danger;
@@ -18,7 +18,14 @@ impl Objective for Danger {
     }
 
     fn evaluate(&self, x: &Inputs) -> f64 {
-        threat_and_zone_cost(x.abs, x.threats, x.zones, x.uav_size, x.danger_distance)
+        threat_and_zone_cost(
+            x.abs,
+            x.threats,
+            x.zones,
+            x.uav_size,
+            x.danger_distance,
+            x.ground,
+        )
     }
 }
 
@@ -110,12 +117,21 @@ fn cylinder_terms(abs: &[[f64; 3]], t: &Threat, size: f64, danger: f64, sum: &mu
 /// bit. A polygon more than `D + S` away by bounding boxes (the same margin
 /// as [`threat_cost`]'s cull) is skipped: its term would be 0. With no
 /// zones this is [`threat_cost`], bit for bit.
-pub fn threat_and_zone_cost(
+///
+/// A zone with a floor or a ceiling (SPEC "Floors and ceilings") takes
+/// `g`, the 3D gap [`ZoneSet::gap_3d`]: the horizontal gap when the
+/// segment's height range meets the zone's, else `sqrt(g_h^2 + v^2)` with
+/// `v` the vertical separation, AGL limits measured over `ground`. Its
+/// pairs are culled as the polygons' are, and by the horizontal gap, which
+/// the 3D gap never falls below. Zones without limits keep the prism terms
+/// above, to the bit.
+pub fn threat_and_zone_cost<G: Ground + ?Sized>(
     abs: &[[f64; 3]],
     threats: &[Threat],
     zones: &ZoneSet,
     size: f64,
     danger: f64,
+    ground: &G,
 ) -> f64 {
     let segments = abs.len().saturating_sub(1);
     if zones.is_empty() || segments == 0 {
@@ -130,6 +146,23 @@ pub fn threat_and_zone_cost(
     let safe = size + danger;
     let reach = safe * (1.0 + 1e-9) + 1e-6;
     for (k, (zone, bbox)) in zones.with_boxes().enumerate() {
+        if !zone.limits().is_none() {
+            for w in abs.windows(2) {
+                let (a, b) = (w[0], w[1]);
+                if !bbox.near(a, b, reach) || zones.gap(k, a, b) >= safe {
+                    continue;
+                }
+                let g = zones.gap_3d(k, a, b, ground);
+                if g >= safe {
+                    continue;
+                }
+                if g <= size {
+                    return f64::INFINITY;
+                }
+                sum += 1.0 - (g - size) / danger;
+            }
+            continue;
+        }
         match *zone {
             Zone::Circle { x, y, radius, .. } => {
                 if !cylinder_terms(abs, &Threat { x, y, radius }, size, danger, &mut sum) {

@@ -15,7 +15,7 @@ pub mod length;
 pub mod smoothness;
 
 use crate::types::{OBJECTIVES, Objectives, Point, Threat};
-use crate::zones::ZoneSet;
+use crate::zones::{Ground, ZoneSet};
 
 /// What an objective reads of a path and of its problem.
 pub struct Inputs<'a> {
@@ -33,6 +33,8 @@ pub struct Inputs<'a> {
     pub danger_distance: f64,
     /// The altitude band, metres above ground.
     pub band: [f64; 2],
+    /// The ground under the path, for the zones' AGL limits.
+    pub ground: &'a dyn Ground,
 }
 
 /// One objective.

@@ -15,8 +15,8 @@ use crate::path::{NavEncoding, segment_limits};
 use crate::raster::Raster;
 use crate::terrain::Dem;
 use crate::types::Georef;
-pub use crate::types::{Bounds, Frame, Objectives, Point, Threat};
-use crate::zones::{Zone, ZoneSet};
+pub use crate::types::{Bounds, Frame, Objectives, Point, Threat, VerticalDatum};
+use crate::zones::{Ground, Zone, ZoneSet};
 
 pub mod georef;
 
@@ -158,6 +158,16 @@ impl Terrain {
     }
 }
 
+/// The ground of the zones' AGL limits: the terrain check's heights above
+/// it along the segment ([`Terrain::segment_clearance`]).
+impl Ground for Terrain {
+    #[inline]
+    fn agl_range(&self, a: [f64; 3], b: [f64; 3]) -> [f64; 2] {
+        let c = self.segment_clearance(a, b);
+        [c.min, c.max]
+    }
+}
+
 /// A point of a path and its height above ground.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Extreme {
@@ -214,9 +224,13 @@ pub struct Problem {
     /// How a `map` or `geo` frame sits on the Earth (the other frames' come
     /// from their DEM or origin, [`Georef::of`]).
     pub georef: Option<Georef>,
-    /// No-fly zones, vertical prisms that count in F2 like the threats
-    /// (empty unless [`Problem::with_zones`] gives some).
+    /// No-fly zones, vertical prisms (cut by their floors and ceilings)
+    /// that count in F2 like the threats (empty unless
+    /// [`Problem::with_zones`] gives some).
     pub zones: ZoneSet,
+    /// The vertical datum of the terrain's heights, when the scenario
+    /// states it.
+    pub vertical_datum: Option<VerticalDatum>,
 }
 
 /// What [`Problem::new`] assembles a problem from: its fields that do not
@@ -292,7 +306,14 @@ impl Problem {
             terrain_check: TerrainCheck::default(),
             georef: None,
             zones: ZoneSet::default(),
+            vertical_datum: None,
         }
+    }
+
+    /// The same problem over terrain whose heights are above `datum`.
+    pub fn with_vertical_datum(mut self, datum: Option<VerticalDatum>) -> Self {
+        self.vertical_datum = datum;
+        self
     }
 
     /// The same problem placed on the Earth by `georef`.
@@ -389,6 +410,7 @@ impl Problem {
             uav_size: self.uav_size,
             danger_distance: self.danger_distance,
             band: self.bounds.h,
+            ground: &self.terrain,
         }
     }
 
@@ -406,6 +428,7 @@ impl Problem {
                 &self.zones,
                 self.uav_size,
                 self.danger_distance,
+                &self.terrain,
             )
         };
         let [h_min, h_max] = self.bounds.h;

@@ -51,6 +51,7 @@ fn christmas(
         // The paper's model, so results compare with the paper's and the
         // authors' code.
         terrain_check: TerrainCheck::Nodes,
+        vertical_datum: None,
     }
 }
 
@@ -89,6 +90,7 @@ fn field() -> Scenario {
         no_fly: None,
         nodes: 10,
         terrain_check: TerrainCheck::Segments,
+        vertical_datum: None,
     }
 }
 
@@ -130,6 +132,7 @@ fn christmas_geo() -> Scenario {
         no_fly: Some(CHRISTMAS_GEO_ZONES.to_string()),
         nodes: 10,
         terrain_check: TerrainCheck::Segments,
+        vertical_datum: None,
     }
 }
 

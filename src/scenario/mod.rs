@@ -7,7 +7,7 @@ use crate::geo::{Geo, Georef};
 use crate::path::Bounds;
 use crate::problem::{Frame, Problem, Spec, Terrain, TerrainCheck, Threat};
 use crate::terrain;
-pub use crate::types::Origin;
+pub use crate::types::{Origin, VerticalDatum};
 use crate::zones::{self, Zone};
 use crate::{Error, Result};
 use builtins::BUILT_IN_ZONES;
@@ -54,6 +54,11 @@ pub struct Scenario {
     /// or at the nodes only (the paper's model).
     #[serde(default, skip_serializing_if = "TerrainCheck::is_default")]
     pub terrain_check: TerrainCheck,
+    /// The vertical datum of the DEM's heights (`egm96`, `egm2008`,
+    /// `ellipsoid`): what zones' AMSL and WGS84 limits and AMSL exports
+    /// are placed by. Not stated: AMSL limits are taken as DEM heights.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_datum: Option<VerticalDatum>,
 }
 
 /// A start or goal: `[x, y, agl]` in the frame, or latitude / longitude
@@ -328,7 +333,8 @@ impl Source {
             danger_distance: s.uav.danger_distance,
         })
         .with_terrain_check(s.terrain_check)
-        .with_zones(placed.zones);
+        .with_zones(placed.zones)
+        .with_vertical_datum(s.vertical_datum);
         Ok(match placed.georef {
             Some(g) => problem.with_georef(g),
             None => problem,
@@ -367,7 +373,7 @@ impl Source {
         let geo = Geo::new(georef)?;
         let to_frame = |lat: f64, lon: f64| geo.from_wgs84(lat, lon);
         match &self.dir {
-            Some(dir) => zones::load(&dir.join(name), &to_frame),
+            Some(dir) => zones::load_with(&dir.join(name), &to_frame, s.vertical_datum),
             None => {
                 let text = BUILT_IN_ZONES
                     .iter()
@@ -381,7 +387,12 @@ impl Source {
                             "no zone file of that name is built in",
                         )
                     })?;
-                zones::parse(text, &format!("built-in:{name}"), &to_frame)
+                zones::parse_with(
+                    text,
+                    &format!("built-in:{name}"),
+                    &to_frame,
+                    s.vertical_datum,
+                )
             }
         }
     }

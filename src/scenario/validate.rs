@@ -452,7 +452,9 @@ fn check_endpoint(
             ),
         ));
     }
-    if let Some((i, gap)) = zones::first_blocking(&placed.zones, p[0], p[1], s.uav.size) {
+    let ground = placed.terrain.height_at(p[0], p[1]);
+    let abs = [p[0], p[1], p[2] + ground];
+    if let Some((i, gap)) = zones::first_blocking(&placed.zones, abs, ground, s.uav.size) {
         return Err(Error::field(
             o,
             field,

@@ -148,7 +148,13 @@ fn scan_sample(
             scan.threat = Some(here(gap));
         }
     }
-    if p.zones.iter().any(|z| z.contains(f[0], f[1])) {
+    // In a zone's area and between its floor and ceiling (AGL limits over
+    // the ground under the sample).
+    let ground = terrain.height_at(f[0], f[1]);
+    let inside = |z: &crate::zones::Zone| {
+        z.contains(f[0], f[1]) && z.limits().separation(f, f, &ground) == 0.0
+    };
+    if p.zones.iter().any(inside) {
         scan.zone_samples += 1;
         scan.first_in_zone.get_or_insert(here(0.0));
     }

@@ -1,10 +1,12 @@
 //! No-fly zones (SPEC section 1, "No-fly zones"): reading them from an RFC
-//! 7946 GeoJSON FeatureCollection in longitude / latitude, and the
-//! horizontal geometry F2 needs. A zone is a vertical prism of infinite
-//! height, like the paper's cylindrical threats: a polygon with holes, or a
-//! circle. Its term in F2 depends on `g`, the horizontal distance from a
-//! segment to the zone's boundary, 0 when the segment crosses the boundary
-//! or lies in the zone's filled area ([`Zone::gap`]).
+//! 7946 GeoJSON FeatureCollection in longitude / latitude or from an ED-269
+//! document (`ed269.rs`), and the geometry F2 needs. A zone is a vertical
+//! prism, like the paper's cylindrical threats: a polygon with holes, or a
+//! circle, of infinite height unless it has a floor or a ceiling
+//! ([`Limits`], `vertical.rs`). Its term in F2 depends on `g`, the
+//! horizontal distance from a segment to the zone's boundary, 0 when the
+//! segment crosses the boundary or lies in the zone's filled area
+//! ([`Zone::gap`]); with limits, the 3D gap ([`Zone::gap_3d`]).
 //!
 //! Zones are held in the planning frame (x, y in metres for `map` and
 //! `geo`), converted once at load by the caller's `to_frame`. Every check a
@@ -19,13 +21,18 @@ use serde::{Deserialize, Serialize};
 
 mod index;
 mod read;
+mod ed269;
 mod strict;
+mod vertical;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
 mod tests_index;
+#[cfg(test)]
+mod tests_vertical;
 
-pub use read::{load, parse};
+pub use read::{load, load_with, parse, parse_with};
+pub use vertical::{FOOT, Ground, Level, Limits, MAX_LIMIT_M, Reference};
 
 /// Most features a zone file may hold.
 pub const MAX_FEATURES: usize = 10_000;
@@ -50,6 +57,9 @@ pub enum Zone {
         rings: Vec<Vec<[f64; 2]>>,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         name: Option<String>,
+        /// Floor and ceiling; none: the zone blocks every height.
+        #[serde(default, skip_serializing_if = "Limits::is_none")]
+        limits: Limits,
     },
     /// A circle of `radius` around `(x, y)`: a cylinder like a threat. The
     /// file's radius is metres, and so is every length of the `map` and
@@ -60,6 +70,9 @@ pub enum Zone {
         radius: f64,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         name: Option<String>,
+        /// Floor and ceiling; none: the zone blocks every height.
+        #[serde(default, skip_serializing_if = "Limits::is_none")]
+        limits: Limits,
     },
 }
 
@@ -175,6 +188,24 @@ impl Zone {
         }
     }
 
+    /// The zone's floor and ceiling.
+    pub fn limits(&self) -> &Limits {
+        match self {
+            Zone::Polygon { limits, .. } | Zone::Circle { limits, .. } => limits,
+        }
+    }
+
+    /// The 3D gap of the segment `a`-`b` to the zone ([`Limits::gap`] of
+    /// its horizontal [`Zone::gap`]), over `ground`: the horizontal gap,
+    /// to the bit, for a zone without limits.
+    pub fn gap_3d<G: Ground + ?Sized>(&self, a: [f64; 3], b: [f64; 3], ground: &G) -> f64 {
+        let g = self.gap(a, b);
+        match self.limits().is_none() {
+            true => g,
+            false => self.limits().gap(g, a, b, ground),
+        }
+    }
+
     /// How messages name the zone after its index or field: ` ("quarry")`,
     /// quoted and escaped so that it stays on one line, cut at about 60
     /// characters; empty for a zone without a name.
@@ -189,6 +220,21 @@ impl Zone {
         let named = self
             .name()
             .map_or(String::new(), |n| format!(" {}", quoted(n)));
+        let l = self.limits();
+        let heights = match (l.lower, l.upper) {
+            (None, None) => String::new(),
+            (lower, upper) => format!(
+                ", from {} to {}",
+                lower.map_or("the ground".to_string(), Level::describe),
+                upper.map_or("no ceiling".to_string(), Level::describe)
+            ),
+        };
+        let shape = self.shape_summary(&named);
+        format!("{shape}{heights}")
+    }
+
+    /// [`Zone::summary`] without the limits.
+    fn shape_summary(&self, named: &str) -> String {
         match self {
             Zone::Circle { x, y, radius, .. } => {
                 format!("circle{named}: radius {radius:.1} m around ({x:.1}, {y:.1})")
@@ -280,6 +326,20 @@ impl ZoneSet {
     }
 }
 
+impl ZoneSet {
+    /// [`Zone::gap_3d`] of zone `k`, through [`ZoneSet::gap`].
+    #[inline]
+    pub fn gap_3d<G: Ground + ?Sized>(&self, k: usize, a: [f64; 3], b: [f64; 3], ground: &G) -> f64 {
+        let g = self.gap(k, a, b);
+        let limits = self.zones[k].limits();
+        if limits.is_none() {
+            g
+        } else {
+            limits.gap(g, a, b, ground)
+        }
+    }
+}
+
 impl From<Vec<Zone>> for ZoneSet {
     fn from(zones: Vec<Zone>) -> ZoneSet {
         ZoneSet::new(zones)
@@ -293,15 +353,16 @@ impl std::ops::Deref for ZoneSet {
     }
 }
 
-/// The first zone (index and gap) that a UAV of `size` at `(x, y)` would be
+/// The first zone (index and 3D gap) that a UAV of `size` at `p` would be
 /// in or touch: gap at most `size`. A start or goal there makes every path
 /// infeasible, which a scenario reports as an error.
-pub fn first_blocking(zones: &[Zone], x: f64, y: f64, size: f64) -> Option<(usize, f64)> {
-    let p = [x, y, 0.0];
+/// `p` is `[x, y, z_abs]` and `ground` the height of the ground under it,
+/// so a zone with a floor above `p` or a ceiling below it does not block.
+pub fn first_blocking(zones: &[Zone], p: [f64; 3], ground: f64, size: f64) -> Option<(usize, f64)> {
     zones
         .iter()
         .enumerate()
-        .map(|(i, z)| (i, z.gap(p, p)))
+        .map(|(i, z)| (i, z.gap_3d(p, p, &ground)))
         .find(|&(_, g)| g <= size)
 }
 

@@ -1,14 +1,25 @@
-//! Reading no-fly zones from a GeoJSON FeatureCollection: every check a
-//! file can fail names the file, the field (`features[i]...`) and its value
-//! in one line.
+//! Reading no-fly zones from a GeoJSON FeatureCollection or an ED-269
+//! document ([`super::ed269`]): every check a file can fail names the
+//! file, the field (`features[i]...`) and its value in one line.
 
+use super::vertical::{self, Level, Limits, MAX_LIMIT_M, Reference};
 use super::{MAX_FEATURES, MAX_FILE_BYTES, MAX_RING_VERTICES, MAX_VERTICES, Zone, polygon_problem};
+use crate::types::VerticalDatum;
 use crate::{Error, Result};
 use serde_json::Value;
 use std::path::Path;
 
 /// Read the zone file at `path` ([`parse`]).
 pub fn load(path: &Path, to_frame: &dyn Fn(f64, f64) -> Result<[f64; 2]>) -> Result<Vec<Zone>> {
+    load_with(path, to_frame, None)
+}
+
+/// Read the zone file at `path` over a DEM of vertical `datum` ([`parse_with`]).
+pub fn load_with(
+    path: &Path,
+    to_frame: &dyn Fn(f64, f64) -> Result<[f64; 2]>,
+    datum: Option<VerticalDatum>,
+) -> Result<Vec<Zone>> {
     let read_error = |source| Error::Read {
         path: path.to_path_buf(),
         source,
@@ -23,11 +34,11 @@ pub fn load(path: &Path, to_frame: &dyn Fn(f64, f64) -> Result<[f64; 2]>) -> Res
         ));
     }
     let text = crate::input::read(path, crate::input::Kind::Zones).map_err(read_error)?;
-    parse(&text, &path.display().to_string(), to_frame)
+    parse_with(&text, &path.display().to_string(), to_frame, datum)
 }
 
 /// A JSON value for a message: compact, at most about 60 characters.
-fn shown(v: &Value) -> String {
+pub(super) fn shown(v: &Value) -> String {
     let text = v.to_string();
     if text.chars().count() <= 60 {
         text
@@ -39,14 +50,16 @@ fn shown(v: &Value) -> String {
 
 /// Parsing state: the file's name, the frame conversion and the running
 /// count of positions against [`MAX_VERTICES`].
-struct Reader<'a> {
-    origin: &'a str,
-    to_frame: &'a dyn Fn(f64, f64) -> Result<[f64; 2]>,
-    positions: usize,
+pub(super) struct Reader<'a> {
+    pub(super) origin: &'a str,
+    pub(super) to_frame: &'a dyn Fn(f64, f64) -> Result<[f64; 2]>,
+    pub(super) positions: usize,
+    /// The DEM's vertical datum, which AMSL and WGS84 limits need.
+    pub(super) datum: Option<VerticalDatum>,
 }
 
 impl Reader<'_> {
-    fn error(
+    pub(super) fn error(
         &self,
         field: &str,
         value: impl std::fmt::Display,
@@ -56,7 +69,7 @@ impl Reader<'_> {
     }
 
     /// One `[lon, lat, ...]` position, checked and converted to the frame.
-    fn position(&mut self, v: &Value, field: &str) -> Result<[f64; 2]> {
+    pub(super) fn position(&mut self, v: &Value, field: &str) -> Result<[f64; 2]> {
         self.positions += 1;
         if self.positions > MAX_VERTICES {
             return Err(self.error(
@@ -147,7 +160,13 @@ impl Reader<'_> {
 
     /// A polygon's rings, outer first, checked as a whole; `name` is its
     /// feature's.
-    fn polygon(&mut self, v: &Value, field: &str, name: &Option<String>) -> Result<Zone> {
+    pub(super) fn polygon(
+        &mut self,
+        v: &Value,
+        field: &str,
+        name: &Option<String>,
+        limits: Limits,
+    ) -> Result<Zone> {
         let Some(list) = v.as_array().filter(|l| !l.is_empty()) else {
             return Err(self.error(
                 field,
@@ -173,11 +192,124 @@ impl Reader<'_> {
         Ok(Zone::Polygon {
             rings,
             name: name.clone(),
+            limits,
         })
     }
 
+    /// A limit `value` metres above `reference` as a [`Level`], checked:
+    /// finite, within [`MAX_LIMIT_M`], not below the ground if AGL, and one
+    /// the DEM's datum can place ([`vertical::resolve`]). `field` names the
+    /// value and `reference_field` the reference, for messages.
+    pub(super) fn level(
+        &self,
+        metres: f64,
+        shown_value: &str,
+        field: &str,
+        reference: Reference,
+        reference_field: (&str, &str),
+    ) -> Result<Level> {
+        if !(metres.is_finite() && metres.abs() <= MAX_LIMIT_M) {
+            return Err(self.error(
+                field,
+                shown_value,
+                format!("a limit must be a finite number of at most {MAX_LIMIT_M} m either way"),
+            ));
+        }
+        if reference == Reference::Agl && metres < 0.0 {
+            return Err(self.error(
+                field,
+                shown_value,
+                "an AGL limit must be at or above the ground (>= 0)",
+            ));
+        }
+        vertical::resolve(metres, reference, self.datum)
+            .map_err(|reason| self.error(reference_field.0, reference_field.1, reason))
+    }
+
+    /// The floor and ceiling together: the floor below the ceiling when both
+    /// are measured alike (both AGL, or both in the DEM's heights).
+    pub(super) fn limits(&self, lower: Option<Level>, upper: Option<Level>, field: &str) -> Result<Limits> {
+        let same = matches!(
+            (lower, upper),
+            (Some(Level::Agl(_)), Some(Level::Agl(_))) | (Some(Level::Abs(_)), Some(Level::Abs(_)))
+        );
+        if let (true, Some(l), Some(u)) = (same, lower, upper)
+            && l.value() >= u.value()
+        {
+            return Err(self.error(
+                field,
+                format!("lower {} upper {}", l.describe(), u.describe()),
+                "the zone's floor must be below its ceiling",
+            ));
+        }
+        Ok(Limits { lower, upper })
+    }
+
+    /// One GeoJSON limit, `properties.lower` or `properties.upper` of the
+    /// feature `name` (`features[i] ("x")`): `{"value": 60, "reference":
+    /// "AGL", "unit": "m"}`, the unit `m` unless given.
+    fn geojson_limit(&self, f: &Value, name: &str, key: &str) -> Result<Option<Level>> {
+        let field = format!("{name}.properties.{key}");
+        let v = match f.get("properties").and_then(|p| p.get(key)) {
+            None | Some(Value::Null) => return Ok(None),
+            Some(v) => v,
+        };
+        let Some(object) = v.as_object() else {
+            return Err(self.error(
+                &field,
+                shown(v),
+                "a limit must be an object {\"value\": number, \"reference\": \"AGL\" | \"AMSL\" | \"WGS84\", \"unit\": \"m\" | \"ft\"}",
+            ));
+        };
+        if let Some(k) = object.keys().find(|k| !matches!(k.as_str(), "value" | "reference" | "unit")) {
+            return Err(self.error(
+                &format!("{field}.{k}"),
+                shown(&object[k]),
+                "is not a field of a limit: expected value, reference and unit",
+            ));
+        }
+        let value = object.get("value");
+        let Some(number) = value.and_then(Value::as_f64) else {
+            return Err(self.error(
+                &format!("{field}.value"),
+                value.map_or("(missing)".into(), shown),
+                "a limit's value must be a number",
+            ));
+        };
+        let reference_value = object.get("reference");
+        let Some(reference) = reference_value.and_then(Value::as_str).and_then(Reference::parse) else {
+            return Err(self.error(
+                &format!("{field}.reference"),
+                reference_value.map_or("(missing)".into(), shown),
+                "must be \"AGL\" (above the ground), \"AMSL\" or \"WGS84\" (above the ellipsoid)",
+            ));
+        };
+        let per_unit = match object.get("unit") {
+            None => 1.0,
+            Some(u) => match u.as_str().and_then(vertical::unit) {
+                Some(m) => m,
+                None => {
+                    return Err(self.error(
+                        &format!("{field}.unit"),
+                        shown(u),
+                        "must be \"m\" or \"ft\"",
+                    ));
+                }
+            },
+        };
+        let reference_shown = shown(reference_value.unwrap_or(&Value::Null));
+        self.level(
+            number * per_unit,
+            &shown(value.unwrap_or(&Value::Null)),
+            &format!("{field}.value"),
+            reference,
+            (&format!("{field}.reference"), &reference_shown),
+        )
+        .map(Some)
+    }
+
     /// The `properties.name` of feature `f` (number `i`), if it has one.
-    fn name(&self, f: &Value, i: usize) -> Result<Option<String>> {
+    pub(super) fn name_of(&self, f: &Value, i: usize) -> Result<Option<String>> {
         match f.get("properties").and_then(|p| p.get("name")) {
             None | Some(Value::Null) => Ok(None),
             Some(Value::String(n)) => Ok(Some(n.clone())),
@@ -191,7 +323,7 @@ impl Reader<'_> {
 
     /// The zones of feature `i`.
     fn feature(&mut self, f: &Value, i: usize, zones: &mut Vec<Zone>) -> Result<()> {
-        let zone_name = self.name(f, i)?;
+        let zone_name = self.name_of(f, i)?;
         // Messages name the feature by its index and, if it has one, its name.
         let name = format!(
             "features[{i}]{}",
@@ -204,6 +336,9 @@ impl Reader<'_> {
                 "must be \"Feature\"",
             ));
         }
+        let lower = self.geojson_limit(f, &name, "lower")?;
+        let upper = self.geojson_limit(f, &name, "upper")?;
+        let limits = self.limits(lower, upper, &format!("{name}.properties"))?;
         let geometry = match f.get("geometry") {
             Some(g) if g.is_object() => g,
             other => {
@@ -218,7 +353,7 @@ impl Reader<'_> {
         let coordinates = geometry.get("coordinates").unwrap_or(&Value::Null);
         let field = format!("{name}.geometry.coordinates");
         match kind {
-            "Polygon" => zones.push(self.polygon(coordinates, &field, &zone_name)?),
+            "Polygon" => zones.push(self.polygon(coordinates, &field, &zone_name, limits)?),
             "MultiPolygon" => {
                 let Some(list) = coordinates.as_array() else {
                     return Err(self.error(
@@ -228,7 +363,7 @@ impl Reader<'_> {
                     ));
                 };
                 for (p, poly) in list.iter().enumerate() {
-                    zones.push(self.polygon(poly, &format!("{field}[{p}]"), &zone_name)?);
+                    zones.push(self.polygon(poly, &format!("{field}[{p}]"), &zone_name, limits)?);
                 }
             }
             "Point" => {
@@ -241,6 +376,7 @@ impl Reader<'_> {
                         y,
                         radius: r,
                         name: zone_name,
+                        limits,
                     }),
                     _ => {
                         return Err(self.error(
@@ -267,26 +403,65 @@ impl Reader<'_> {
 /// `[lon, lat]`, WGS84 degrees) named `origin` in messages; `to_frame(lat,
 /// lon)` places a position in the planning frame. Polygon features become
 /// one [`Zone::Polygon`] each, MultiPolygons one per polygon, Point features
-/// with a `radius` property (metres) a [`Zone::Circle`].
+/// with a `radius` property (metres) a [`Zone::Circle`]. An ED-269 document
+/// is read as [`parse_with`] reads it. Limits must be AGL or AMSL ([`parse_with`]
+/// with no datum).
 ///
 /// Errors, one line naming the feature: not a FeatureCollection, a geometry
 /// that is not a zone, a ring with fewer than 4 positions or not closed, a
 /// ring that crosses itself or another, a hole outside its outer ring,
-/// coordinates out of range, a missing or non-positive radius, more than
-/// [`MAX_FEATURES`] features or [`MAX_VERTICES`] positions.
+/// coordinates out of range, a missing or non-positive radius, a malformed
+/// limit, more than [`MAX_FEATURES`] features or [`MAX_VERTICES`] positions.
 pub fn parse(
     text: &str,
     origin: &str,
     to_frame: &dyn Fn(f64, f64) -> Result<[f64; 2]>,
 ) -> Result<Vec<Zone>> {
+    parse_with(text, origin, to_frame, None)
+}
+
+/// True if `value` is an ED-269 document rather than GeoJSON: no `type`,
+/// and a `UASZoneList` array or a `features` array whose first zone has a
+/// `geometry` array (a GeoJSON feature's geometry is one object).
+fn is_ed269(value: &Value) -> bool {
+    if value.get("type").is_some() {
+        return false;
+    }
+    value.get("UASZoneList").is_some_and(Value::is_array)
+        || value
+            .get("features")
+            .and_then(Value::as_array)
+            .and_then(|f| f.first())
+            .is_some_and(|f| f.get("geometry").is_some_and(Value::is_array))
+}
+
+/// [`parse`] over a DEM whose heights are above `datum` (`None`: not
+/// stated), which places the zones' AMSL and WGS84 limits
+/// ([`vertical::resolve`]). The format is told by the content: a GeoJSON
+/// FeatureCollection, or an ED-269 document ([`super::ed269`]).
+pub fn parse_with(
+    text: &str,
+    origin: &str,
+    to_frame: &dyn Fn(f64, f64) -> Result<[f64; 2]>,
+    datum: Option<VerticalDatum>,
+) -> Result<Vec<Zone>> {
     let value = super::strict::parse(text).map_err(|e| Error::json(origin, &e))?;
+    let mut reader = Reader {
+        origin,
+        to_frame,
+        positions: 0,
+        datum,
+    };
+    if is_ed269(&value) {
+        return reader.ed269(&value);
+    }
     let kind = value.get("type");
     if kind.and_then(Value::as_str) != Some("FeatureCollection") {
         return Err(Error::field(
             origin,
             "type",
             kind.map_or("(missing)".into(), shown),
-            "a zone file must be a GeoJSON \"FeatureCollection\"",
+            "a zone file must be a GeoJSON \"FeatureCollection\" (or an ED-269 document: a `features` array of UAS zones)",
         ));
     }
     let Some(features) = value.get("features").and_then(Value::as_array) else {
@@ -297,22 +472,23 @@ pub fn parse(
             "must be an array of features",
         ));
     };
-    if features.len() > MAX_FEATURES {
-        return Err(Error::field(
-            origin,
-            "features",
-            format!("{} features", features.len()),
-            format!("a zone file may hold at most {MAX_FEATURES}"),
-        ));
-    }
-    let mut reader = Reader {
-        origin,
-        to_frame,
-        positions: 0,
-    };
+    check_count(features, origin, "features")?;
     let mut zones = Vec::new();
     for (i, f) in features.iter().enumerate() {
         reader.feature(f, i, &mut zones)?;
     }
     Ok(zones)
+}
+
+/// At most [`MAX_FEATURES`] features in the list `field`.
+pub(super) fn check_count(features: &[Value], origin: &str, field: &str) -> Result<()> {
+    if features.len() > MAX_FEATURES {
+        return Err(Error::field(
+            origin,
+            field,
+            format!("{} features", features.len()),
+            format!("a zone file may hold at most {MAX_FEATURES}"),
+        ));
+    }
+    Ok(())
 }

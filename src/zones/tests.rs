@@ -22,6 +22,7 @@ fn ten() -> Zone {
     Zone::Polygon {
         rings: vec![square(0.0, 0.0, 10.0, 10.0)],
         name: None,
+        limits: crate::zones::Limits::NONE,
     }
 }
 
@@ -29,6 +30,7 @@ fn ten_with_hole() -> Zone {
     Zone::Polygon {
         rings: vec![square(0.0, 0.0, 10.0, 10.0), square(3.0, 3.0, 7.0, 7.0)],
         name: None,
+        limits: crate::zones::Limits::NONE,
     }
 }
 
@@ -71,6 +73,7 @@ fn gap_to_a_circle_is_the_distance_to_its_axis_less_the_radius() {
         y: 0.0,
         radius: 3.0,
         name: None,
+        limits: crate::zones::Limits::NONE,
     };
     near(z.gap(at(-10.0, 5.0), at(10.0, 5.0)), 2.0);
     // The axis is nearest the end (6, 8): 10 - 3.
@@ -135,7 +138,8 @@ fn polygons_multipolygons_and_points_become_zones() {
         zones[2],
         Zone::Polygon {
             rings: vec![vec![[20.0, 0.0], [30.0, 0.0], [20.0, 10.0], [20.0, 0.0]]],
-            name: None
+            name: None,
+            limits: crate::zones::Limits::NONE,
         }
     );
     assert_eq!(
@@ -144,7 +148,8 @@ fn polygons_multipolygons_and_points_become_zones() {
             x: -3.5,
             y: 40.25,
             radius: 250.0,
-            name: Some("tower".into())
+            name: Some("tower".into()),
+            limits: crate::zones::Limits::NONE,
         }
     );
     // Positions go through the conversion as (lat, lon).
@@ -155,7 +160,8 @@ fn polygons_multipolygons_and_points_become_zones() {
             x: 96.5,
             y: 80.5,
             radius: 250.0,
-            name: Some("tower".into())
+            name: Some("tower".into()),
+            limits: crate::zones::Limits::NONE,
         }
     );
     // The front file's form round-trips, the name with it.
@@ -172,6 +178,7 @@ fn ten_with_hole_ccw_hole_cw() -> Zone {
             vec![[3.0, 3.0], [3.0, 7.0], [7.0, 7.0], [7.0, 3.0], [3.0, 3.0]],
         ],
         name: None,
+        limits: crate::zones::Limits::NONE,
     }
 }
 
@@ -363,12 +370,12 @@ fn a_file_with_too_many_positions_is_refused_before_it_is_held() {
 #[test]
 fn a_start_in_or_near_a_zone_is_found() {
     let zones = [ten(), ten_with_hole()];
-    assert_eq!(first_blocking(&zones, 5.0, 5.0, 1.0), Some((0, 0.0)));
+    assert_eq!(first_blocking(&zones, [5.0, 5.0, 0.0], 0.0, 1.0), Some((0, 0.0)));
     // 1.5 right of the square: clear of a UAV of size 1, not of size 2.
-    assert_eq!(first_blocking(&zones, 11.5, 5.0, 1.0), None);
-    assert_eq!(first_blocking(&zones, 11.5, 5.0, 2.0), Some((0, 1.5)));
+    assert_eq!(first_blocking(&zones, [11.5, 5.0, 0.0], 0.0, 1.0), None);
+    assert_eq!(first_blocking(&zones, [11.5, 5.0, 0.0], 0.0, 2.0), Some((0, 1.5)));
     // In the hole of zone 1 but inside zone 0.
-    assert_eq!(first_blocking(&zones[1..], 5.0, 5.0, 1.0), None);
+    assert_eq!(first_blocking(&zones[1..], [5.0, 5.0, 0.0], 0.0, 1.0), None);
 }
 
 #[test]
@@ -380,6 +387,7 @@ fn check_refuses_tampered_zones() {
             y: 2.0,
             radius: 3.0,
             name: None,
+            limits: crate::zones::Limits::NONE,
         },
     ];
     check(&ok, "f.json", "problem.zones", 1e9).unwrap();
@@ -395,6 +403,7 @@ fn check_refuses_tampered_zones() {
             y: 0.0,
             radius: 1.0,
             name: None,
+            limits: crate::zones::Limits::NONE,
         },
         "problem.zones[1]",
     );
@@ -404,6 +413,7 @@ fn check_refuses_tampered_zones() {
             y: 0.0,
             radius: 0.0,
             name: None,
+            limits: crate::zones::Limits::NONE,
         },
         "problem.zones[1]",
     );
@@ -411,6 +421,7 @@ fn check_refuses_tampered_zones() {
         Zone::Polygon {
             rings: vec![],
             name: None,
+            limits: crate::zones::Limits::NONE,
         },
         "problem.zones[1]",
     );
@@ -420,6 +431,7 @@ fn check_refuses_tampered_zones() {
         Zone::Polygon {
             rings: vec![open],
             name: None,
+            limits: crate::zones::Limits::NONE,
         },
         "problem.zones[1].rings[0]",
     );
@@ -433,6 +445,7 @@ fn check_refuses_tampered_zones() {
                 [0.0, 0.0],
             ]],
             name: None,
+            limits: crate::zones::Limits::NONE,
         },
         "problem.zones[1].rings[0]",
     );
@@ -440,6 +453,7 @@ fn check_refuses_tampered_zones() {
         Zone::Polygon {
             rings: vec![vec![[0.0, 0.0], [2e9, 0.0], [1.0, 1.0], [0.0, 0.0]]],
             name: None,
+            limits: crate::zones::Limits::NONE,
         },
         "problem.zones[1].rings[0][1]",
     );
@@ -447,6 +461,7 @@ fn check_refuses_tampered_zones() {
         Zone::Polygon {
             rings: vec![square(0.0, 0.0, 1.0, 1.0), square(5.0, 5.0, 6.0, 6.0)],
             name: None,
+            limits: crate::zones::Limits::NONE,
         },
         "problem.zones[1].rings[1]",
     );

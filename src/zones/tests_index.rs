@@ -329,7 +329,7 @@ fn the_indexed_gap_is_the_brute_force_gap_to_the_bit() {
         if polygon_problem(&rings).is_some() {
             continue;
         }
-        let zone = Zone::Polygon { rings, name: None };
+        let zone = Zone::Polygon { rings, name: None, limits: crate::zones::Limits::NONE };
         let set = ZoneSet::new(vec![zone.clone()]);
         indexed += usize::from(set.indexes[0].is_some());
         for k in 0..400 {
