@@ -20,12 +20,6 @@ use crate::problem::{Frame, TerrainCheck};
 use crate::types::VerticalDatum;
 use crate::zones::{Limits, Zone};
 
-/// True if a 2D exclusion fence says what the zone says: its floor is the
-/// ground ([`Limits::floor_on_ground`]) and it has no ceiling.
-pub fn fence_expresses(zone: &Zone) -> bool {
-    let l = zone.limits();
-    l.floor_on_ground() && l.upper.is_none()
-}
 use crate::{Error, Result};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
@@ -223,13 +217,13 @@ impl Fence {
     /// covers the holes. [`Fence::hole_warnings`] says when that matters.
     ///
     /// A zone with a floor above the ground or a ceiling
-    /// ([`fence_expresses`]) is left out: QGroundControl's fence has no
+    /// ([`Limits::fence_expresses`]) is left out: QGroundControl's fence has no
     /// heights, and fencing such a zone would forbid the flight over or
     /// under it that the plan may take. [`Fence::left_out_warning`] names them.
     pub fn of_problem(problem: &ProblemRecord, geo: &Geo) -> Result<Fence> {
         let mut fence = Fence::of_threats(problem, geo)?;
         let mut outer = Vec::new();
-        for zone in problem.zones.iter().filter(|z| fence_expresses(z)) {
+        for zone in problem.zones.iter().filter(|z| z.limits().fence_expresses()) {
             match zone {
                 Zone::Circle { x, y, radius, .. } => {
                     let [lat, lon] = geo.to_wgs84(*x, *y)?;
@@ -251,19 +245,14 @@ impl Fence {
     }
 
     /// One warning naming the zones of `problem` that the fence leaves out
-    /// ([`fence_expresses`]), with their limits; None if it leaves out none.
+    /// ([`Limits::fence_expresses`]), with their limits; None if it leaves out none.
     pub fn left_out_warning(problem: &ProblemRecord) -> Option<String> {
         let left: Vec<String> = problem
             .zones
             .iter()
             .enumerate()
-            .filter(|(_, z)| !fence_expresses(z))
-            .map(|(i, z)| {
-                let l = z.limits();
-                let floor = l.lower.map_or("the ground".to_string(), |v| v.describe());
-                let ceiling = l.upper.map_or("no ceiling".to_string(), |v| v.describe());
-                format!("problem.zones[{i}]{} (from {floor} to {ceiling})", z.label())
-            })
+            .filter(|(_, z)| !z.limits().fence_expresses())
+            .map(|(i, z)| format!("problem.zones[{i}]{} ({})", z.label(), z.limits().span()))
             .collect();
         (!left.is_empty()).then(|| {
             format!(
@@ -285,7 +274,7 @@ impl Fence {
             let Zone::Polygon { rings, .. } = zone else {
                 continue;
             };
-            if !fence_expresses(zone) {
+            if !zone.limits().fence_expresses() {
                 continue;
             }
             let (Some(ring), true) = (rings.first(), rings.len() > 1) else {
@@ -397,22 +386,6 @@ pub struct Mission {
     pub warnings: Vec<String>,
 }
 
-/// The warning an `amsl` mission needs about the datum of its heights: the
-/// DEM's datum not stated (the altitudes assume its heights are above sea
-/// level), or the ellipsoid (MAVLink's global frame is above sea level, so
-/// they are off by the geoid undulation). None otherwise.
-pub fn datum_warning(frame: AltFrame, datum: Option<VerticalDatum>) -> Option<String> {
-    match (frame, datum) {
-        (AltFrame::Amsl, None) => Some(
-            "--alt-frame amsl assumes the DEM's heights are above mean sea level, but the scenario does not state its vertical datum (vertical_datum: egm96, egm2008 or ellipsoid); over a DEM above the WGS84 ellipsoid the altitudes would be off by the geoid undulation, tens of metres".into(),
-        ),
-        (AltFrame::Amsl, Some(VerticalDatum::Ellipsoid)) => Some(
-            "--alt-frame amsl writes the DEM's heights, which are above the WGS84 ellipsoid (vertical_datum \"ellipsoid\"), where MAVLink's global frame is above mean sea level: the altitudes are off by the geoid undulation, tens of metres; use --alt-frame relative or terrain".into(),
-        ),
-        _ => None,
-    }
-}
-
 /// The `geo` points of solution `index` (as many as its waypoints, which
 /// [`FrontFile::read`] checked), or an error naming the file.
 pub fn geo_points<'a>(s: &'a SolutionRecord, origin: &str, index: usize) -> Result<&'a [[f64; 3]]> {
@@ -506,7 +479,7 @@ impl Mission {
         let warnings = Fence::left_out_warning(&front.problem)
             .into_iter()
             .chain(Fence::hole_warnings(&front.problem, &s.waypoints))
-            .chain(datum_warning(frame, datum))
+            .chain((frame == AltFrame::Amsl).then(|| VerticalDatum::amsl_warning(datum)).flatten())
             .map(|w| format!("{origin}: solutions[{index}]: {w}"))
             .collect();
         Ok(Mission {

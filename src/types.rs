@@ -120,4 +120,21 @@ impl VerticalDatum {
             VerticalDatum::Ellipsoid => "ellipsoid",
         }
     }
+
+    /// The warning an export with altitudes above sea level (`--alt-frame
+    /// amsl`) needs about heights above `datum`: not stated (the altitudes
+    /// assume the DEM's heights are above sea level), or the ellipsoid
+    /// (MAVLink's global frame is above sea level, so they are off by the
+    /// geoid undulation). None for a geoid.
+    pub fn amsl_warning(datum: Option<VerticalDatum>) -> Option<String> {
+        match datum {
+            None => Some(
+                "--alt-frame amsl assumes the DEM's heights are above mean sea level, but the scenario does not state its vertical datum (vertical_datum: egm96, egm2008 or ellipsoid); over a DEM above the WGS84 ellipsoid the altitudes would be off by the geoid undulation, tens of metres".into(),
+            ),
+            Some(VerticalDatum::Ellipsoid) => Some(
+                "--alt-frame amsl writes the DEM's heights, which are above the WGS84 ellipsoid (vertical_datum \"ellipsoid\"), where MAVLink's global frame is above mean sea level: the altitudes are off by the geoid undulation, tens of metres; use --alt-frame relative or terrain".into(),
+            ),
+            Some(_) => None,
+        }
+    }
 }

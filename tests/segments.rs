@@ -592,6 +592,10 @@ fn export_refuses_a_path_below_the_uav_size_and_warns_out_of_the_band() {
             pick,
             "--mission",
             "m.plan",
+            // Relative heights: no word on the DEM's vertical datum, which
+            // an amsl export would give for a scenario that does not state it.
+            "--alt-frame",
+            "relative",
         ];
         args.extend(extra);
         run(dir, &args)

@@ -960,3 +960,40 @@ fn a_polygon_of_ten_rings_of_ten_thousand_vertices_validates_and_plans() {
         "{err}"
     );
 }
+
+/// F2 of a circle zone with a 60 m AGL ceiling, worked by hand.
+#[test]
+fn a_circle_zone_with_a_ceiling_costs_by_its_3d_gap() {
+    use nmopso::zones::{Level, Limits};
+    // A circle of radius 10 at the origin, ceiling 60 m AGL over flat
+    // ground at 0; D = 5, S = 50. A segment right over its centre at 90 m:
+    // g = 30, term 1 - (30 - 5) / 50 = 0.5, one pair.
+    let zones = ZoneSet::new(vec![Zone::Circle {
+        x: 0.0,
+        y: 0.0,
+        radius: 10.0,
+        name: None,
+        limits: Limits {
+            lower: None,
+            upper: Some(Level::Agl(60.0)),
+        },
+    }]);
+    let over = [[-20.0, 0.0, 90.0], [20.0, 0.0, 90.0]];
+    assert_eq!(threat_and_zone_cost(&over, &[], &zones, 5.0, 50.0, &0.0), 0.5);
+    // 4 m above the ceiling is within D: infeasible.
+    let grazing = [[-20.0, 0.0, 64.0], [20.0, 0.0, 64.0]];
+    assert_eq!(
+        threat_and_zone_cost(&grazing, &[], &zones, 5.0, 50.0, &0.0),
+        f64::INFINITY
+    );
+    // 55 m over it (D + S): no cost.
+    let high = [[-20.0, 0.0, 115.0], [20.0, 0.0, 115.0]];
+    assert_eq!(threat_and_zone_cost(&high, &[], &zones, 5.0, 50.0, &0.0), 0.0);
+    // 20 m east of the circle (gap 10) and 30 m over: sqrt(100 + 900),
+    // term 1 - (31.6227... - 5) / 50.
+    let beside = [[20.0, -20.0, 90.0], [20.0, 20.0, 90.0]];
+    let g = 1000f64.sqrt();
+    let want = 1.0 - (g - 5.0) / 50.0;
+    let got = threat_and_zone_cost(&beside, &[], &zones, 5.0, 50.0, &0.0);
+    assert!((got - want).abs() < 1e-12, "{got} {want}");
+}

@@ -167,12 +167,13 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     // Build everything first, then write: no file unless all of them can be made.
     let mut outputs = Vec::new();
     let mut frame_line = None;
+    // The mission's warnings wait for the files to be written, so that a
+    // write that fails prints its error line alone.
+    let mut warnings = Vec::new();
     if let (Some(path), Some(kind)) = (&args.mission, kind) {
         let mission = Mission::new(&front, picked, args.alt_frame, args.end, &origin)?;
         frame_line = Some(alt_frame_line(&mission));
-        for warning in &mission.warnings {
-            nmopso::note!("warning: {warning}");
-        }
+        warnings.extend(mission.warnings.iter().cloned());
         let bytes = match kind {
             MissionKind::QgcPlan => to_json(&mission.qgc_plan(), path)?,
             MissionKind::Wpl => mission.wpl().into_bytes(),
@@ -191,6 +192,9 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         .map(|(p, b)| (p.as_path(), b.as_slice()))
         .collect();
     write_all_atomic(&all)?;
+    for warning in &warnings {
+        nmopso::note!("warning: {warning}");
+    }
     if !args.quiet {
         nmopso::say!("{}", args.pick.pick.describe(&front, picked));
         if let Some(line) = frame_line {

@@ -220,14 +220,9 @@ impl Zone {
         let named = self
             .name()
             .map_or(String::new(), |n| format!(" {}", quoted(n)));
-        let l = self.limits();
-        let heights = match (l.lower, l.upper) {
-            (None, None) => String::new(),
-            (lower, upper) => format!(
-                ", from {} to {}",
-                lower.map_or("the ground".to_string(), Level::describe),
-                upper.map_or("no ceiling".to_string(), Level::describe)
-            ),
+        let heights = match self.limits().is_none() {
+            true => String::new(),
+            false => format!(", {}", self.limits().span()),
         };
         let shape = self.shape_summary(&named);
         format!("{shape}{heights}")
@@ -640,7 +635,7 @@ fn hole_problem(rings: &[Vec<[f64; 2]>]) -> Option<(usize, String)> {
 /// Check the polygons of a front file or of a program's own zones: each
 /// ring closed, finite, within `limit` of the origin, and the whole
 /// polygon valid as [`parse`] checks it; total vertices at most
-/// [`MAX_VERTICES`]. `field` names the list (`problem.zones`).
+/// [`MAX_VERTICES`]; limits as a reader accepts them ([`Limits::problem`]). `field` names the list (`problem.zones`).
 pub fn check(zones: &[Zone], origin: &str, field: &str, limit: f64) -> Result<()> {
     let mut total = 0usize;
     for (i, z) in zones.iter().enumerate() {
@@ -652,6 +647,14 @@ pub fn check(zones: &[Zone], origin: &str, field: &str, limit: f64) -> Result<()
                 name,
                 format!("{} vertices", z.vertices()),
                 format!("the zones hold more than {MAX_VERTICES} vertices in all"),
+            ));
+        }
+        if let Some(reason) = z.limits().problem() {
+            return Err(Error::field(
+                origin,
+                format!("{name}.limits"),
+                z.limits().span(),
+                reason,
             ));
         }
         let sane = |v: f64| v.is_finite() && v.abs() <= limit;

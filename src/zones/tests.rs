@@ -378,17 +378,31 @@ fn a_start_in_or_near_a_zone_is_found() {
     assert_eq!(first_blocking(&zones[1..], [5.0, 5.0, 0.0], 0.0, 1.0), None);
 }
 
+/// A circle zone without a name or limits.
+fn circle(x: f64, y: f64, radius: f64) -> Zone {
+    Zone::Circle {
+        x,
+        y,
+        radius,
+        name: None,
+        limits: Limits::NONE,
+    }
+}
+
+/// A polygon zone of `rings` without a name or limits.
+fn polygon_zone(rings: Vec<Vec<[f64; 2]>>) -> Zone {
+    Zone::Polygon {
+        rings,
+        name: None,
+        limits: Limits::NONE,
+    }
+}
+
 #[test]
 fn check_refuses_tampered_zones() {
     let ok = [
         ten_with_hole(),
-        Zone::Circle {
-            x: 1.0,
-            y: 2.0,
-            radius: 3.0,
-            name: None,
-            limits: crate::zones::Limits::NONE,
-        },
+        circle(1.0, 2.0, 3.0),
     ];
     check(&ok, "f.json", "problem.zones", 1e9).unwrap();
     let bad = |z: Zone, field: &str| {
@@ -398,71 +412,61 @@ fn check_refuses_tampered_zones() {
         assert!(e.contains(&format!("`{field}`")), "want {field}: {e}");
     };
     bad(
-        Zone::Circle {
-            x: f64::NAN,
-            y: 0.0,
-            radius: 1.0,
-            name: None,
-            limits: crate::zones::Limits::NONE,
-        },
+        circle(f64::NAN, 0.0, 1.0),
         "problem.zones[1]",
     );
     bad(
-        Zone::Circle {
-            x: 0.0,
-            y: 0.0,
-            radius: 0.0,
-            name: None,
-            limits: crate::zones::Limits::NONE,
-        },
+        circle(0.0, 0.0, 0.0),
         "problem.zones[1]",
     );
     bad(
-        Zone::Polygon {
-            rings: vec![],
-            name: None,
-            limits: crate::zones::Limits::NONE,
-        },
+        polygon_zone(vec![]),
         "problem.zones[1]",
     );
     let mut open = square(0.0, 0.0, 1.0, 1.0);
     open.pop();
     bad(
-        Zone::Polygon {
-            rings: vec![open],
-            name: None,
-            limits: crate::zones::Limits::NONE,
-        },
+        polygon_zone(vec![open]),
         "problem.zones[1].rings[0]",
     );
     bad(
-        Zone::Polygon {
-            rings: vec![vec![
+        polygon_zone(vec![vec![
                 [0.0, 0.0],
                 [1.0, 1.0],
                 [1.0, 0.0],
                 [0.0, 1.0],
                 [0.0, 0.0],
-            ]],
-            name: None,
-            limits: crate::zones::Limits::NONE,
-        },
+            ]]),
         "problem.zones[1].rings[0]",
     );
     bad(
-        Zone::Polygon {
-            rings: vec![vec![[0.0, 0.0], [2e9, 0.0], [1.0, 1.0], [0.0, 0.0]]],
-            name: None,
-            limits: crate::zones::Limits::NONE,
-        },
+        polygon_zone(vec![vec![[0.0, 0.0], [2e9, 0.0], [1.0, 1.0], [0.0, 0.0]]]),
         "problem.zones[1].rings[0][1]",
     );
     bad(
-        Zone::Polygon {
-            rings: vec![square(0.0, 0.0, 1.0, 1.0), square(5.0, 5.0, 6.0, 6.0)],
-            name: None,
-            limits: crate::zones::Limits::NONE,
-        },
+        polygon_zone(vec![square(0.0, 0.0, 1.0, 1.0), square(5.0, 5.0, 6.0, 6.0)]),
         "problem.zones[1].rings[1]",
     );
+    // Limits a reader would refuse: a floor over its ceiling, an AGL
+    // limit below the ground, one beyond 100 km.
+    let with = |lower, upper| Zone::Circle {
+        x: 0.0,
+        y: 0.0,
+        radius: 1.0,
+        name: None,
+        limits: Limits { lower, upper },
+    };
+    bad(
+        with(Some(Level::Agl(80.0)), Some(Level::Agl(60.0))),
+        "problem.zones[1].limits",
+    );
+    bad(with(Some(Level::Agl(-1.0)), None), "problem.zones[1].limits");
+    bad(with(None, Some(Level::Abs(2e5))), "problem.zones[1].limits");
+    check(
+        &[with(Some(Level::Abs(900.0)), Some(Level::Agl(60.0)))],
+        "f.json",
+        "problem.zones",
+        1e9,
+    )
+    .unwrap();
 }

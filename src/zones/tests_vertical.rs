@@ -2,7 +2,6 @@
 //! hand (module docs of `vertical`).
 
 use super::*;
-use crate::objective::danger::threat_and_zone_cost;
 
 /// The square [0, 10] x [0, 10] with `limits`.
 fn square(limits: Limits) -> Zone {
@@ -62,37 +61,6 @@ fn an_agl_limit_is_measured_above_the_ground_under_the_segment() {
     assert_eq!(mixed.gap_3d([5.0, 5.0, 160.0], [6.0, 5.0, 160.0], &20.0), 0.0);
 }
 
-#[test]
-fn a_circle_zone_with_a_ceiling_costs_by_its_3d_gap() {
-    // A circle of radius 10 at the origin, ceiling 60 m AGL over flat
-    // ground at 0; D = 5, S = 50. A segment right over its centre at 90 m:
-    // g = 30, term 1 - (30 - 5) / 50 = 0.5, one pair.
-    let zones = ZoneSet::new(vec![Zone::Circle {
-        x: 0.0,
-        y: 0.0,
-        radius: 10.0,
-        name: None,
-        limits: ceiling(Level::Agl(60.0)),
-    }]);
-    let over = [[-20.0, 0.0, 90.0], [20.0, 0.0, 90.0]];
-    assert_eq!(threat_and_zone_cost(&over, &[], &zones, 5.0, 50.0, &0.0), 0.5);
-    // 4 m above the ceiling is within D: infeasible.
-    let grazing = [[-20.0, 0.0, 64.0], [20.0, 0.0, 64.0]];
-    assert_eq!(
-        threat_and_zone_cost(&grazing, &[], &zones, 5.0, 50.0, &0.0),
-        f64::INFINITY
-    );
-    // 55 m over it (D + S): no cost.
-    let high = [[-20.0, 0.0, 115.0], [20.0, 0.0, 115.0]];
-    assert_eq!(threat_and_zone_cost(&high, &[], &zones, 5.0, 50.0, &0.0), 0.0);
-    // 20 m east of the circle (gap 10) and 30 m over: sqrt(100 + 900),
-    // term 1 - (31.6227... - 5) / 50.
-    let beside = [[20.0, -20.0, 90.0], [20.0, 20.0, 90.0]];
-    let g = 1000f64.sqrt();
-    let want = 1.0 - (g - 5.0) / 50.0;
-    let got = threat_and_zone_cost(&beside, &[], &zones, 5.0, 50.0, &0.0);
-    assert!((got - want).abs() < 1e-12, "{got} {want}");
-}
 
 #[test]
 fn a_start_under_a_floor_or_over_a_ceiling_is_not_blocked() {

@@ -106,6 +106,44 @@ impl Limits {
         }
     }
 
+    /// True if a 2D exclusion fence says what the limits say: the floor is
+    /// the ground ([`Limits::floor_on_ground`]) and there is no ceiling.
+    pub fn fence_expresses(&self) -> bool {
+        self.floor_on_ground() && self.upper.is_none()
+    }
+
+    /// `from 0 m AGL to 60 m AGL`, `from the ground to no ceiling`.
+    pub fn span(&self) -> String {
+        format!(
+            "from {} to {}",
+            self.lower.map_or("the ground".to_string(), Level::describe),
+            self.upper.map_or("no ceiling".to_string(), Level::describe)
+        )
+    }
+
+    /// Why a reader would refuse these limits (a value not finite or beyond
+    /// [`MAX_LIMIT_M`], an AGL limit below the ground, a floor not below a
+    /// ceiling measured alike), for a front file's; None if it would not.
+    pub fn problem(&self) -> Option<String> {
+        for level in [self.lower, self.upper].into_iter().flatten() {
+            let v = level.value();
+            if !(v.is_finite() && v.abs() <= MAX_LIMIT_M) {
+                return Some(format!("a limit must be finite and at most {MAX_LIMIT_M} m either way"));
+            }
+            if matches!(level, Level::Agl(_)) && v < 0.0 {
+                return Some("an AGL limit must be at or above the ground (>= 0)".into());
+            }
+        }
+        match (self.lower, self.upper) {
+            (Some(Level::Agl(l)), Some(Level::Agl(u))) | (Some(Level::Abs(l)), Some(Level::Abs(u)))
+                if l >= u =>
+            {
+                Some("the zone's floor must be below its ceiling".into())
+            }
+            _ => None,
+        }
+    }
+
     /// `v`, the segment's vertical separation from the zone's height range
     /// (module docs), 0 when they overlap. `ground` is asked only for an AGL
     /// limit.
