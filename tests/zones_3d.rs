@@ -455,3 +455,59 @@ fn malformed_ed269_volumes_are_one_line_naming_zone_volume_and_field() {
         );
     }
 }
+
+/// A 60 m AGL ceiling over christmas-geo's real ground: for segments
+/// crossing the zone at heights around the ceiling, the 3D gap is the
+/// vertical separation an independent dense sampler of the ground finds
+/// (2,000 points a segment, bilinear ground as the problem holds it), to
+/// within 0.5 m (the terrain walk samples at most half a spacing apart).
+#[test]
+fn an_agl_ceiling_over_real_ground_is_measured_along_the_segment() {
+    use nmopso::scenario::Source;
+    use nmopso::zones::Zone;
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let ceiling = json!({ "upper": { "value": 60, "reference": "AGL" } });
+    std::fs::write(
+        dir.join("z.geojson"),
+        serde_json::to_vec(&middle_circle(300.0, ceiling)).unwrap(),
+    )
+    .unwrap();
+    scenario(dir, 10, json!({ "no_fly": "z.geojson" }));
+    let problem = Source::load(dir.join("s.json").to_str().unwrap())
+        .unwrap()
+        .problem(None, None)
+        .unwrap();
+    let zone: &Zone = &problem.zones[0];
+    let Zone::Circle { x, y, .. } = *zone else {
+        panic!("a circle")
+    };
+    let ground = |p: [f64; 2]| problem.terrain.height_at(p[0], p[1]);
+    let mut checked = 0;
+    for k in 0..40 {
+        // Segments through the centre at angle k, 500 m long, from 70 to
+        // 110 m above the ground at their ends.
+        let angle = k as f64 * 0.157;
+        let (dx, dy) = (250.0 * angle.cos(), 250.0 * angle.sin());
+        let (p, q) = ([x - dx, y - dy], [x + dx, y + dy]);
+        let (h0, h1) = (70.0 + k as f64, 110.0 - k as f64 * 0.5);
+        let a = [p[0], p[1], ground(p) + h0];
+        let b = [q[0], q[1], ground(q) + h1];
+        let lowest = (0..=2000)
+            .map(|i| {
+                let t = i as f64 / 2000.0;
+                let s = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+                a[2] + t * (b[2] - a[2]) - ground(s)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let want = (lowest - 60.0).max(0.0);
+        let got = zone.gap_3d(a, b, &problem.terrain);
+        assert!(
+            (got - want).abs() <= 0.5,
+            "segment {k}: 3D gap {got}, the dense sampler's {want}"
+        );
+        checked += usize::from(want > 1.0);
+    }
+    // Most of them pass over the ceiling, so the vertical part was tested.
+    assert!(checked >= 20, "{checked}");
+}
