@@ -1,7 +1,8 @@
-//! Fuzz target: the GeoJSON no-fly zone reader. The bytes are a zone file;
+//! Fuzz target: the no-fly zone reader (GeoJSON and ED-269). The bytes are a zone file;
 //! it is parsed with a projection to a local frame (a transverse Mercator
 //! at Christmas Island, as christmas-geo's) and, if it holds zones, each
-//! one's gap to a fixed segment is taken, as F2 does. Errors are fine; a
+//! one's gap (horizontal and 3D, over flat ground) to a fixed segment is
+//! taken, as F2 does. Errors are fine; a
 //! panic, a hang or a blow-up of memory is a crash.
 #![cfg_attr(fuzzing, no_main)]
 
@@ -25,6 +26,7 @@ pub fn check(data: &[u8]) {
     };
     for z in &zones {
         let _ = z.gap([-500.0, -500.0, 100.0], [800.0, 300.0, 120.0]);
+        let _ = z.gap_3d([-500.0, -500.0, 100.0], [800.0, 300.0, 120.0], &50.0);
         let _ = z.contains(0.0, 0.0);
     }
 }
