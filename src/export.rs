@@ -7,7 +7,9 @@
 //! A mission is a takeoff at the start, one waypoint per path point and the
 //! end item (`--end`: land at the goal, return to launch, or nothing); a
 //! `.plan` also carries a geofence with one exclusion circle per threat
-//! and one exclusion circle or polygon per no-fly zone.
+//! and one exclusion circle or polygon per no-fly zone from the ground up
+//! (a fence has no heights: a zone with a floor or a ceiling is left out,
+//! with a warning).
 //! The items' keys and parameters are those QGroundControl writes for the
 //! plan's vehicle (ArduPilot, multirotor): `SimpleMissionItem::save` and
 //! `_setDefaultsForCommand`, `GeoFenceController::save`,
