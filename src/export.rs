@@ -7,7 +7,9 @@
 //! A mission is a takeoff at the start, one waypoint per path point and the
 //! end item (`--end`: land at the goal, return to launch, or nothing); a
 //! `.plan` also carries a geofence with one exclusion circle per threat
-//! and one exclusion circle or polygon per no-fly zone.
+//! and one exclusion circle or polygon per no-fly zone from the ground up
+//! (a fence has no heights: a zone with a floor or a ceiling is left out,
+//! with a warning).
 //! The items' keys and parameters are those QGroundControl writes for the
 //! plan's vehicle (ArduPilot, multirotor): `SimpleMissionItem::save` and
 //! `_setDefaultsForCommand`, `GeoFenceController::save`,
@@ -17,7 +19,9 @@
 use crate::front::{FrontFile, PointRecord, ProblemRecord, SolutionRecord};
 use crate::geo::{Geo, Georef};
 use crate::problem::{Frame, TerrainCheck};
-use crate::zones::Zone;
+use crate::types::VerticalDatum;
+use crate::zones::{Limits, Zone};
+
 use crate::{Error, Result};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
@@ -213,10 +217,19 @@ impl Fence {
     /// QGroundControl's fence polygons have no holes, so a polygon zone is
     /// fenced by its outer ring alone: the conservative fence, which also
     /// covers the holes. [`Fence::hole_warnings`] says when that matters.
+    ///
+    /// A zone with a floor above the ground or a ceiling
+    /// ([`Limits::fence_expresses`]) is left out: QGroundControl's fence has no
+    /// heights, and fencing such a zone would forbid the flight over or
+    /// under it that the plan may take. [`Fence::left_out_warning`] names them.
     pub fn of_problem(problem: &ProblemRecord, geo: &Geo) -> Result<Fence> {
         let mut fence = Fence::of_threats(problem, geo)?;
         let mut outer = Vec::new();
-        for zone in &problem.zones {
+        for zone in problem
+            .zones
+            .iter()
+            .filter(|z| z.limits().fence_expresses())
+        {
             match zone {
                 Zone::Circle { x, y, radius, .. } => {
                     let [lat, lon] = geo.to_wgs84(*x, *y)?;
@@ -237,6 +250,25 @@ impl Fence {
         Ok(fence)
     }
 
+    /// One warning naming the zones of `problem` that the fence leaves out
+    /// ([`Limits::fence_expresses`]), with their limits; None if it leaves out none.
+    pub fn left_out_warning(problem: &ProblemRecord) -> Option<String> {
+        let left: Vec<String> = problem
+            .zones
+            .iter()
+            .enumerate()
+            .filter(|(_, z)| !z.limits().fence_expresses())
+            .map(|(i, z)| format!("problem.zones[{i}]{} ({})", z.label(), z.limits().span()))
+            .collect();
+        (!left.is_empty()).then(|| {
+            format!(
+                "the geofence leaves out {} zone(s) with a floor above the ground or a ceiling, which QGroundControl's fence (no heights) cannot express: {}; the planned path keeps clear of their volumes, but the vehicle's fence does not guard them",
+                left.len(),
+                left.join(", ")
+            )
+        })
+    }
+
     /// One warning per polygon zone of `problem` with holes, whose fence
     /// ([`Fence::of_problem`]) is its outer ring and so also covers the
     /// holes: a firm one when the path `waypoints` (`[x, y, z]`, frame)
@@ -248,12 +280,16 @@ impl Fence {
             let Zone::Polygon { rings, .. } = zone else {
                 continue;
             };
+            if !zone.limits().fence_expresses() {
+                continue;
+            }
             let (Some(ring), true) = (rings.first(), rings.len() > 1) else {
                 continue;
             };
             let outer = Zone::Polygon {
                 rings: vec![ring.clone()],
                 name: None,
+                limits: Limits::NONE,
             };
             let zone = format!("problem.zones[{i}]{}", zone.label());
             let holes = rings.len() - 1;
@@ -344,6 +380,9 @@ impl Fence {
 pub struct Mission {
     pub home: Item,
     pub frame: AltFrame,
+    /// The vertical datum of the front's heights, if its scenario stated it:
+    /// what `amsl` altitudes are above.
+    pub datum: Option<VerticalDatum>,
     /// Takeoff at the start, one waypoint per path point (start and goal
     /// included), then the end item if any.
     pub steps: Vec<Step>,
@@ -442,13 +481,21 @@ impl Mission {
             End::None => {}
         }
         let fence = Fence::of_problem(&front.problem, &front_geo(front, origin, "a mission")?)?;
-        let warnings = Fence::hole_warnings(&front.problem, &s.waypoints)
+        let datum = front.problem.vertical_datum;
+        let warnings = Fence::left_out_warning(&front.problem)
             .into_iter()
+            .chain(Fence::hole_warnings(&front.problem, &s.waypoints))
+            .chain(
+                (frame == AltFrame::Amsl)
+                    .then(|| VerticalDatum::amsl_warning(datum))
+                    .flatten(),
+            )
             .map(|w| format!("{origin}: solutions[{index}]: {w}"))
             .collect();
         Ok(Mission {
             home,
             frame,
+            datum,
             steps,
             fence,
             warnings,

@@ -192,3 +192,46 @@ pub struct Threat {
     pub y: f64,
     pub radius: f64,
 }
+
+/// The vertical datum of a DEM's heights (a scenario's `vertical_datum`):
+/// which surface its zero is. Heights above the EGM96 or EGM2008 geoid are
+/// what aviation calls AMSL; heights above the WGS84 ellipsoid differ from
+/// them by the geoid undulation N (tens of metres, -106..+85 m over the Earth).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VerticalDatum {
+    /// Above the EGM96 geoid (SRTM, most DEMs from NASA and the USGS).
+    Egm96,
+    /// Above the EGM2008 geoid (Copernicus DEM).
+    Egm2008,
+    /// Above the WGS84 ellipsoid (GNSS heights, some lidar products).
+    Ellipsoid,
+}
+
+impl VerticalDatum {
+    /// Its name in scenario and front files: `egm96`, `egm2008`, `ellipsoid`.
+    pub fn name(self) -> &'static str {
+        match self {
+            VerticalDatum::Egm96 => "egm96",
+            VerticalDatum::Egm2008 => "egm2008",
+            VerticalDatum::Ellipsoid => "ellipsoid",
+        }
+    }
+
+    /// The warning an export with altitudes above sea level (`--alt-frame
+    /// amsl`) needs about heights above `datum`: not stated (the altitudes
+    /// assume the DEM's heights are above sea level), or the ellipsoid
+    /// (MAVLink's global frame is above sea level, so they are off by the
+    /// geoid undulation). None for a geoid.
+    pub fn amsl_warning(datum: Option<VerticalDatum>) -> Option<String> {
+        match datum {
+            None => Some(
+                "--alt-frame amsl assumes the DEM's heights are above mean sea level, but the scenario does not state its vertical datum (vertical_datum: egm96, egm2008 or ellipsoid); over a DEM above the WGS84 ellipsoid the altitudes would be off by the geoid undulation, tens of metres".into(),
+            ),
+            Some(VerticalDatum::Ellipsoid) => Some(
+                "--alt-frame amsl writes the DEM's heights, which are above the WGS84 ellipsoid (vertical_datum \"ellipsoid\"), where MAVLink's global frame is above mean sea level: the altitudes are off by the geoid undulation, tens of metres; use --alt-frame relative or terrain".into(),
+            ),
+            Some(_) => None,
+        }
+    }
+}

@@ -7,6 +7,7 @@ use nmopso::export::{AltFrame, End, Mission, Step, clearance_verdict, geojson};
 use nmopso::front::{FrontFile, check_writable, write_all_atomic};
 use nmopso::outputs::front_terrain;
 use nmopso::render::{Scene, render_all};
+use nmopso::types::VerticalDatum;
 use nmopso::{Error, Result};
 use std::path::{Path, PathBuf};
 
@@ -166,12 +167,13 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     // Build everything first, then write: no file unless all of them can be made.
     let mut outputs = Vec::new();
     let mut frame_line = None;
+    // The mission's warnings wait for the files to be written, so that a
+    // write that fails prints its error line alone.
+    let mut warnings = Vec::new();
     if let (Some(path), Some(kind)) = (&args.mission, kind) {
         let mission = Mission::new(&front, picked, args.alt_frame, args.end, &origin)?;
         frame_line = Some(alt_frame_line(&mission));
-        for warning in &mission.warnings {
-            nmopso::note!("warning: {warning}");
-        }
+        warnings.extend(mission.warnings.iter().cloned());
         let bytes = match kind {
             MissionKind::QgcPlan => to_json(&mission.qgc_plan(), path)?,
             MissionKind::Wpl => mission.wpl().into_bytes(),
@@ -190,6 +192,9 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         .map(|(p, b)| (p.as_path(), b.as_slice()))
         .collect();
     write_all_atomic(&all)?;
+    for warning in &warnings {
+        nmopso::note!("warning: {warning}");
+    }
     if !args.quiet {
         nmopso::say!("{}", args.pick.pick.describe(&front, picked));
         if let Some(line) = frame_line {
@@ -209,7 +214,19 @@ fn alt_frame_line(mission: &Mission) -> String {
     const STRAIGHT: &str =
         "between waypoints the vehicle flies the straight segment the planner checked";
     match mission.frame {
-        AltFrame::Amsl => format!("--alt-frame amsl: heights above sea level; {STRAIGHT}"),
+        AltFrame::Amsl => {
+            let above = match mission.datum {
+                None => "heights above sea level".to_string(),
+                Some(d @ (VerticalDatum::Egm96 | VerticalDatum::Egm2008)) => format!(
+                    "heights above sea level (the {} geoid, the DEM's datum)",
+                    d.name().to_uppercase()
+                ),
+                Some(VerticalDatum::Ellipsoid) => {
+                    "heights above the WGS84 ellipsoid (the DEM's datum), not sea level".to_string()
+                }
+            };
+            format!("--alt-frame amsl: {above}; {STRAIGHT}")
+        }
         AltFrame::Relative => {
             let land = mission.steps.iter().find_map(|s| match s {
                 Step::Land(item) => Some(item.alt),

@@ -464,6 +464,7 @@ fn rugged(k: u64, options: &Options) -> Result<Generated> {
         nodes: 10,
         terrain_check: TerrainCheck::Nodes,
         objectives: None,
+        vertical_datum: None,
     };
     Ok(Generated {
         scenario,

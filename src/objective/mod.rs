@@ -20,7 +20,7 @@ pub mod smoothness;
 pub mod time;
 
 use crate::types::{MAX_OBJECTIVES, Objectives, Point, Threat};
-use crate::zones::ZoneSet;
+use crate::zones::{Ground, ZoneSet};
 
 /// What an objective reads of a path and of its problem.
 pub struct Inputs<'a> {
@@ -42,6 +42,8 @@ pub struct Inputs<'a> {
     pub speeds: time::Speeds,
     /// How many objectives the problem plans: `set(m)`.
     pub m: usize,
+    /// The ground under the path, for the zones' AGL limits.
+    pub ground: &'a dyn Ground,
 }
 
 /// One objective.

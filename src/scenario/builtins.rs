@@ -53,6 +53,7 @@ fn christmas(
         // authors' code.
         terrain_check: TerrainCheck::Nodes,
         objectives: None,
+        vertical_datum: None,
     }
 }
 
@@ -93,6 +94,7 @@ fn field() -> Scenario {
         nodes: 10,
         terrain_check: TerrainCheck::Segments,
         objectives: None,
+        vertical_datum: None,
     }
 }
 
@@ -136,6 +138,7 @@ fn christmas_geo() -> Scenario {
         nodes: 10,
         terrain_check: TerrainCheck::Segments,
         objectives: None,
+        vertical_datum: None,
     }
 }
 
