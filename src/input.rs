@@ -31,6 +31,8 @@ pub enum Kind {
     ResultLine,
     /// A GeoTIFF DEM (bytes, not text).
     Dem,
+    /// A flight log (`review --flight`: a MAVLink `.tlog` or a PX4 `.ulg`).
+    FlightLog,
 }
 
 impl Kind {
@@ -47,6 +49,9 @@ impl Kind {
             // A 10,000 x 10,000 float64 raster stored plain is 800 MB;
             // overviews, BigTIFF offsets and tags fit in the rest.
             Kind::Dem => 2048 * MIB,
+            // Hours of telemetry at full rate; the positions kept are a
+            // small part of it.
+            Kind::FlightLog => 512 * MIB,
         }
     }
 
@@ -61,6 +66,7 @@ impl Kind {
             Kind::Sweep => "a sweep file",
             Kind::ResultLine => "a line of a results file",
             Kind::Dem => "a DEM",
+            Kind::FlightLog => "a flight log",
         }
     }
 
