@@ -7,6 +7,7 @@ pub mod compare;
 pub mod evaluate;
 pub mod outputs;
 pub mod progress;
+pub mod review;
 pub mod scenarios;
 pub mod simulate;
 pub mod sweep;
@@ -71,6 +72,9 @@ pub enum Command {
     /// Fly a front file's path as an ArduPilot Copter would (a kinematic
     /// model) and check the flown trajectory against the ground, threats and zones.
     Simulate(simulate::SimulateArgs),
+    /// Compare a flight log (MAVLink .tlog, PX4 .ulg) with the front
+    /// file's path: cross-track, height above ground, duration, pictures.
+    Review(review::ReviewArgs),
 }
 
 #[derive(Debug, Args)]
@@ -132,6 +136,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sweep(args) => sweep::run(&args),
         Command::Evaluate(args) => evaluate::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Review(args) => review::run(&args),
     }
 }
 

@@ -19,6 +19,7 @@ use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use top::top_view;
 
+pub mod review;
 mod spans;
 mod top;
 mod view3d;
@@ -43,7 +44,7 @@ const TOP_MARGINS: (u32, u32, u32, u32) = (80, 150, 50, 60);
 /// Where on the colour ramp flat ground sits.
 const FLAT_SHADE: f64 = 0.3;
 
-type DrawResult<DB> =
+pub(super) type DrawResult<DB> =
     std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 /// Height colour ramp: green lowlands through brown to white peaks; `t` in [0, 1].
@@ -135,14 +136,14 @@ impl Scene<'_> {
 /// one per DEM cell each segment crosses (the cells the terrain check
 /// uses), the waypoints' distances, and the path's lowest and highest
 /// points above ground as (distance, altitude, height above ground).
-struct ProfileData {
-    ground: Vec<(f64, f64)>,
-    at: Vec<f64>,
+pub(super) struct ProfileData {
+    pub(super) ground: Vec<(f64, f64)>,
+    pub(super) at: Vec<f64>,
     lowest: Option<(f64, f64, f64)>,
     highest: Option<(f64, f64, f64)>,
 }
 
-fn profile_data(s: &Scene) -> ProfileData {
+pub(super) fn profile_data(s: &Scene) -> ProfileData {
     let sol = &s.front.solutions[s.picked];
     let w = &sol.waypoints;
     let [sx, sy] = s.scale();
@@ -184,7 +185,7 @@ pub const OUT_OF_BAND_COLOUR: RGBColor = RGBColor(230, 0, 180);
 const BAND_SLACK: f64 = 1e-6;
 
 /// The side profile's chart: distance along the path against altitude.
-type ProfileChart<'a, DB> = ChartContext<
+pub(super) type ProfileChart<'a, DB> = ChartContext<
     'a,
     DB,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
@@ -213,7 +214,14 @@ fn profile<DB: DrawingBackend>(
         .collect();
     let length = at.last().copied().unwrap_or(1.0).max(1e-9);
     let (g_min, top) = profile_heights(p.altitude_max, &ground, &alt);
-    let mut chart = profile_chart(s, root, length, (g_min, top))?;
+    let o = &sol.objectives;
+    let caption = format!(
+        "{}: side profile of path #{} ({})",
+        s.front.scenario,
+        s.picked,
+        crate::objective::describe(o, ", ")
+    );
+    let mut chart = profile_chart(root, &caption, length, (g_min, top))?;
     draw_band_and_ground(&mut chart, s, ground, g_min)?;
     draw_path_altitude(&mut chart, alt)?;
     draw_extremes(
@@ -234,7 +242,11 @@ fn profile<DB: DrawingBackend>(
 
 /// The profile's altitude range: from the lowest ground (or sea level) to
 /// the band's top or the highest waypoint, whichever is higher, plus 8 %.
-fn profile_heights(altitude_max: f64, ground: &[(f64, f64)], alt: &[(f64, f64)]) -> (f64, f64) {
+pub(super) fn profile_heights(
+    altitude_max: f64,
+    ground: &[(f64, f64)],
+    alt: &[(f64, f64)],
+) -> (f64, f64) {
     let g_min = ground
         .iter()
         .map(|g| g.1)
@@ -250,23 +262,14 @@ fn profile_heights(altitude_max: f64, ground: &[(f64, f64)], alt: &[(f64, f64)])
 
 /// The profile's caption (the path and its objectives) and axes, over
 /// `0..length` and the altitudes `g_min..top`.
-fn profile_chart<'a, DB: DrawingBackend>(
-    s: &Scene,
+pub(super) fn profile_chart<'a, DB: DrawingBackend>(
     root: &'a DrawingArea<DB, Shift>,
+    caption: &str,
     length: f64,
     (g_min, top): (f64, f64),
 ) -> std::result::Result<ProfileChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
-    let o = &s.front.solutions[s.picked].objectives;
     let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!(
-                "{}: side profile of path #{} ({})",
-                s.front.scenario,
-                s.picked,
-                crate::objective::describe(o, ", ")
-            ),
-            ("sans-serif", 18),
-        )
+        .caption(caption, ("sans-serif", 18))
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(70)
@@ -283,7 +286,7 @@ fn profile_chart<'a, DB: DrawingBackend>(
 
 /// The altitude band above the `ground` and the ground itself down to
 /// `g_min`, each with its legend entry.
-fn draw_band_and_ground<DB: DrawingBackend>(
+pub(super) fn draw_band_and_ground<DB: DrawingBackend>(
     chart: &mut ProfileChart<'_, DB>,
     s: &Scene,
     ground: Vec<(f64, f64)>,
@@ -495,7 +498,7 @@ impl Figure {
     }
 }
 
-fn register_font() {
+pub(super) fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The bytes are a font embedded at build time; a failure here would
@@ -504,7 +507,7 @@ fn register_font() {
     });
 }
 
-fn draw_error(path: &Path, e: impl std::fmt::Display) -> Error {
+pub(super) fn draw_error(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Write {
         path: path.to_path_buf(),
         source: std::io::Error::other(format!("cannot draw: {e}")),
@@ -520,6 +523,11 @@ pub fn png(figure: Figure, s: &Scene, path: &Path) -> Result<Vec<u8>> {
         let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
         figure.draw(s, &root, 1).map_err(|e| draw_error(path, e))?;
     }
+    encode_png(&rgb, (w, h), path)
+}
+
+/// `rgb` (8-bit RGB rows of `w` x `h` pixels) as PNG bytes.
+pub(super) fn encode_png(rgb: &[u8], (w, h): (u32, u32), path: &Path) -> Result<Vec<u8>> {
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
@@ -527,7 +535,7 @@ pub fn png(figure: Figure, s: &Scene, path: &Path) -> Result<Vec<u8>> {
         enc.set_depth(png::BitDepth::Eight);
         let mut writer = enc.write_header().map_err(|e| draw_error(path, e))?;
         writer
-            .write_image_data(&rgb)
+            .write_image_data(rgb)
             .map_err(|e| draw_error(path, e))?;
     }
     Ok(out)

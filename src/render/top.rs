@@ -47,7 +47,7 @@ pub(super) fn shaded(s: &Scene, x: f64, y: f64, lo: f64, hi: f64) -> RGBColor {
 
 /// The corner of the map (a third of each side) that the fewest path points
 /// and threat centres fall in, for the legend.
-fn legend_corner(s: &Scene) -> SeriesLabelPosition {
+pub(super) fn legend_corner(s: &Scene) -> SeriesLabelPosition {
     let p = &s.front.problem;
     let [[x0, x1], [y0, y1]] = p.map;
     let points = s
@@ -90,7 +90,13 @@ pub(super) fn top_view<DB: DrawingBackend>(
     root.fill(&WHITE)?;
     let (width, _) = root.dim_in_pixel();
     let (map_area, bar_area) = root.split_horizontally(width - TOP_MARGINS.1 + 20);
-    let mut chart = top_chart(s, &map_area)?;
+    let caption = format!(
+        "{}: {} Pareto paths, picked #{} (bold)",
+        s.front.scenario,
+        s.front.solutions.len(),
+        s.picked
+    );
+    let mut chart = top_chart(s, &map_area, &caption)?;
     let (lo, hi) = height_range(s.terrain);
     draw_terrain_cells(s, &mut chart, cell, (lo, hi))?;
     draw_threats(s, &mut chart, cell)?;
@@ -109,7 +115,7 @@ pub(super) fn top_view<DB: DrawingBackend>(
 }
 
 /// The top view's chart, in plotted coordinates (`Scene::vy`: north up).
-type TopChart<'a, DB> = ChartContext<
+pub(super) type TopChart<'a, DB> = ChartContext<
     'a,
     DB,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
@@ -122,22 +128,15 @@ fn plotted_y_range(s: &Scene) -> (f64, f64) {
 }
 
 /// The top view's caption, axes and their labels over the map area.
-fn top_chart<'a, DB: DrawingBackend>(
+pub(super) fn top_chart<'a, DB: DrawingBackend>(
     s: &Scene,
     map_area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
 ) -> std::result::Result<TopChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
     let [[x0, x1], _] = s.front.problem.map;
     let (ya, yb) = plotted_y_range(s);
     let mut chart = ChartBuilder::on(map_area)
-        .caption(
-            format!(
-                "{}: {} Pareto paths, picked #{} (bold)",
-                s.front.scenario,
-                s.front.solutions.len(),
-                s.picked
-            ),
-            ("sans-serif", 20),
-        )
+        .caption(caption, ("sans-serif", 20))
         .margin(10)
         .x_label_area_size(TOP_MARGINS.3 - 10)
         .y_label_area_size(TOP_MARGINS.0 - 10)
@@ -165,7 +164,7 @@ fn top_chart<'a, DB: DrawingBackend>(
 
 /// The shaded terrain, one rectangle per `cell` pixels of the plot area;
 /// `(lo, hi)` is the height range of the colour ramp.
-fn draw_terrain_cells<DB: DrawingBackend>(
+pub(super) fn draw_terrain_cells<DB: DrawingBackend>(
     s: &Scene,
     chart: &mut TopChart<DB>,
     cell: u32,
@@ -350,7 +349,10 @@ fn draw_paths<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) -> DrawRe
 }
 
 /// The start (a triangle) and goal (a circle) markers.
-fn draw_start_and_goal<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) -> DrawResult<DB> {
+pub(super) fn draw_start_and_goal<DB: DrawingBackend>(
+    s: &Scene,
+    chart: &mut TopChart<DB>,
+) -> DrawResult<DB> {
     let p = &s.front.problem;
     chart
         .draw_series([TriangleMarker::new(
@@ -373,7 +375,7 @@ fn draw_start_and_goal<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) 
 
 /// The colour bar of terrain height `lo..hi` beside the map; flat ground
 /// has one height, shown as one swatch labelled with it.
-fn draw_colour_bar<DB: DrawingBackend>(
+pub(super) fn draw_colour_bar<DB: DrawingBackend>(
     s: &Scene,
     bar_area: &DrawingArea<DB, Shift>,
     (lo, hi): (f64, f64),
