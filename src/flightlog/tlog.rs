@@ -188,6 +188,60 @@ mod tests {
         assert_eq!(crc, 0x6F91);
     }
 
+    fn hex(s: &str) -> Vec<u8> {
+        (0..s.len())
+            .step_by(2)
+            .map(|i| u8::from_str_radix(&s[i..i + 2], 16).unwrap())
+            .collect()
+    }
+
+    /// Frames pymavlink 2.4.50 packed (system 7): GLOBAL_POSITION_INT
+    /// time_boot_ms 123456, lat -104680000, lon 1055900000, alt 250500,
+    /// relative_alt 60000 as v2 (its payload cut to 18 bytes) and as v1;
+    /// then 123457, -104680001, 1055900001, 250501 as a signed v2 frame.
+    const V2_FRAME: &str = "fd12000000070121000040e20100c0b5c2f960c1ef3e84d2030060ea456f";
+    const V1_FRAME: &str =
+        "fe1c0007012140e20100c0b5c2f960c1ef3e84d2030060ea00000000000000000000ce15";
+    const SIGNED_FRAME: &str =
+        "fd12010000070121000041e20100bfb5c2f961c1ef3e85d2030060ea3ab101e803000000008e4ce01df99b";
+
+    fn log_of(frames: &[&str]) -> Vec<u8> {
+        let mut out = Vec::new();
+        for (k, f) in frames.iter().enumerate() {
+            out.extend_from_slice(&(1_766_000_000_000_000u64 + k as u64).to_be_bytes());
+            out.extend(hex(f));
+        }
+        out
+    }
+
+    #[test]
+    fn pymavlinks_frames_decode_truncated_v1_and_signed() {
+        let (fixes, stats) = read(&log_of(&[V2_FRAME, V1_FRAME, SIGNED_FRAME]));
+        assert_eq!(stats.bad_frames, 0, "{stats:?}");
+        assert_eq!(fixes.len(), 3);
+        for f in &fixes[..2] {
+            assert_eq!(
+                (f.time_s, f.lat, f.lon, f.alt),
+                (123.456, -10.468, 105.59, 250.5)
+            );
+        }
+        let f = fixes[2];
+        assert_eq!((f.time_s, f.alt), (123.457, 250.501));
+        assert!((f.lat + 10.4680001).abs() < 1e-12 && (f.lon - 105.5900001).abs() < 1e-12);
+        assert_eq!(fixes[1].stamp_s, 1_766_000_000.000_001);
+    }
+
+    #[test]
+    fn a_flipped_bit_fails_the_crc_and_the_next_frame_is_found() {
+        let mut bytes = log_of(&[V2_FRAME, V1_FRAME, V2_FRAME]);
+        // A bit of the first frame's latitude.
+        bytes[8 + 10 + 5] ^= 0x01;
+        let (fixes, stats) = read(&bytes);
+        assert_eq!(fixes.len(), 2);
+        assert_eq!(stats.bad_frames, 1);
+        assert_eq!(stats.skipped_bytes, 8 + hex(V2_FRAME).len());
+    }
+
     #[test]
     fn a_cut_off_frame_and_garbage_are_skipped_without_a_panic() {
         for bytes in [

@@ -3,8 +3,8 @@
 //!
 //! Distances are measured in a local metric frame, the transverse Mercator
 //! projection centred on the planned path's first point ([`crate::geo::tmerc`],
-//! scale 1 there: over the few kilometres of a mission it stretches lengths
-//! by less than 1e-6). The planned path is the solution's `geo` points
+//! scale 1 there: it stretches lengths by less than 1e-6 within 9 km of
+//! that point). The planned path is the solution's `geo` points
 //! (latitude, longitude, altitude above sea level), joined by straight
 //! lines. For each fix of the log:
 //! - its cross-track is the horizontal distance to the nearest point of
