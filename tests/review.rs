@@ -313,3 +313,56 @@ fn logs_with_no_track_get_one_line() {
         refused(dir.path(), "beats.tlog", "no GLOBAL_POSITION_INT");
     }
 }
+
+/// A `grid` front (christmas-3, pixels of 5 m in UTM 48S): a log on its
+/// path is on it (under 5 cm off), every fix is over the map (a path may
+/// run along the map's edge), and none is lower above the ground than the
+/// plan's lowest clearance.
+#[test]
+fn a_log_on_a_grid_fronts_path_is_on_it() {
+    if !have_pymavlink() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    ok(&nmopso(
+        dir.path(),
+        &[
+            "plan",
+            "christmas-3",
+            "--particles",
+            "20",
+            "--iterations",
+            "10",
+            "--quiet",
+            "--out",
+            "c3.front.json",
+        ],
+    ));
+    let front = read_json(&dir.path().join("c3.front.json"));
+    let sol = &front["solutions"][0];
+    let on = json!({ "east_m": 0.0, "rate_hz": 2.0, "speed_m_s": 10.0 });
+    let truth = write_log(dir.path(), "c3.tlog", &sol["geo"], on);
+    let out = ok(&nmopso(
+        dir.path(),
+        &[
+            "review",
+            "c3.front.json",
+            "--flight",
+            "c3.tlog",
+            "--pick",
+            "index:0",
+            "--json",
+            "c3.json",
+        ],
+    ));
+    let r = read_json(&dir.path().join("c3.json"));
+    assert_eq!(r["samples"], truth["samples"], "{out}");
+    assert_eq!(r["outside_map"], 0, "{out}");
+    assert!(f(&r, "cross_track_max_m") < 0.05, "{out}");
+    let low = f(&r, "min_agl_m");
+    assert!(
+        low >= f(sol, "min_clearance") - 0.05,
+        "{low} {}",
+        sol["min_clearance"]
+    );
+}

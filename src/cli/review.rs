@@ -127,7 +127,8 @@ fn summary(r: &Review, log: &FlightLog, simulated_s: f64) -> Vec<String> {
             "lowest {:.1} m above ground at t {:.1} s",
             m.value, m.sample.t
         ),
-        None => "no fix over the front's map (is it the log of this plan?): no height above ground".to_string(),
+        None => "no fix over the front's map (is it the log of this plan?): no height above ground"
+            .to_string(),
     });
     if r.outside_map > 0 {
         out.push(format!(

@@ -11,8 +11,9 @@
 //!   that polyline, and its station the distance along the polyline to
 //!   that point;
 //! - its height above the ground is its altitude less the front's terrain
-//!   under it, where it is inside the front's map (outside, the terrain is
-//!   not known and the fix has none).
+//!   under it, where it is inside the front's map or within
+//!   [`EDGE_SLACK`] of it (farther out, the terrain is not known and the
+//!   fix has none).
 //!
 //! Every fix the log keeps counts ([`crate::flightlog`]: on the ground
 //! before takeoff and after landing too), so the mean cross-track is over
@@ -31,6 +32,12 @@ use serde_json::{Value, json};
 
 /// The review document's `format`.
 pub const FORMAT: &str = "nmopso-review/1";
+
+/// How far outside the front's map (frame units: a `grid` frame's half
+/// pixel, half a metre in the others) a fix still has a height above the
+/// ground: a path may run along the map's edge, and a fix on it lands a
+/// rounding off either side.
+pub const EDGE_SLACK: f64 = 0.5;
 
 /// One fix of the log, placed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -197,7 +204,8 @@ pub fn review(
     for (k, f) in log.fixes.iter().enumerate() {
         let (cross_track, station) = plan.nearest(plan.to_local(f.lat, f.lon)?);
         let frame = geo.from_wgs84(f.lat, f.lon)?;
-        let inside = (x0..=x1).contains(&frame[0]) && (y0..=y1).contains(&frame[1]);
+        let inside = (x0 - EDGE_SLACK..=x1 + EDGE_SLACK).contains(&frame[0])
+            && (y0 - EDGE_SLACK..=y1 + EDGE_SLACK).contains(&frame[1]);
         let agl = inside.then(|| f.alt - terrain.height_at(frame[0], frame[1]));
         samples.push(Sample {
             t: log.t(k),
