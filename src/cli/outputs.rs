@@ -2,8 +2,9 @@
 //! build every output in memory, then write them.
 
 use super::args::{PickArg, names};
+use super::simulate::ModelArgs;
 use clap::Args;
-use nmopso::export::{AltFrame, End, Mission, Step, clearance_verdict, geojson};
+use nmopso::export::{AltFrame, End, Mission, Step, clearance_verdict, geojson, uav_size_m};
 use nmopso::front::{FrontFile, check_writable, write_all_atomic};
 use nmopso::outputs::front_terrain;
 use nmopso::render::{Scene, render_all};
@@ -32,9 +33,18 @@ pub struct ExportArgs {
     pub pick: PickArg,
     /// Export the picked path even if it comes closer to the ground than
     /// the UAV size (refused otherwise), and say nothing if it leaves the
-    /// altitude band between its waypoints (a warning otherwise).
+    /// altitude band between its waypoints (a warning otherwise); export
+    /// it, with a warning, even if its simulated flight breaks a clearance
+    /// the planned path keeps.
     #[arg(long)]
     pub force: bool,
+    /// The flight model the picked path is simulated with before it is
+    /// exported (as `nmopso simulate`).
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Directory searched first for the front's DEM.
+    #[arg(long)]
+    pub data_dir: Option<PathBuf>,
     /// Print nothing but errors and the altitude band warning.
     #[arg(long)]
     pub quiet: bool,
@@ -163,6 +173,7 @@ pub fn export(args: &ExportArgs) -> Result<()> {
     {
         nmopso::note!("warning: {warning}");
     }
+    fly_before_export(args, &front, picked, &origin)?;
     // Build everything first, then write: no file unless all of them can be made.
     let mut outputs = Vec::new();
     let mut frame_line = None;
@@ -198,6 +209,31 @@ pub fn export(args: &ExportArgs) -> Result<()> {
         for (path, _) in &outputs {
             nmopso::say!("wrote {}", path.display());
         }
+    }
+    Ok(())
+}
+
+/// Simulate the picked path: refuse it (without `--force`) if the flown
+/// trajectory breaks a clearance the planned one keeps, warn if it leaves
+/// the band the planned one keeps.
+fn fly_before_export(args: &ExportArgs, front: &FrontFile, picked: usize, origin: &str) -> Result<()> {
+    let model = args.model.model()?;
+    let terrain = front_terrain(front, &args.front, args.data_dir.as_deref())?;
+    let report = nmopso::simulate::simulate(front, picked, &terrain, &model)?;
+    let verdict = nmopso::simulate::verdict(front, &report, uav_size_m(front));
+    if !args.force && !verdict.refuse.is_empty() {
+        return Err(Error::field(
+            origin,
+            format!("solutions[{picked}]"),
+            format!("flown with the {} model", model.vehicle.name()),
+            format!(
+                "{}; pick another path, plan again or change the model's flags, or pass --force to export it anyway",
+                verdict.refuse.join("; ")
+            ),
+        ));
+    }
+    for line in verdict.refuse.iter().chain(&verdict.warn) {
+        nmopso::note!("warning: {origin}: solutions[{picked}]: {line}");
     }
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! ground, distance from the planned path, the altitude band, threats and
 //! zones.
 
-use super::{Axes, Model, Phase, Piece, energy_wh};
+use super::{Axes, Model, Phase, Piece, Vehicle, energy_wh};
 use crate::front::FrontFile;
 use crate::problem::Terrain;
 use serde_json::{Value, json};
@@ -44,9 +44,12 @@ pub struct Report {
     pub min_clearance: Worst,
     /// Highest height above the ground while cruising, m.
     pub max_agl: Worst,
-    /// Largest 3D distance of a sample from the planned path (takeoff and
-    /// landing verticals included), m.
+    /// Largest 3D distance of a cruise sample from the planned path
+    /// (takeoff and landing verticals included), m.
     pub max_cross_track: Worst,
+    /// Fixed-wing turns drawn tighter than the bank limit allows, to fit
+    /// between their legs (0 for the multirotor).
+    pub tight_turns: usize,
     pub band: [f64; 2],
     /// Whether the planned polyline keeps the band (None: the front file
     /// predates the clearance fields).
@@ -55,6 +58,10 @@ pub struct Report {
     /// Smallest horizontal distance from a sample to a threat's edge, m
     /// (negative: inside; None: no threats).
     pub min_threat_gap: Option<Worst>,
+    /// The lowest sample of the takeoff and the landing when it is below
+    /// the ground (by more than 1 cm): the climb-out or the approach meets
+    /// the terrain (None: it does not).
+    pub ground_strike: Option<Worst>,
     /// Samples inside a no-fly zone, and the first of them.
     pub zone_samples: usize,
     pub first_in_zone: Option<Worst>,
@@ -105,6 +112,7 @@ struct Scan {
     min_clearance: Worst,
     max_agl: Worst,
     cross: Worst,
+    edge_low: Worst,
     threat: Option<Worst>,
     zone_samples: usize,
     first_in_zone: Option<Worst>,
@@ -124,8 +132,11 @@ fn scan_sample(
     let f = axes.to_frame(m);
     let here = |value| Worst { value, t, at: f };
     let p = &front.problem;
+    let agl = f[2] - terrain.height_at(f[0], f[1]);
+    if phase != Phase::Cruise && agl < scan.edge_low.value {
+        scan.edge_low = here(agl);
+    }
     if phase == Phase::Cruise {
-        let agl = f[2] - terrain.height_at(f[0], f[1]);
         if agl < scan.min_clearance.value {
             scan.min_clearance = here(agl);
         }
@@ -133,13 +144,13 @@ fn scan_sample(
             scan.max_agl = here(agl);
         }
         scan.out_of_band |= agl < p.altitude_min || agl > p.altitude_max;
-    }
-    let cross = plan
-        .windows(2)
-        .map(|s| to_segment(m, s[0], s[1]))
-        .fold(f64::INFINITY, f64::min);
-    if cross > scan.cross.value {
-        scan.cross = here(cross);
+        let cross = plan
+            .windows(2)
+            .map(|s| to_segment(m, s[0], s[1]))
+            .fold(f64::INFINITY, f64::min);
+        if cross > scan.cross.value {
+            scan.cross = here(cross);
+        }
     }
     for th in &p.threats {
         let c = axes.to_metres([th.x, th.y, 0.0]);
@@ -176,6 +187,7 @@ pub(super) fn report(
         min_clearance: Worst::none(f64::INFINITY),
         max_agl: Worst::none(f64::NEG_INFINITY),
         cross: Worst::none(0.0),
+        edge_low: Worst::none(f64::INFINITY),
         threat: None,
         zone_samples: 0,
         first_in_zone: None,
@@ -203,10 +215,12 @@ pub(super) fn report(
         min_clearance: scan.min_clearance,
         max_agl: scan.max_agl,
         max_cross_track: scan.cross,
+        tight_turns: 0,
         band: [p.altitude_min, p.altitude_max],
         planned_in_band,
         flown_in_band: !scan.out_of_band,
         min_threat_gap: scan.threat,
+        ground_strike: (scan.edge_low.value < -0.01).then_some(scan.edge_low),
         zone_samples: scan.zone_samples,
         first_in_zone: scan.first_in_zone,
         trajectory,
@@ -219,16 +233,13 @@ impl Report {
         self.planned_in_band == Some(true) && !self.flown_in_band
     }
 
-    /// The `--json` document (docs/outputs.md, "nmopso simulate").
-    pub fn json(&self, front: &str) -> Value {
+    /// Every model parameter, as the JSON names them.
+    pub fn model_json(&self) -> Value {
         let m = &self.model;
-        json!({
-            "format": "nmopso-simulate/1",
-            "front": front,
-            "pick": self.index,
-            "vehicle": "multirotor",
-            "model": {
+        match m.vehicle {
+            Vehicle::Multirotor => json!({
                 "corner": "chord",
+                "hold": m.hold.name(),
                 "speed_m_s": m.speed,
                 "speed_up_m_s": m.speed_up,
                 "speed_dn_m_s": m.speed_dn,
@@ -240,7 +251,43 @@ impl Report {
                 "hover_power_w": m.hover_power,
                 "speed_power_w_s2_m2": m.speed_power,
                 "rate_hz": m.rate,
-            },
+            }),
+            Vehicle::FixedWing => json!({
+                "corner": "arc",
+                "hold": "air",
+                "airspeed_m_s": m.plane.airspeed,
+                "bank_deg": m.plane.bank_deg,
+                "turn_radius_m": m.plane.turn_radius(),
+                "climb_m_s": m.plane.climb,
+                "sink_m_s": m.plane.sink,
+                "wind_m_s": m.wind,
+                "mass_kg": m.mass,
+                "plane_power_w": m.plane.power,
+                "rate_hz": m.rate,
+            }),
+        }
+    }
+
+    /// One member's entry of `simulate --pick all`: the document without
+    /// the trajectory, the format and the front.
+    pub fn summary_json(&self) -> Value {
+        let mut doc = self.json("");
+        if let Some(obj) = doc.as_object_mut() {
+            for key in ["trajectory", "format", "front", "model", "vehicle"] {
+                obj.remove(key);
+            }
+        }
+        doc
+    }
+
+    /// The `--json` document (docs/outputs.md, "nmopso simulate").
+    pub fn json(&self, front: &str) -> Value {
+        json!({
+            "format": "nmopso-simulate/1",
+            "front": front,
+            "pick": self.index,
+            "vehicle": self.model.vehicle.name(),
+            "model": self.model_json(),
             "flight_time_s": self.flight_time_s,
             "takeoff_s": self.phase_s[Phase::Takeoff as usize],
             "cruise_s": self.phase_s[Phase::Cruise as usize],
@@ -251,12 +298,14 @@ impl Report {
             "max_agl_m": self.max_agl.value,
             "max_cross_track_m": self.max_cross_track.value,
             "max_cross_track_at": self.max_cross_track.json(),
+            "tight_turns": self.tight_turns,
             "altitude_band_m": self.band,
             "planned_in_band": self.planned_in_band,
             "flown_in_band": self.flown_in_band,
             "leaves_band": self.leaves_band(),
             "min_threat_gap_m": self.min_threat_gap.map(|w| w.value),
             "min_threat_gap_at": self.min_threat_gap.map(|w| w.json()),
+            "ground_strike_at": self.ground_strike.map(|w| w.json()),
             "zone_samples": self.zone_samples,
             "first_in_zone_at": self.first_in_zone.map(|w| w.json()),
             "trajectory": self.trajectory,

@@ -12,15 +12,24 @@
 //!   the point `r` after it on the outgoing leg (`r` = WPNAV_RADIUS, at most
 //!   half of either leg's horizontal length); a leg whose climb or descent
 //!   would exceed WPNAV_SPEED_UP / WPNAV_SPEED_DN is flown slower;
-//! - wind: the airspeed is held, the ground speed along the track is what
-//!   is left of it after the crab angle, plus the tail wind;
+//! - wind: WPNAV_SPEED is held as the ground speed along the track, as
+//!   ArduPilot Copter's position controller holds it, and the airspeed (for
+//!   the power) is what the wind makes of it; [`Hold::Air`] holds the
+//!   airspeed instead (the ground speed is what is left of it after the
+//!   crab angle, plus the tail wind);
 //! - landing: a vertical descent at the goal at WPNAV_SPEED_DN down to
 //!   LAND_ALT_LOW above the ground, then at LAND_SPEED;
 //! - constant speed on every piece: WPNAV_ACCEL is not modelled.
+//!
+//! The fixed-wing model (ArduPlane) is in [`plane`].
 
 mod check;
+pub mod plane;
+mod verdict;
 
 pub use check::{Report, Worst};
+pub use plane::Plane;
+pub use verdict::{Verdict, verdict};
 
 use crate::front::FrontFile;
 use crate::geo::Georef;
@@ -61,6 +70,74 @@ pub struct Model {
     pub speed_power: f64,
     /// Samples a second (default 10).
     pub rate: f64,
+    /// What the multirotor holds in wind (default: the ground speed).
+    pub hold: Hold,
+    /// The vehicle (default: multirotor).
+    pub vehicle: Vehicle,
+    /// The fixed-wing's parameters (used with [`Vehicle::FixedWing`]).
+    pub plane: Plane,
+}
+
+/// What WPNAV_SPEED is in wind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hold {
+    /// The ground speed along the track (ArduPilot Copter).
+    Ground,
+    /// The airspeed: wind changes the ground speed.
+    Air,
+}
+
+impl Hold {
+    pub const NAMES: [&'static str; 2] = ["ground", "air"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Hold::Ground => "ground",
+            Hold::Air => "air",
+        }
+    }
+}
+
+impl std::str::FromStr for Hold {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Hold, String> {
+        match s {
+            "ground" => Ok(Hold::Ground),
+            "air" => Ok(Hold::Air),
+            _ => Err(format!("expected one of {}", Hold::NAMES.join(", "))),
+        }
+    }
+}
+
+/// The kind of vehicle flown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Vehicle {
+    /// ArduPilot Copter.
+    Multirotor,
+    /// ArduPlane.
+    FixedWing,
+}
+
+impl Vehicle {
+    pub const NAMES: [&'static str; 2] = ["multirotor", "fixed-wing"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Vehicle::Multirotor => "multirotor",
+            Vehicle::FixedWing => "fixed-wing",
+        }
+    }
+}
+
+impl std::str::FromStr for Vehicle {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Vehicle, String> {
+        match s {
+            "multirotor" => Ok(Vehicle::Multirotor),
+            "fixed-wing" => Ok(Vehicle::FixedWing),
+            _ => Err(format!("expected one of {}", Vehicle::NAMES.join(", "))),
+        }
+    }
 }
 
 impl Default for Model {
@@ -77,6 +154,9 @@ impl Default for Model {
             hover_power: 200.0,
             speed_power: 0.5,
             rate: 10.0,
+            hold: Hold::Ground,
+            vehicle: Vehicle::Multirotor,
+            plane: Plane::default(),
         }
     }
 }
@@ -127,23 +207,31 @@ impl Model {
             ));
         }
         let [e, n] = self.wind;
-        if !(e.is_finite() && n.is_finite()) || e.hypot(n) >= self.speed {
+        let (flag, speed) = match self.vehicle {
+            Vehicle::Multirotor => ("--speed", self.speed),
+            Vehicle::FixedWing => ("--airspeed", self.plane.airspeed),
+        };
+        if !(e.is_finite() && n.is_finite()) || e.hypot(n) >= speed {
             return Err(Error::field(
                 "command line",
                 "--wind",
                 format!("{e},{n}"),
-                format!(
-                    "must be finite and slower than the airspeed --speed {} m/s",
-                    self.speed
-                ),
+                format!("must be finite and slower than {flag} {speed} m/s"),
             ));
+        }
+        if self.vehicle == Vehicle::FixedWing {
+            self.plane.check()?;
         }
         Ok(())
     }
 
-    /// Power drawn at horizontal airspeed `v`, W.
+    /// Power drawn at horizontal airspeed `v`, W (the fixed-wing's
+    /// cruise power whatever `v`).
     pub fn power(&self, v: f64) -> f64 {
-        self.hover_power + self.speed_power * v * v
+        match self.vehicle {
+            Vehicle::Multirotor => self.hover_power + self.speed_power * v * v,
+            Vehicle::FixedWing => self.plane.power,
+        }
     }
 }
 
@@ -341,10 +429,10 @@ fn leg(a: [f64; 3], b: [f64; 3], model: &Model) -> Piece {
     }
     let u = [(b[0] - a[0]) / h, (b[1] - a[1]) / h];
     let [we, wn] = model.wind;
-    let along = we * u[0] + wn * u[1];
-    let cross = we * u[1] - wn * u[0];
-    // |wind| < speed (Model::check), so the root is real and the sum > 0.
-    let mut ground = along + (model.speed * model.speed - cross * cross).sqrt();
+    let mut ground = match model.hold {
+        Hold::Ground => model.speed,
+        Hold::Air => crab_ground_speed(u, model.wind, model.speed),
+    };
     if dz.abs() > 0.0 {
         ground = ground.min(limit * h / dz.abs());
     }
@@ -356,6 +444,17 @@ fn leg(a: [f64; 3], b: [f64; 3], model: &Model) -> Piece {
         phase: Phase::Cruise,
         airspeed: air,
     }
+}
+
+/// Ground speed along the unit direction `u` of a vehicle holding
+/// `airspeed` in `wind` and crabbing to keep the track:
+/// `w·u + sqrt(V² - (w×u)²)`. `|wind| < airspeed` (Model::check), so the
+/// root is real and the sum > 0.
+pub fn crab_ground_speed(u: [f64; 2], wind: [f64; 2], airspeed: f64) -> f64 {
+    let [we, wn] = wind;
+    let along = we * u[0] + wn * u[1];
+    let cross = we * u[1] - wn * u[0];
+    along + (airspeed * airspeed - cross * cross).sqrt()
 }
 
 /// Energy of the flight, Wh: power over time plus m g of every climb.
@@ -378,7 +477,18 @@ pub fn simulate(
     let s = &front.solutions[index];
     let axes = Axes::of(front);
     let plan = planned(&s.waypoints, &s.agl, axes);
-    let pieces = fly(&plan, model)?;
+    let pieces = match model.vehicle {
+        Vehicle::Multirotor => fly(&plan, model)?,
+        Vehicle::FixedWing => plane::fly(&plan, model)?,
+    };
+    if pieces.is_empty() {
+        return Err(Error::field(
+            "front",
+            format!("solutions[{index}].waypoints"),
+            s.waypoints.len(),
+            "the path has no length to fly",
+        ));
+    }
     let total: f64 = pieces.iter().map(|p| p.duration).sum();
     let samples = total * model.rate;
     if samples.is_nan() || samples > MAX_SAMPLES {
@@ -391,7 +501,9 @@ pub fn simulate(
             ),
         ));
     }
-    Ok(check::report(
-        front, index, terrain, model, axes, &plan, &pieces,
-    ))
+    let mut report = check::report(front, index, terrain, model, axes, &plan, &pieces);
+    if model.vehicle == Vehicle::FixedWing {
+        report.tight_turns = plane::tight_turns(&plan, model);
+    }
+    Ok(report)
 }
