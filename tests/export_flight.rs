@@ -175,7 +175,9 @@ fn a_radius_that_takes_the_crest_below_the_band_floor_warns() {
     let err = stderr(&out);
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(
-        err.starts_with("warning: tent.front.json: solutions[0]: flown, it leaves the altitude band 30..120 m"),
+        err.starts_with(
+            "warning: tent.front.json: solutions[0]: flown, it leaves the altitude band 30..120 m"
+        ),
         "{err}"
     );
     assert!(
@@ -183,6 +185,32 @@ fn a_radius_that_takes_the_crest_below_the_band_floor_warns() {
         "{err}"
     );
     assert!(dir.join("tent.plan").exists());
+    // simulate --pick all names it as the member flown out of the band.
+    let stdout = ok(&nmopso(
+        dir,
+        &[
+            "simulate",
+            "tent.front.json",
+            "--pick",
+            "all",
+            "--radius",
+            "30",
+            "--rate",
+            "100",
+            "--json",
+            "all.json",
+        ],
+    ));
+    assert!(
+        stdout
+            .contains("1 of 1 members leave the altitude band flown that keep it planned: index:0"),
+        "{stdout}"
+    );
+    let all: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("all.json")).unwrap()).unwrap();
+    assert_eq!(all["leaves_band"], json!([0]));
+    let low = all["members"][0]["min_clearance_m"].as_f64().unwrap();
+    assert!((low - crest_clearance(30.0)).abs() < 0.05, "{low}");
 }
 
 #[test]
@@ -215,7 +243,9 @@ fn a_radius_that_takes_the_crest_into_the_ground_is_refused_without_force() {
         .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
         .collect();
     assert!(
-        names.iter().all(|n| !n.contains("tent.plan") && !n.contains("geojson")),
+        names
+            .iter()
+            .all(|n| !n.contains("tent.plan") && !n.contains("geojson")),
         "{names:?}"
     );
 

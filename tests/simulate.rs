@@ -254,7 +254,10 @@ fn bad_input_is_one_line_and_exit_2() {
         (vec!["--wind", "12,0"], "--wind"),
         (vec!["--wind", "4"], "--wind"),
         (vec!["--vehicle", "fixed-wing", "--bank", "90"], "--bank"),
-        (vec!["--vehicle", "fixed-wing", "--wind", "13,0"], "--airspeed"),
+        (
+            vec!["--vehicle", "fixed-wing", "--wind", "13,0"],
+            "--airspeed",
+        ),
         (vec!["--hold", "sideways"], "--hold"),
         (vec!["--pick", "everything"], "--pick"),
         // 100 000 s at 1000 Hz: more samples than a simulation takes.
@@ -456,7 +459,9 @@ fn christmas_3_in_a_30_to_120_band_reports_the_members_flown_out_of_it() {
     assert_eq!(front["problem"]["altitude_max"], 120.0);
     let stdout = ok(&nmopso(
         dir,
-        &["simulate", "low.json", "--pick", "all", "--json", "all.json"],
+        &[
+            "simulate", "low.json", "--pick", "all", "--json", "all.json",
+        ],
     ));
     let all = read_json(&dir.join("all.json"));
     assert_eq!(all["format"], "nmopso-simulate-all/1");
@@ -474,8 +479,14 @@ fn christmas_3_in_a_30_to_120_band_reports_the_members_flown_out_of_it() {
         let wps: Vec<[f64; 3]> = serde_json::from_value(s["waypoints"].clone()).unwrap();
         let (lowest, highest, cross) = sampled(&wps, &dem);
         let (got_low, got_cross) = (num(m, "min_clearance_m"), num(m, "max_cross_track_m"));
-        assert!((got_low - lowest).abs() <= 0.5, "{i}: {got_low} vs {lowest}");
-        assert!((got_cross - cross).abs() <= 0.5, "{i}: {got_cross} vs {cross}");
+        assert!(
+            (got_low - lowest).abs() <= 0.5,
+            "{i}: {got_low} vs {lowest}"
+        );
+        assert!(
+            (got_cross - cross).abs() <= 0.5,
+            "{i}: {got_cross} vs {cross}"
+        );
         let planned_keeps = num(s, "min_clearance") >= 30.0 && num(s, "max_agl") <= 120.0;
         assert_eq!(m["planned_in_band"], planned_keeps, "{i}");
         // Out of the band by more than the 0.5 m the two may differ by:
@@ -606,9 +617,17 @@ fn fixed_wing_right_angle_turn_is_the_tangent_arc_of_the_bank_limit() {
     );
     // A 10° bank makes a 81.7 m radius: tangent points 81.7 m from the
     // corner fit in the 200 m legs; a 2° bank's 412 m do not.
-    let wide = simulate(dir.path(), &front, &["--vehicle", "fixed-wing", "--bank", "2"]);
+    let wide = simulate(
+        dir.path(),
+        &front,
+        &["--vehicle", "fixed-wing", "--bank", "2"],
+    );
     assert_eq!(wide["tight_turns"], 1);
-    let ten = simulate(dir.path(), &front, &["--vehicle", "fixed-wing", "--bank", "10"]);
+    let ten = simulate(
+        dir.path(),
+        &front,
+        &["--vehicle", "fixed-wing", "--bank", "10"],
+    );
     assert_eq!(ten["tight_turns"], 0);
 }
 

@@ -216,7 +216,12 @@ pub fn export(args: &ExportArgs) -> Result<()> {
 /// Simulate the picked path: refuse it (without `--force`) if the flown
 /// trajectory breaks a clearance the planned one keeps, warn if it leaves
 /// the band the planned one keeps.
-fn fly_before_export(args: &ExportArgs, front: &FrontFile, picked: usize, origin: &str) -> Result<()> {
+fn fly_before_export(
+    args: &ExportArgs,
+    front: &FrontFile,
+    picked: usize,
+    origin: &str,
+) -> Result<()> {
     let model = args.model.model()?;
     let terrain = front_terrain(front, &args.front, args.data_dir.as_deref())?;
     let report = nmopso::simulate::simulate(front, picked, &terrain, &model)?;

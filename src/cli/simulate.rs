@@ -235,7 +235,12 @@ fn member_line(r: &Report) -> String {
     };
     format!(
         "index:{}  {:.1} s  {:.1} Wh  flown {:.1}..{:.1} m above ground  cross-track {:.2} m  {band}",
-        r.index, r.flight_time_s, r.energy_wh, r.min_clearance.value, r.max_agl.value, r.max_cross_track.value
+        r.index,
+        r.flight_time_s,
+        r.energy_wh,
+        r.min_clearance.value,
+        r.max_agl.value,
+        r.max_cross_track.value
     )
 }
 

@@ -113,7 +113,11 @@ fn norm(a: [f64; 2]) -> f64 {
 
 fn along(a: [f64; 3], b: [f64; 3], d: f64) -> ([f64; 2], f64) {
     let h = norm(sub([b[0], b[1]], [a[0], a[1]]));
-    let t = if h > 0.0 { (d / h).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if h > 0.0 {
+        (d / h).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (
         [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])],
         a[2] + t * (b[2] - a[2]),
@@ -127,7 +131,10 @@ fn straight(out: &mut Vec<Mark>, a: Mark, b: Mark) {
     for k in 1..=n {
         let t = k as f64 / n as f64;
         out.push(Mark {
-            p: [a.p[0] + t * (b.p[0] - a.p[0]), a.p[1] + t * (b.p[1] - a.p[1])],
+            p: [
+                a.p[0] + t * (b.p[0] - a.p[0]),
+                a.p[1] + t * (b.p[1] - a.p[1]),
+            ],
             target: a.target + t * (b.target - a.target),
         });
     }
@@ -139,7 +146,10 @@ fn straight(out: &mut Vec<Mark>, a: Mark, b: Mark) {
 fn arc(p: [f64; 3], q: [f64; 3], n: [f64; 3], radius: f64) -> (Mark, Vec<Mark>, bool) {
     let (q2, p2, n2) = ([q[0], q[1]], [p[0], p[1]], [n[0], n[1]]);
     let (h_in, h_out) = (norm(sub(q2, p2)), norm(sub(n2, q2)));
-    let at_q = Mark { p: q2, target: q[2] };
+    let at_q = Mark {
+        p: q2,
+        target: q[2],
+    };
     if h_in < 1e-9 || h_out < 1e-9 {
         return (at_q, vec![at_q], false);
     }
@@ -325,7 +335,12 @@ mod tests {
             .iter()
             .map(|m| norm(sub(m.p, [100.0, 0.0])))
             .fold(f64::INFINITY, f64::min);
-        assert!((closest - r * (2f64.sqrt() - 1.0)).abs() < 1e-3, "{closest}");
+        // The marks are 0.5 m apart along the arc: the one nearest its
+        // middle is within 0.25 m of it, which moves the distance by < 1 cm.
+        assert!(
+            (closest - r * (2f64.sqrt() - 1.0)).abs() < 0.01,
+            "{closest}"
+        );
     }
 
     #[test]

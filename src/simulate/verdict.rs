@@ -23,7 +23,11 @@ fn at(front: &FrontFile, w: &Worst) -> String {
         "at t {:.1} s, x {:.2}, y {:.2}, {:.1} m above sea level",
         w.t, w.at[0], w.at[1], w.at[2]
     );
-    match front.problem.georef.and_then(|g| crate::geo::Geo::new(g).ok()) {
+    match front
+        .problem
+        .georef
+        .and_then(|g| crate::geo::Geo::new(g).ok())
+    {
         Some(geo) => match geo.to_wgs84(w.at[0], w.at[1]) {
             Ok([lat, lon]) => format!("{place} (lat {lat:.6}, lon {lon:.6})"),
             Err(_) => place,
@@ -107,9 +111,10 @@ pub fn verdict(front: &FrontFile, report: &Report, size: f64) -> Verdict {
             at(front, strike)
         ));
     }
-    if let (Some(flown), Some(planned)) =
-        (report.min_threat_gap, planned_threat_gap(front, cruise, axes))
-        && planned >= 0.0
+    if let (Some(flown), Some(planned)) = (
+        report.min_threat_gap,
+        planned_threat_gap(front, cruise, axes),
+    ) && planned >= 0.0
         && flown.value < 0.0
     {
         v.refuse.push(format!(
