@@ -331,7 +331,7 @@ pub fn map_ground(
         [sx, sy],
         window.columns,
         window.rows,
-        dem.heights().to_vec(),
+        dem.into_heights(),
     )
     .map_err(|reason| dem_error(origin, name, reason))?
     .with_name(name);
@@ -404,7 +404,7 @@ pub fn geo_ground(
     })?;
     let cells = source.read_window(window)?;
     let heights = local
-        .resample(&grid, window, cells.heights())
+        .resample(&grid, window, cells.into_heights())
         .map_err(&fail)?;
     let raster = Raster::new(
         grid.origin,
@@ -568,7 +568,7 @@ impl Local<'_> {
         &self,
         grid: &Samples,
         window: Window,
-        cells: &[f32],
+        cells: Vec<f32>,
     ) -> std::result::Result<Vec<f32>, String> {
         // The window as a raster in raster-index units (x = column, y = minus
         // the row), whose bilinear lookup does the resampling.
@@ -577,7 +577,7 @@ impl Local<'_> {
             [1.0, 1.0],
             window.columns,
             window.rows,
-            cells.to_vec(),
+            cells,
         )?;
         let lattice = |n: usize| -> Vec<usize> {
             let mut at: Vec<usize> = (0..n).step_by(LATTICE).collect();

@@ -102,6 +102,8 @@ pub fn run(args: &CompareArgs) -> Result<()> {
 /// against the swarm sizes and for a name given twice, with the georef
 /// of each (none, after a warning, where it has none).
 fn load_problems(args: &CompareArgs, params: &Params) -> Result<(Vec<Problem>, Vec<Option<Geo>>)> {
+    // Scenarios over one DEM read it once.
+    let _kept = nmopso::terrain::cache::hold();
     let mut problems = Vec::with_capacity(args.scenarios.len());
     let mut geos = Vec::with_capacity(args.scenarios.len());
     for name in &args.scenarios {

@@ -558,6 +558,8 @@ fn problems(sweep: &Sweep, data_dir: Option<&Path>) -> Result<HashMap<(usize, us
                     .map(|n| n as usize)
                     .collect()
             });
+    // Each DEM is read once, however many scenarios and node counts use it.
+    let _kept = crate::terrain::cache::hold();
     let mut map = HashMap::new();
     for (index, sc) in sweep.scenarios.iter().enumerate() {
         let own = [sc.source.scenario.nodes];

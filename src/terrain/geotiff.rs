@@ -5,7 +5,6 @@
 
 use std::io::{Cursor, Read, Seek};
 use std::path::Path;
-use std::sync::Arc;
 
 use tiff::decoder::{Decoder, DecodingResult, Limits};
 use tiff::tags::Tag;
@@ -13,7 +12,7 @@ use tiff::{ColorType, TiffError, TiffFormatError};
 
 use super::lzw;
 use super::sanitise::{Sanitised, sanitise_f32};
-use super::{Dem, sanitise};
+use super::sanitise;
 use crate::input::Kind;
 use crate::{Error, Result};
 
@@ -84,7 +83,7 @@ pub enum Plain {
 }
 
 /// A rectangle of raster cells: 0-based first column and row, and its size.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Window {
     pub col0: usize,
     pub row0: usize,
@@ -206,158 +205,6 @@ fn georeferencing<R: Read + Seek>(
     Ok((georeferenced, pixel_scale, tiepoint))
 }
 
-/// The cells of `window` (inside the raster) as a [`Dem`] of its own,
-/// decoding only the strips or tiles that meet it: a window of a large tiled
-/// DEM costs memory for the window and one chunk, not for the raster.
-pub(super) fn read_window<R: Read + Seek>(
-    reader: R,
-    path: &Path,
-    name: String,
-    window: Window,
-) -> Result<Dem> {
-    let fail = |reason: String| Error::Dem {
-        path: path.to_path_buf(),
-        reason,
-    };
-    let (mut decoder, header) = open(reader, path)?;
-    check_window(&header, window, path)?;
-    let Window {
-        col0,
-        row0,
-        columns,
-        rows,
-    } = window;
-    let (cw, ch) = decoder.chunk_dimensions();
-    let (cw, ch) = (cw as usize, ch as usize);
-    if cw == 0 || ch == 0 {
-        return Err(fail("has chunks of zero size".into()));
-    }
-    let across = header.columns.div_ceil(cw);
-    let lzw = lzw::is_lzw(&mut decoder);
-    // NaN marks NoData until the window is sanitised as a whole.
-    let mut raw = vec![f64::NAN; columns * rows];
-    for cy in row0 / ch..=(row0 + rows - 1) / ch {
-        for cx in col0 / cw..=(col0 + columns - 1) / cw {
-            let index =
-                u32::try_from(cy * across + cx).map_err(|_| fail("has too many chunks".into()))?;
-            let chunk = if lzw {
-                lzw::read_chunk(&mut decoder, index).map_err(fail)?
-            } else {
-                decoder.read_chunk(index).map_err(|e| fail(describe(e)))?
-            };
-            let values = chunk_values(chunk, header.nodata).map_err(fail)?;
-            // The chunk's data width: edge tiles may be decoded padded or not.
-            let (x0, y0) = (cx * cw, cy * ch);
-            let data_w = cw.min(header.columns - x0);
-            let data_h = ch.min(header.rows - y0);
-            let stride = if values.len() >= cw * data_h && values.len() % cw == 0 {
-                cw
-            } else {
-                data_w
-            };
-            if values.len() < stride * data_h {
-                return Err(fail(format!(
-                    "chunk {index} decoded {} samples for {data_w} x {data_h} cells",
-                    values.len()
-                )));
-            }
-            for y in y0.max(row0)..(y0 + data_h).min(row0 + rows) {
-                let from = x0.max(col0);
-                let to = (x0 + data_w).min(col0 + columns);
-                let src = &values[(y - y0) * stride + (from - x0)..(y - y0) * stride + (to - x0)];
-                let start = (y - row0) * columns + (from - col0);
-                raw[start..start + src.len()].copy_from_slice(src);
-            }
-        }
-    }
-    Ok(window_dem(&header, window, &raw, path, name))
-}
-
-/// An error unless `window` is a non-empty rectangle inside `header`'s raster.
-pub(super) fn check_window(header: &Header, window: Window, path: &Path) -> Result<()> {
-    let Window {
-        col0,
-        row0,
-        columns,
-        rows,
-    } = window;
-    if columns == 0 || rows == 0 || col0 + columns > header.columns || row0 + rows > header.rows {
-        return Err(Error::Dem {
-            path: path.to_path_buf(),
-            reason: format!(
-                "window of {columns} x {rows} cells at column {col0}, row {row0} is not inside the {} x {} raster",
-                header.columns, header.rows
-            ),
-        });
-    }
-    Ok(())
-}
-
-/// The DEM of `window`'s `raw` samples (row-major, NoData as NaN), sanitised
-/// as a whole, its tiepoint moved to the window's corner.
-pub(super) fn window_dem(
-    header: &Header,
-    window: Window,
-    raw: &[f64],
-    path: &Path,
-    name: String,
-) -> Dem {
-    let sanitised = sanitise(raw.iter().map(|&v| (v, v.is_nan())));
-    let [sx, sy] = header.pixel_scale;
-    let [e0, n0] = header.tiepoint;
-    Dem {
-        columns: window.columns,
-        rows: window.rows,
-        heights: sanitised.heights,
-        pixel_scale: header.pixel_scale,
-        tiepoint: [e0 + window.col0 as f64 * sx, n0 - window.row0 as f64 * sy],
-        epsg: header.epsg,
-        geographic: header.geographic,
-        nodata: header.nodata,
-        georeferenced: header.georeferenced,
-        nodata_cells: sanitised.nodata_cells,
-        min_height: sanitised.min_height,
-        max_height: sanitised.max_height,
-        path: path.to_path_buf(),
-        name,
-        pyramid: Arc::default(),
-    }
-}
-
-/// The samples of a decoded chunk as f64, NoData (compared in the sample's
-/// own type, as [`sanitise_image`] does) as NaN.
-fn chunk_values(image: DecodingResult, nodata: Option<f64>) -> Result<Vec<f64>, String> {
-    fn via_f64(samples: impl Iterator<Item = f64>, nodata: Option<f64>) -> Vec<f64> {
-        samples
-            .map(|s| if Some(s) == nodata { f64::NAN } else { s })
-            .collect()
-    }
-    Ok(match image {
-        DecodingResult::F32(v) => {
-            let nd = nodata.map(|n| n as f32);
-            v.into_iter()
-                .map(|s| {
-                    if Some(s) == nd {
-                        f64::NAN
-                    } else {
-                        f64::from(s)
-                    }
-                })
-                .collect()
-        }
-        DecodingResult::F64(v) => via_f64(v.into_iter(), nodata),
-        DecodingResult::I16(v) => via_f64(v.into_iter().map(f64::from), nodata),
-        DecodingResult::U16(v) => via_f64(v.into_iter().map(f64::from), nodata),
-        DecodingResult::I8(v) => via_f64(v.into_iter().map(f64::from), nodata),
-        DecodingResult::U8(v) => via_f64(v.into_iter().map(f64::from), nodata),
-        DecodingResult::I32(v) => via_f64(v.into_iter().map(f64::from), nodata),
-        DecodingResult::U32(v) => via_f64(v.into_iter().map(f64::from), nodata),
-        DecodingResult::I64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
-        DecodingResult::U64(v) => via_f64(v.into_iter().map(|s| s as f64), nodata),
-        DecodingResult::F16(_) => return Err("16-bit float samples are not supported".into()),
-    })
-}
-
 /// The whole of file `path`, at most [`Kind::Dem`]'s cap, once its header
 /// has been read (so `/dev/zero` or a file that is not a TIFF is refused
 /// before it is read whole). Reading it all first separates "cannot read"
@@ -424,7 +271,7 @@ fn decoder_limits() -> Limits {
 }
 
 /// A reason for [`Error::Dem`] from a decoder error.
-fn describe(err: TiffError) -> String {
+pub(super) fn describe(err: TiffError) -> String {
     match err {
         TiffError::FormatError(
             TiffFormatError::TiffSignatureNotFound | TiffFormatError::TiffSignatureInvalid,

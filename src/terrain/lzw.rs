@@ -26,7 +26,7 @@ pub(super) fn is_lzw<R: Read + Seek>(decoder: &mut Decoder<R>) -> bool {
 
 /// The sample type: bytes a sample, and SampleFormat (1 unsigned, 2 signed,
 /// 3 floating point).
-fn sample_type<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<(usize, u16), String> {
+pub(super) fn sample_type<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<(usize, u16), String> {
     let bits: u16 = decoder
         .find_tag_unsigned(Tag::BitsPerSample)
         .map_err(|e| e.to_string())?
@@ -43,16 +43,16 @@ fn sample_type<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<(usize, u16),
     }
 }
 
-/// Decoded LZW chunk `index`: a tile's full (padded) size, a strip's rows.
-pub(super) fn read_chunk<R: Read + Seek>(
+/// Chunk `index`'s compressed bytes as stored, with the samples a decoded
+/// row holds and its rows (a tile's full, padded size; a strip's rows) and
+/// the bytes it decodes to, for samples of `bytes` bytes; `what` names the
+/// compression in errors.
+pub(super) fn compressed<R: Read + Seek>(
     decoder: &mut Decoder<R>,
     index: u32,
-) -> Result<DecodingResult, String> {
-    let (bytes, format) = sample_type(decoder)?;
-    let predictor: u16 = decoder
-        .find_tag_unsigned(Tag::Predictor)
-        .map_err(|e| e.to_string())?
-        .unwrap_or(1);
+    bytes: usize,
+    what: &str,
+) -> Result<(Vec<u8>, usize, usize, usize), String> {
     let (width, data_rows) = match decoder.get_chunk_type() {
         ChunkType::Tile => decoder.chunk_dimensions(),
         ChunkType::Strip => {
@@ -79,11 +79,11 @@ pub(super) fn read_chunk<R: Read + Seek>(
         .checked_mul(rows)
         .and_then(|n| n.checked_mul(bytes))
         .ok_or("chunk too large")?;
-    // Compressed LZW is rarely more than a little larger than its output.
+    // Compressed data is rarely more than a little larger than its output.
     let count = usize::try_from(count).map_err(|_| "chunk too large")?;
     if count > want.saturating_mul(2).saturating_add(1 << 16) {
         return Err(format!(
-            "LZW chunk {index} claims {count} bytes for {want} decoded"
+            "{what} chunk {index} claims {count} bytes for {want} decoded"
         ));
     }
     let mut compressed = vec![0; count];
@@ -91,8 +91,21 @@ pub(super) fn read_chunk<R: Read + Seek>(
     reader
         .seek(SeekFrom::Start(offset))
         .and_then(|_| reader.read_exact(&mut compressed))
-        .map_err(|_| format!("LZW chunk {index} runs past the end of the file"))?;
+        .map_err(|_| format!("{what} chunk {index} runs past the end of the file"))?;
+    Ok((compressed, width, rows, want))
+}
 
+/// Decoded LZW chunk `index`: a tile's full (padded) size, a strip's rows.
+pub(super) fn read_chunk<R: Read + Seek>(
+    decoder: &mut Decoder<R>,
+    index: u32,
+) -> Result<DecodingResult, String> {
+    let (bytes, format) = sample_type(decoder)?;
+    let predictor: u16 = decoder
+        .find_tag_unsigned(Tag::Predictor)
+        .map_err(|e| e.to_string())?
+        .unwrap_or(1);
+    let (compressed, width, _, want) = compressed(decoder, index, bytes, "LZW")?;
     let mut out = vec![0u8; want];
     let mut lzw = weezl::decode::Decoder::with_tiff_size_switch(weezl::BitOrder::Msb, 8);
     let (mut read, mut written) = (0, 0);

@@ -18,17 +18,18 @@ use crate::clearance::{self, BandCheck, Cells, GroundStep, Pyramid, SegmentClear
 use crate::{Error, Result};
 
 mod builtin;
+pub mod cache;
+mod deflate;
 mod geotiff;
 mod lzw;
 mod sanitise;
+mod window;
 pub mod write;
 use builtin::{BUILT_IN_BYTES, built_in, built_in_index, built_in_sanitised, f32_samples};
 pub use builtin::{BUILT_IN_DEMS, DATA_DIR_ENV, built_in_dem};
 pub use geotiff::{Header, MAX_CELLS, Window};
-use geotiff::{
-    Plain, Raw, check_window, file_name, le_bytes, open, open_file, read_file, read_window,
-    sanitise_image, window_dem,
-};
+use geotiff::{Plain, Raw, file_name, le_bytes, open, open_file, read_file, sanitise_image};
+use window::{Stats, check_window, put_f32, read_window, window_dem};
 use sanitise::Sanitised;
 
 /// A single-band elevation raster with its georeferencing.
@@ -304,6 +305,13 @@ impl Dem {
         &self.heights
     }
 
+    /// The sanitised heights, taken out of the DEM: no copy for a DEM read
+    /// from a file (a built-in DEM read whole lends its heights from the
+    /// binary, and gives a copy).
+    pub fn into_heights(self) -> Vec<f32> {
+        self.heights.into_owned()
+    }
+
     /// The cells as the segment walks of [`crate::clearance`] read them.
     pub fn ground(&self) -> clearance::Heights<'_> {
         clearance::Heights {
@@ -412,6 +420,10 @@ impl DemSource {
     /// Read the DEM, as [`Dem::read`] does for a file; [`Dem::path`] is
     /// [`DemSource::path`].
     pub fn read(&self) -> Result<Dem> {
+        cache::dem(self, cache::Part::Whole, || self.read_uncached())
+    }
+
+    fn read_uncached(&self) -> Result<Dem> {
         match self {
             DemSource::File(path) => Dem::read(path),
             DemSource::BuiltIn(name) => Dem::decode(
@@ -427,6 +439,10 @@ impl DemSource {
     /// heightmap TIFF (no georeferencing) in pixel units: see
     /// [`Dem::georeferenced`].
     pub fn read_grid(&self) -> Result<Dem> {
+        cache::dem(self, cache::Part::Grid, || self.read_grid_uncached())
+    }
+
+    fn read_grid_uncached(&self) -> Result<Dem> {
         match self {
             DemSource::File(path) => Dem::decode(
                 &read_file(path)?,
@@ -434,13 +450,17 @@ impl DemSource {
                 file_name(path),
                 Plain::Accept,
             ),
-            DemSource::BuiltIn(_) => self.read(),
+            DemSource::BuiltIn(_) => self.read_uncached(),
         }
     }
 
     /// The DEM's tags (size, georeferencing, CRS, NoData), without decoding
     /// its samples.
     pub fn header(&self) -> Result<Header> {
+        cache::header(self, || self.header_uncached())
+    }
+
+    fn header_uncached(&self) -> Result<Header> {
         let path = self.path();
         match self {
             DemSource::File(p) => open(BufReader::new(open_file(p)?), &path).map(|(_, h)| h),
@@ -453,31 +473,40 @@ impl DemSource {
     /// The cells of `window` as a DEM of their own (its tiepoint moved to
     /// the window's corner), decoding only the strips or tiles that meet it.
     pub fn read_window(&self, window: Window) -> Result<Dem> {
+        cache::dem(self, cache::Part::Window(window), || {
+            self.read_window_uncached(window)
+        })
+    }
+
+    fn read_window_uncached(&self, window: Window) -> Result<Dem> {
         let path = self.path();
         match self {
-            DemSource::File(p) => {
-                read_window(BufReader::new(open_file(p)?), &path, file_name(p), window)
-            }
+            DemSource::File(p) => read_window(
+                || Ok(BufReader::new(open_file(p)?)),
+                &path,
+                file_name(p),
+                window,
+            ),
             DemSource::BuiltIn(name) => {
                 let (header, samples) = self.built_in(name)?;
                 check_window(&header, window, &path)?;
                 let nodata = header.nodata.map(|n| n as f32);
-                let mut raw = Vec::with_capacity(window.columns * window.rows);
-                for row in window.row0..window.row0 + window.rows {
-                    let first = row * header.columns + window.col0;
-                    let line = &samples[4 * first..4 * (first + window.columns)];
-                    raw.extend(f32_samples(line).map(|s| {
-                        if Some(s) == nodata {
-                            f64::NAN
-                        } else {
-                            f64::from(s)
-                        }
-                    }));
+                let mut heights = vec![0.0f32; window.columns * window.rows];
+                let mut stats = Stats::EMPTY;
+                let mut line = vec![0.0f32; window.columns];
+                for (k, out) in heights.chunks_exact_mut(window.columns).enumerate() {
+                    let first = (window.row0 + k) * header.columns + window.col0;
+                    let bytes = &samples[4 * first..4 * (first + window.columns)];
+                    for (l, s) in line.iter_mut().zip(f32_samples(bytes)) {
+                        *l = s;
+                    }
+                    put_f32(&line, out, nodata, &mut stats);
                 }
                 Ok(window_dem(
                     &header,
                     window,
-                    &raw,
+                    heights,
+                    stats,
                     &path,
                     (*name).to_string(),
                 ))
