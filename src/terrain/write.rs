@@ -9,8 +9,10 @@
 //! GeoKeyDirectoryTag naming the CRS by its EPSG code
 //! (ProjectedCSTypeGeoKey), area pixels (GTRasterTypeGeoKey
 //! RasterPixelIsArea) and metres; its citation goes in GeoAsciiParamsTag.
-//! The samples are uncompressed strips, so the bytes depend on nothing but
-//! the heights and the georeferencing.
+//! The samples are uncompressed strips ([`geotiff`]) or square tiles
+//! ([`geotiff_tiled`], the layout of large DEMs, which a window is read
+//! from tile by tile), so the bytes depend on nothing but the heights, the
+//! georeferencing and the tile size.
 
 use std::io::Cursor;
 
@@ -69,6 +71,86 @@ fn geokeys(tiff: &GeoTiff) -> (Vec<u16>, String) {
 /// non-positive cell size, a non-finite tiepoint, or the encoder's own
 /// error, as a reason to put after the file's name.
 pub fn geotiff(tiff: &GeoTiff) -> Result<Vec<u8>, String> {
+    let (width, height) = check(tiff)?;
+    let fail = |e: tiff::TiffError| format!("cannot encode the GeoTIFF: {e}");
+    let mut bytes = Cursor::new(Vec::with_capacity(4 * tiff.heights.len() + 1024));
+    {
+        let mut encoder = TiffEncoder::new(&mut bytes).map_err(fail)?;
+        let mut image = encoder
+            .new_image::<Gray32Float>(width, height)
+            .map_err(fail)?;
+        georeference(image.encoder(), tiff).map_err(fail)?;
+        image.write_data(tiff.heights).map_err(fail)?;
+    }
+    Ok(bytes.into_inner())
+}
+
+/// [`geotiff`] in `tile` x `tile` tiles (a multiple of 16, as TIFF wants;
+/// the tiles at the east and south edges padded with 0.0), row by row of
+/// tiles from the north-west.
+///
+/// Errors: those of [`geotiff`], and a tile size that is not a positive
+/// multiple of 16.
+pub fn geotiff_tiled(tiff: &GeoTiff, tile: usize) -> Result<Vec<u8>, String> {
+    let (width, height) = check(tiff)?;
+    let side = u32::try_from(tile)
+        .ok()
+        .filter(|t| *t > 0 && t % 16 == 0)
+        .ok_or_else(|| format!("tile size {tile} is not a positive multiple of 16"))?;
+    let fail = |e: tiff::TiffError| format!("cannot encode the GeoTIFF: {e}");
+    let (across, down) = (tiff.columns.div_ceil(tile), tiff.rows.div_ceil(tile));
+    let mut bytes = Cursor::new(Vec::with_capacity(
+        4 * across * down * tile * tile + 1024,
+    ));
+    {
+        let mut encoder = TiffEncoder::new(&mut bytes).map_err(fail)?;
+        let mut dir = encoder.image_directory().map_err(fail)?;
+        let mut offsets: Vec<u64> = Vec::with_capacity(across * down);
+        let mut samples = vec![0.0f32; tile * tile];
+        for ty in 0..down {
+            for tx in 0..across {
+                samples.fill(0.0);
+                for (r, row) in samples.chunks_exact_mut(tile).enumerate() {
+                    let y = ty * tile + r;
+                    if y >= tiff.rows {
+                        break;
+                    }
+                    let x0 = tx * tile;
+                    let n = tile.min(tiff.columns - x0);
+                    row[..n].copy_from_slice(&tiff.heights[y * tiff.columns + x0..][..n]);
+                }
+                offsets.push(dir.write_data(&samples[..]).map_err(fail)?);
+            }
+        }
+        let counts = vec![4 * side * side; offsets.len()];
+        dir.write_tag(Tag::ImageWidth, width).map_err(fail)?;
+        dir.write_tag(Tag::ImageLength, height).map_err(fail)?;
+        dir.write_tag(Tag::BitsPerSample, 32u16).map_err(fail)?;
+        dir.write_tag(Tag::Compression, 1u16).map_err(fail)?;
+        dir.write_tag(Tag::PhotometricInterpretation, 1u16)
+            .map_err(fail)?;
+        dir.write_tag(Tag::SamplesPerPixel, 1u16).map_err(fail)?;
+        dir.write_tag(Tag::SampleFormat, 3u16).map_err(fail)?;
+        dir.write_tag(Tag::TileWidth, side).map_err(fail)?;
+        dir.write_tag(Tag::TileLength, side).map_err(fail)?;
+        let offsets = offsets
+            .into_iter()
+            .map(u32::try_from)
+            .collect::<Result<Vec<u32>, _>>()
+            .map_err(|_| "too large for a TIFF (over 4 GB)".to_string())?;
+        dir.write_tag(Tag::TileOffsets, &offsets[..])
+            .map_err(fail)?;
+        dir.write_tag(Tag::TileByteCounts, &counts[..])
+            .map_err(fail)?;
+        georeference(&mut dir, tiff).map_err(fail)?;
+        dir.finish().map_err(fail)?;
+    }
+    Ok(bytes.into_inner())
+}
+
+/// The raster's size as TIFF stores it, once its heights, cell size and
+/// tiepoint are checked.
+fn check(tiff: &GeoTiff) -> Result<(u32, u32), String> {
     if tiff.columns == 0
         || tiff.rows == 0
         || tiff.columns.checked_mul(tiff.rows) != Some(tiff.heights.len())
@@ -93,26 +175,21 @@ pub fn geotiff(tiff: &GeoTiff) -> Result<Vec<u8>, String> {
     }
     let width = u32::try_from(tiff.columns).map_err(|_| "too many columns".to_string())?;
     let height = u32::try_from(tiff.rows).map_err(|_| "too many rows".to_string())?;
+    Ok((width, height))
+}
+
+/// Write the georeferencing tags of `tiff` into `dir`.
+fn georeference<W: std::io::Write + std::io::Seek, K: tiff::encoder::TiffKind>(
+    dir: &mut tiff::encoder::DirectoryEncoder<'_, W, K>,
+    tiff: &GeoTiff,
+) -> tiff::TiffResult<()> {
+    let [sx, sy] = tiff.pixel_scale;
+    let [e0, n0] = tiff.tiepoint;
     let (directory, ascii) = geokeys(tiff);
-    let fail = |e: tiff::TiffError| format!("cannot encode the GeoTIFF: {e}");
-    let mut bytes = Cursor::new(Vec::with_capacity(4 * tiff.heights.len() + 1024));
-    {
-        let mut encoder = TiffEncoder::new(&mut bytes).map_err(fail)?;
-        let mut image = encoder
-            .new_image::<Gray32Float>(width, height)
-            .map_err(fail)?;
-        let dir = image.encoder();
-        dir.write_tag(Tag::ModelPixelScaleTag, &[sx, sy, 0.0][..])
-            .map_err(fail)?;
-        dir.write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, e0, n0, 0.0][..])
-            .map_err(fail)?;
-        dir.write_tag(Tag::GeoKeyDirectoryTag, &directory[..])
-            .map_err(fail)?;
-        dir.write_tag(Tag::GeoAsciiParamsTag, ascii.as_str())
-            .map_err(fail)?;
-        image.write_data(tiff.heights).map_err(fail)?;
-    }
-    Ok(bytes.into_inner())
+    dir.write_tag(Tag::ModelPixelScaleTag, &[sx, sy, 0.0][..])?;
+    dir.write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, e0, n0, 0.0][..])?;
+    dir.write_tag(Tag::GeoKeyDirectoryTag, &directory[..])?;
+    dir.write_tag(Tag::GeoAsciiParamsTag, ascii.as_str())
 }
 
 #[cfg(test)]
@@ -159,6 +236,42 @@ mod tests {
         assert_eq!(dem.heights(), &heights[..]);
         // Column 3, row 2 (1-based) is the last sample.
         assert_eq!(dem.height_at(3.0, 2.0), 5.25);
+    }
+
+    /// A 37 x 21 raster in 16 x 16 tiles (edge tiles padded): read whole
+    /// and through a window straddling four tiles, every cell is its own
+    /// row-major index again.
+    #[test]
+    fn a_tiled_file_reads_back_cell_for_cell() {
+        let (columns, rows) = (37, 21);
+        let heights: Vec<f32> = (0..columns * rows).map(|i| i as f32).collect();
+        let (_, tiff) = small();
+        let tiff = GeoTiff {
+            columns,
+            rows,
+            heights: &heights,
+            ..tiff
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("tiled.tif");
+        std::fs::write(&path, geotiff_tiled(&tiff, 16).unwrap()).unwrap();
+        let source = DemSource::File(path);
+        assert_eq!(source.read().unwrap().heights(), &heights[..]);
+        let window = crate::terrain::Window {
+            col0: 10,
+            row0: 12,
+            columns: 20,
+            rows: 8,
+        };
+        let part = source.read_window(window).unwrap();
+        for r in 0..8 {
+            for c in 0..20 {
+                let want = ((12 + r) * columns + 10 + c) as f32;
+                assert_eq!(part.sample(c, r), Some(want), "({c}, {r})");
+            }
+        }
+        assert_eq!(part.max_height(), f64::from(((19) * columns + 29) as f32));
+        assert!(geotiff_tiled(&tiff, 20).unwrap_err().contains("multiple of 16"));
     }
 
     #[test]
