@@ -8,7 +8,7 @@
 //! 1,000 x 1,000 cells (16 tiles a side decoded) and the whole raster.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use nmopso::terrain::write::{GeoTiff, geotiff_tiled};
+use nmopso::terrain::write::{GeoTiff, write_tiled};
 use nmopso::terrain::{DemSource, Window};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -21,22 +21,19 @@ fn dem(dir: &std::path::Path) -> PathBuf {
         return PathBuf::from(path);
     }
     let sx: Vec<f32> = (0..SIDE).map(|i| (i as f32 / 57.0).sin()).collect();
-    let mut heights = Vec::with_capacity(SIDE * SIDE);
-    for j in 0..SIDE {
-        let c = (j as f32 / 77.0).cos();
-        heights.extend(sx.iter().map(|s| 150.0 + 120.0 * s * c));
-    }
+    let cy: Vec<f32> = (0..SIDE).map(|j| (j as f32 / 77.0).cos()).collect();
     let tiff = GeoTiff {
         columns: SIDE,
         rows: SIDE,
-        heights: &heights,
+        heights: &[],
         pixel_scale: [30.0, 30.0],
         tiepoint: [300_000.0, 5_300_000.0],
         epsg: 32633,
         citation: "WGS 84 / UTM zone 33N",
     };
     let path = dir.join("big.tif");
-    std::fs::write(&path, geotiff_tiled(&tiff, 256).expect("encode")).expect("write");
+    let file = std::io::BufWriter::new(std::fs::File::create(&path).expect("create"));
+    write_tiled(file, &tiff, 256, |i, j| 150.0 + 120.0 * sx[i] * cy[j]).expect("write");
     path
 }
 

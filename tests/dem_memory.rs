@@ -10,6 +10,10 @@
 //!   base (a span between 2 x 2 samples, about one a cell) and a third of
 //!   that again in the levels above.
 //!
+//! The DEM is written tile by tile ([`write_tiled`]): a child spawned from
+//! the test starts its peak at the test process's own, so that must stay
+//! small.
+//!
 //! Each peak is also at least 90 % of its figure, so the figures say what
 //! the memory is, not only what it stays under. Alone in its test binary: the peak of `getrusage(RUSAGE_CHILDREN)` is
 //! that of the largest child waited for, so the children run in the order
@@ -18,7 +22,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use nmopso::terrain::write::{GeoTiff, geotiff_tiled};
+use nmopso::terrain::write::{GeoTiff, write_tiled};
 
 const BIN: &str = env!("CARGO_BIN_EXE_nmopso");
 
@@ -55,26 +59,23 @@ fn run(dir: &Path, args: &[&str]) -> u64 {
     children_peak()
 }
 
-/// A smooth 10,000 x 10,000 DEM at 30 m in UTM zone 33N, 30 .. 270 m high.
+/// A smooth 10,000 x 10,000 DEM at 30 m in UTM zone 33N, 30 .. 270 m
+/// high, written tile by tile: the test process stays small, which it must,
+/// since a child spawned from it starts its peak at the parent's.
 fn write_dem(path: &Path) {
     let sx: Vec<f32> = (0..SIDE).map(|i| (i as f32 * 30.0 / 1700.0).sin()).collect();
     let cy: Vec<f32> = (0..SIDE).map(|j| (j as f32 * 30.0 / 2300.0).cos()).collect();
-    let mut heights = Vec::with_capacity(SIDE * SIDE);
-    for c in &cy {
-        heights.extend(sx.iter().map(|s| 150.0 + 120.0 * s * c));
-    }
     let tiff = GeoTiff {
         columns: SIDE,
         rows: SIDE,
-        heights: &heights,
+        heights: &[],
         pixel_scale: [30.0, 30.0],
         tiepoint: [300_000.0, 5_300_000.0],
         epsg: 32633,
         citation: "WGS 84 / UTM zone 33N",
     };
-    let bytes = geotiff_tiled(&tiff, 256).unwrap();
-    drop(heights);
-    std::fs::write(path, bytes).unwrap();
+    let file = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    write_tiled(file, &tiff, 256, |i, j| 150.0 + 120.0 * sx[i] * cy[j]).unwrap();
 }
 
 #[test]

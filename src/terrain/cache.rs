@@ -151,3 +151,54 @@ fn key(source: &DemSource, part: Part) -> Option<(Identity, Part)> {
     cache().as_ref()?;
     Some((identity(source)?, part))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terrain::write::{GeoTiff, geotiff};
+
+    fn write(path: &Path, heights: &[f32]) {
+        let tiff = GeoTiff {
+            columns: 3,
+            rows: 2,
+            heights,
+            pixel_scale: [30.0, 30.0],
+            tiepoint: [486_500.0, 5_013_500.0],
+            epsg: 32633,
+            citation: "WGS 84 / UTM zone 33N",
+        };
+        // A new file renamed over the old one, as an editor or a tool
+        // rewriting a DEM does: another inode (and size or time).
+        let tmp = path.with_extension("tmp");
+        std::fs::write(&tmp, geotiff(&tiff).unwrap()).unwrap();
+        std::fs::rename(&tmp, path).unwrap();
+    }
+
+    /// While a hold lives a window is read once and handed out again under
+    /// the path it was asked for; a file replaced under the same name is
+    /// read again.
+    #[test]
+    fn kept_windows_follow_the_file_and_the_hold() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("d.tif");
+        write(&path, &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        let window = Window {
+            col0: 1,
+            row0: 0,
+            columns: 2,
+            rows: 2,
+        };
+        let kept = hold();
+        let first = DemSource::File(path.clone()).read_window(window).unwrap();
+        assert_eq!(first.heights(), &[2.0, 3.0, 5.0, 6.0]);
+        // The same file by another name: the kept copy, with this name.
+        let other = dir.path().join(".").join("d.tif");
+        let again = DemSource::File(other.clone()).read_window(window).unwrap();
+        assert_eq!(again.heights(), first.heights());
+        assert_eq!(again.path(), other.as_path());
+        write(&path, &[1.0, 20.0, 30.0, 4.0, 50.0, 60.0]);
+        let replaced = DemSource::File(path.clone()).read_window(window).unwrap();
+        assert_eq!(replaced.heights(), &[20.0, 30.0, 50.0, 60.0]);
+        drop(kept);
+    }
+}

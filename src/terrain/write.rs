@@ -14,7 +14,7 @@
 //! from tile by tile), so the bytes depend on nothing but the heights, the
 //! georeferencing and the tile size.
 
-use std::io::Cursor;
+use std::io::{Cursor, Seek, Write};
 
 use tiff::encoder::{TiffEncoder, colortype::Gray32Float};
 use tiff::tags::Tag;
@@ -71,7 +71,7 @@ fn geokeys(tiff: &GeoTiff) -> (Vec<u16>, String) {
 /// non-positive cell size, a non-finite tiepoint, or the encoder's own
 /// error, as a reason to put after the file's name.
 pub fn geotiff(tiff: &GeoTiff) -> Result<Vec<u8>, String> {
-    let (width, height) = check(tiff)?;
+    let (width, height) = check(tiff, true)?;
     let fail = |e: tiff::TiffError| format!("cannot encode the GeoTIFF: {e}");
     let mut bytes = Cursor::new(Vec::with_capacity(4 * tiff.heights.len() + 1024));
     {
@@ -92,69 +92,80 @@ pub fn geotiff(tiff: &GeoTiff) -> Result<Vec<u8>, String> {
 /// Errors: those of [`geotiff`], and a tile size that is not a positive
 /// multiple of 16.
 pub fn geotiff_tiled(tiff: &GeoTiff, tile: usize) -> Result<Vec<u8>, String> {
-    let (width, height) = check(tiff)?;
+    check(tiff, true)?;
+    let tiles = tiff.columns.div_ceil(tile.max(1)) * tiff.rows.div_ceil(tile.max(1));
+    let mut bytes = Cursor::new(Vec::with_capacity(4 * tiles * tile * tile + 1024));
+    write_tiled(&mut bytes, tiff, tile, |x, y| tiff.heights[y * tiff.columns + x])?;
+    Ok(bytes.into_inner())
+}
+
+/// [`geotiff_tiled`] written to `out` as it is made, `height(column, row)`
+/// (0-based) giving each cell, so a raster of any size costs a tile of
+/// memory; `tiff.heights` is not read (it may be empty).
+pub fn write_tiled<W: Write + Seek>(
+    out: W,
+    tiff: &GeoTiff,
+    tile: usize,
+    mut height: impl FnMut(usize, usize) -> f32,
+) -> Result<(), String> {
+    let (width, rows) = check(tiff, false)?;
     let side = u32::try_from(tile)
         .ok()
         .filter(|t| *t > 0 && t % 16 == 0)
         .ok_or_else(|| format!("tile size {tile} is not a positive multiple of 16"))?;
     let fail = |e: tiff::TiffError| format!("cannot encode the GeoTIFF: {e}");
     let (across, down) = (tiff.columns.div_ceil(tile), tiff.rows.div_ceil(tile));
-    let mut bytes = Cursor::new(Vec::with_capacity(
-        4 * across * down * tile * tile + 1024,
-    ));
-    {
-        let mut encoder = TiffEncoder::new(&mut bytes).map_err(fail)?;
-        let mut dir = encoder.image_directory().map_err(fail)?;
-        let mut offsets: Vec<u64> = Vec::with_capacity(across * down);
-        let mut samples = vec![0.0f32; tile * tile];
-        for ty in 0..down {
-            for tx in 0..across {
-                samples.fill(0.0);
-                for (r, row) in samples.chunks_exact_mut(tile).enumerate() {
-                    let y = ty * tile + r;
-                    if y >= tiff.rows {
-                        break;
-                    }
-                    let x0 = tx * tile;
-                    let n = tile.min(tiff.columns - x0);
-                    row[..n].copy_from_slice(&tiff.heights[y * tiff.columns + x0..][..n]);
+    let mut encoder = TiffEncoder::new(out).map_err(fail)?;
+    let mut dir = encoder.image_directory().map_err(fail)?;
+    let mut offsets: Vec<u32> = Vec::with_capacity(across * down);
+    let mut samples = vec![0.0f32; tile * tile];
+    for ty in 0..down {
+        for tx in 0..across {
+            samples.fill(0.0);
+            for (r, line) in samples.chunks_exact_mut(tile).enumerate() {
+                let y = ty * tile + r;
+                if y >= tiff.rows {
+                    break;
                 }
-                offsets.push(dir.write_data(&samples[..]).map_err(fail)?);
+                let x0 = tx * tile;
+                for (c, h) in line[..tile.min(tiff.columns - x0)].iter_mut().enumerate() {
+                    *h = height(x0 + c, y);
+                }
             }
+            let at = dir.write_data(&samples[..]).map_err(fail)?;
+            offsets.push(u32::try_from(at).map_err(|_| "too large for a TIFF (over 4 GB)")?);
         }
-        let counts = vec![4 * side * side; offsets.len()];
-        dir.write_tag(Tag::ImageWidth, width).map_err(fail)?;
-        dir.write_tag(Tag::ImageLength, height).map_err(fail)?;
-        dir.write_tag(Tag::BitsPerSample, 32u16).map_err(fail)?;
-        dir.write_tag(Tag::Compression, 1u16).map_err(fail)?;
-        dir.write_tag(Tag::PhotometricInterpretation, 1u16)
-            .map_err(fail)?;
-        dir.write_tag(Tag::SamplesPerPixel, 1u16).map_err(fail)?;
-        dir.write_tag(Tag::SampleFormat, 3u16).map_err(fail)?;
-        dir.write_tag(Tag::TileWidth, side).map_err(fail)?;
-        dir.write_tag(Tag::TileLength, side).map_err(fail)?;
-        let offsets = offsets
-            .into_iter()
-            .map(u32::try_from)
-            .collect::<Result<Vec<u32>, _>>()
-            .map_err(|_| "too large for a TIFF (over 4 GB)".to_string())?;
-        dir.write_tag(Tag::TileOffsets, &offsets[..])
-            .map_err(fail)?;
-        dir.write_tag(Tag::TileByteCounts, &counts[..])
-            .map_err(fail)?;
-        georeference(&mut dir, tiff).map_err(fail)?;
-        dir.finish().map_err(fail)?;
     }
-    Ok(bytes.into_inner())
+    let counts = vec![4 * side * side; offsets.len()];
+    for (tag, value) in [
+        (Tag::ImageWidth, width),
+        (Tag::ImageLength, rows),
+        (Tag::TileWidth, side),
+        (Tag::TileLength, side),
+    ] {
+        dir.write_tag(tag, value).map_err(fail)?;
+    }
+    // 32-bit IEEE floats, uncompressed, one band, BlackIsZero.
+    for (tag, value) in [
+        (Tag::BitsPerSample, 32u16),
+        (Tag::Compression, 1),
+        (Tag::PhotometricInterpretation, 1),
+        (Tag::SamplesPerPixel, 1),
+        (Tag::SampleFormat, 3),
+    ] {
+        dir.write_tag(tag, value).map_err(fail)?;
+    }
+    dir.write_tag(Tag::TileOffsets, &offsets[..]).map_err(fail)?;
+    dir.write_tag(Tag::TileByteCounts, &counts[..]).map_err(fail)?;
+    georeference(&mut dir, tiff).map_err(fail)?;
+    dir.finish().map_err(fail)
 }
 
-/// The raster's size as TIFF stores it, once its heights, cell size and
-/// tiepoint are checked.
-fn check(tiff: &GeoTiff) -> Result<(u32, u32), String> {
-    if tiff.columns == 0
-        || tiff.rows == 0
-        || tiff.columns.checked_mul(tiff.rows) != Some(tiff.heights.len())
-    {
+/// The raster's size as TIFF stores it, once its size, cell size,
+/// tiepoint and (if `heights`) its heights' count are checked.
+fn check(tiff: &GeoTiff, heights: bool) -> Result<(u32, u32), String> {
+    let cells = tiff.columns.checked_mul(tiff.rows);
+    if tiff.columns == 0 || tiff.rows == 0 || (heights && cells != Some(tiff.heights.len())) {
         return Err(format!(
             "{} heights for a {} x {} raster",
             tiff.heights.len(),
@@ -179,7 +190,7 @@ fn check(tiff: &GeoTiff) -> Result<(u32, u32), String> {
 }
 
 /// Write the georeferencing tags of `tiff` into `dir`.
-fn georeference<W: std::io::Write + std::io::Seek, K: tiff::encoder::TiffKind>(
+fn georeference<W: Write + Seek, K: tiff::encoder::TiffKind>(
     dir: &mut tiff::encoder::DirectoryEncoder<'_, W, K>,
     tiff: &GeoTiff,
 ) -> tiff::TiffResult<()> {
