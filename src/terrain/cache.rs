@@ -83,7 +83,7 @@ impl Drop for Hold {
 /// at (reading it then reports why).
 fn identity(source: &DemSource) -> Option<Identity> {
     match source {
-        DemSource::BuiltIn(name) => Some(Identity::BuiltIn(*name)),
+        DemSource::BuiltIn(name) => Some(Identity::BuiltIn(name)),
         DemSource::File(path) => file_identity(path),
     }
 }

@@ -257,7 +257,7 @@ fn decode_band<R: Read + Seek>(
             let data_h = ch.min(header.rows - y0);
             // The chunk's row length: edge tiles may be decoded padded or not.
             let len = image_len(&image);
-            let stride = if len >= cw * data_h && len % cw == 0 {
+            let stride = if len >= cw * data_h && len.is_multiple_of(cw) {
                 cw
             } else {
                 data_w

@@ -111,7 +111,7 @@ pub fn write_tiled<W: Write + Seek>(
     let (width, rows) = check(tiff, false)?;
     let side = u32::try_from(tile)
         .ok()
-        .filter(|t| *t > 0 && t % 16 == 0)
+        .filter(|t| *t > 0 && t.is_multiple_of(16))
         .ok_or_else(|| format!("tile size {tile} is not a positive multiple of 16"))?;
     let fail = |e: tiff::TiffError| format!("cannot encode the GeoTIFF: {e}");
     let (across, down) = (tiff.columns.div_ceil(tile), tiff.rows.div_ceil(tile));
