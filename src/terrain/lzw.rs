@@ -79,6 +79,12 @@ pub(super) fn compressed<R: Read + Seek>(
         .checked_mul(rows)
         .and_then(|n| n.checked_mul(bytes))
         .ok_or("chunk too large")?;
+    // The decoder's own cap on a buffer of samples (geotiff's limits).
+    if want > 1 << 30 {
+        return Err(format!(
+            "{what} chunk {index} would decode to {want} bytes, more than the 1 GiB a chunk may"
+        ));
+    }
     // Compressed data is rarely more than a little larger than its output.
     let count = usize::try_from(count).map_err(|_| "chunk too large")?;
     if count > want.saturating_mul(2).saturating_add(1 << 16) {
