@@ -118,6 +118,10 @@ fn export(dir: &Path, extra: &[&str]) -> std::process::Output {
         "index:0",
         "--rate",
         "100",
+        // Relative altitudes: no vertical-datum warning beside the ones
+        // these tests count.
+        "--alt-frame",
+        "relative",
     ];
     args.extend_from_slice(extra);
     nmopso(dir, &args)
