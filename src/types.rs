@@ -22,7 +22,7 @@ pub struct Bounds {
 pub const MAX_OBJECTIVES: usize = 5;
 
 /// The objective values of a path, all minimised, in the order of its
-/// problem's objective set ([`crate::objective::Set`]); `inf` marks an
+/// problem's objective set ([`crate::objective::set`]); `inf` marks an
 /// infeasible path. It reads as a slice of its `len` values. The slots past
 /// `len` hold 0, so that comparisons over all [`MAX_OBJECTIVES`] slots (a
 /// loop of fixed length, [`Objectives::slots`]) give the same answer as over

@@ -448,8 +448,8 @@ fn is_ed269(value: &Value) -> bool {
 
 /// [`parse`] over a DEM whose heights are above `datum` (`None`: not
 /// stated), which places the zones' AMSL and WGS84 limits
-/// ([`vertical::resolve`]). The format is told by the content: a GeoJSON
-/// FeatureCollection, or an ED-269 document ([`super::ed269`]).
+/// (`vertical::resolve`). The format is told by the content: a GeoJSON
+/// FeatureCollection, or an ED-269 document (`zones/ed269.rs`).
 pub fn parse_with(
     text: &str,
     origin: &str,
