@@ -6,15 +6,18 @@
 //!   metres), the samples are the DEM's cell centres inside the area.
 //! - `geo`: the frame is a transverse Mercator centred on the mission
 //!   ([`crate::geo::tmerc`]); the DEM, in any CRS `proj4rs` knows (EPSG:4326
-//!   included), is resampled bilinearly onto a square grid in that frame,
-//!   as fine as the DEM's own cells near the centre.
+//!   included), is not resampled: its window under the area stays the
+//!   surface, in its own raster indices, and a knot lattice over a square
+//!   grid in the frame (as fine as the DEM's own cells near the centre)
+//!   maps frame points onto it ([`Warp`]), so the ground is the DEM's own
+//!   bilinear interpolation.
 //!
 //! Both are rebuilt from what a front file records (the DEM's name, the
 //! frame, the area's bounds and, for `geo`, the origin and spacing) by the
 //! same functions, so `render` and `export` see the ground `plan` saw.
 
 use crate::geo::{self, Georef};
-use crate::raster::Raster;
+use crate::raster::{Raster, Warp};
 use crate::terrain::{DemSource, Header, MAX_CELLS, Window};
 use crate::types::Origin;
 use crate::{Error, Result};
@@ -356,11 +359,8 @@ fn boundary(i: [f64; 2], j: [f64; 2], per_side: usize) -> Vec<[f64; 2]> {
 /// Sides of the DEM footprint sampled when it is put in the local frame.
 const FOOTPRINT_POINTS: usize = 64;
 
-/// Samples between the exactly projected knots of a `geo` resampling.
-const LATTICE: usize = 16;
-
-/// The `geo` frame's ground: the DEM resampled onto a square grid in the
-/// transverse Mercator frame centred on `centre`, over `want` (frame
+/// The `geo` frame's ground: the DEM's window under a square grid in the
+/// transverse Mercator frame centred on `centre`, warped onto it, over `want` (frame
 /// metres; `None`: the largest rectangle inside the DEM's footprint),
 /// clipped to the DEM. `spacing` (metres) is the grid's; `None` takes the
 /// DEM's own cell size at the centre (the shorter side).
@@ -403,18 +403,10 @@ pub fn geo_ground(
         ))
     })?;
     let cells = source.read_window(window)?;
-    let heights = local
-        .resample(&grid, window, cells.heights())
-        .map_err(&fail)?;
-    let raster = Raster::new(
-        grid.origin,
-        [spacing, spacing],
-        grid.columns,
-        grid.rows,
-        heights,
-    )
-    .map_err(&fail)?
-    .with_name(name);
+    let raster = local
+        .warp(&grid, window, cells.heights().to_vec())
+        .map_err(&fail)?
+        .with_name(name);
     Ok(Ground {
         raster,
         georef: Georef::Geo {
@@ -558,65 +550,51 @@ impl Local<'_> {
         }))
     }
 
-    /// The heights of `grid`'s samples, row by row from the north, resampled
-    /// bilinearly from `cells` (the DEM's `window`). Where each sample falls
-    /// in the DEM is projected exactly at every LATTICE-th sample (and the
-    /// last) and bilinear in between, which the smooth projection allows
+    /// The ground of `grid`: `cells` (the DEM's `window`) as a raster in
+    /// raster-index units (x = column, y = minus the row), warped by the
+    /// knot lattice of `grid`. Where a frame point falls in the DEM is
+    /// projected exactly at every [`Warp::LATTICE`]-th sample (and the last) and
+    /// bilinear in between, which the smooth projection allows
     /// (`lattice_matches_the_projection` bounds the error) at a small
-    /// fraction of the cost of projecting each sample.
-    fn resample(
+    /// fraction of the cost of projecting each point.
+    fn warp(
         &self,
         grid: &Samples,
         window: Window,
-        cells: &[f32],
-    ) -> std::result::Result<Vec<f32>, String> {
-        // The window as a raster in raster-index units (x = column, y = minus
-        // the row), whose bilinear lookup does the resampling.
+        cells: Vec<f32>,
+    ) -> std::result::Result<Raster, String> {
         let source = Raster::new(
             [window.col0 as f64, -(window.row0 as f64)],
             [1.0, 1.0],
             window.columns,
             window.rows,
-            cells.to_vec(),
+            cells,
         )?;
-        let lattice = |n: usize| -> Vec<usize> {
-            let mut at: Vec<usize> = (0..n).step_by(LATTICE).collect();
-            if at.last() != Some(&(n - 1)) {
-                at.push(n - 1);
-            }
-            at
-        };
-        let (li, lj) = (lattice(grid.columns), lattice(grid.rows));
+        let (li, lj) = (Warp::lattice(grid.columns), Warp::lattice(grid.rows));
         let mut knots = Vec::with_capacity(li.len() * lj.len());
         for &j in &lj {
             for &i in &li {
-                knots.push(self.to_raster(grid.point(i as f64, j as f64))?);
+                let [u, v] = self.to_raster(grid.point(i as f64, j as f64))?;
+                knots.push([u, -v]);
             }
         }
-        let mut heights = Vec::with_capacity(grid.columns * grid.rows);
-        for j in 0..grid.rows {
-            let b = (j / LATTICE).min(lj.len() - 2);
-            let tv = (j - lj[b]) as f64 / (lj[b + 1] - lj[b]) as f64;
-            for i in 0..grid.columns {
-                let a = (i / LATTICE).min(li.len() - 2);
-                let tu = (i - li[a]) as f64 / (li[a + 1] - li[a]) as f64;
-                let k = |a: usize, b: usize| knots[b * li.len() + a];
-                let (p00, p10, p01, p11) = (k(a, b), k(a + 1, b), k(a, b + 1), k(a + 1, b + 1));
-                let uv: [f64; 2] = std::array::from_fn(|c| {
-                    let north = p00[c] + tu * (p10[c] - p00[c]);
-                    let south = p01[c] + tu * (p11[c] - p01[c]);
-                    north + tv * (south - north)
-                });
-                heights.push(source.height_at(uv[0], -uv[1]) as f32);
-            }
-        }
-        Ok(heights)
+        let warp = Warp::new(
+            grid.origin,
+            grid.spacing,
+            grid.columns,
+            grid.rows,
+            knots,
+            &source,
+        )?;
+        Ok(source.warped(warp))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const LATTICE: usize = Warp::LATTICE;
 
     #[test]
     fn rectangles_grow_and_clip() {

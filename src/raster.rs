@@ -22,6 +22,10 @@
 use crate::clearance::{self, GroundStep, MARGIN, SegmentClearance};
 use std::sync::{Arc, OnceLock};
 
+mod exact;
+mod warp;
+pub use warp::{CHORD_TOLERANCE, Warp};
+
 /// Most samples one segment is checked at: a segment this long is not a
 /// path in a planning area (whose grid has at most [`crate::terrain::MAX_CELLS`]
 /// samples), so the cap only keeps garbage from looping.
@@ -47,6 +51,9 @@ pub struct Raster {
     name: String,
     /// Min/max of the spans between samples, built on first use.
     spans: Arc<OnceLock<Spans>>,
+    /// `geo`: the samples are the source DEM's (in its raster indices) and
+    /// this maps frame points onto them; None: the samples are the frame's.
+    warp: Option<Arc<Warp>>,
 }
 
 impl Raster {
@@ -95,6 +102,7 @@ impl Raster {
             max_height: max,
             name: String::new(),
             spans: Arc::default(),
+            warp: None,
         })
     }
 
@@ -104,6 +112,21 @@ impl Raster {
         self
     }
 
+    /// The ground of a frame whose points `warp` maps onto this raster's
+    /// samples (the `geo` frame's: the source DEM's window in raster
+    /// indices, column as x and minus the row as y). Its grid accessors then
+    /// describe the frame's grid, its lookups the source's interpolation.
+    pub fn warped(mut self, warp: Warp) -> Raster {
+        self.warp = Some(Arc::new(warp));
+        self
+    }
+
+    /// The map from frame points to the samples, if they are not the
+    /// frame's own.
+    pub fn warp(&self) -> Option<&Warp> {
+        self.warp.as_deref()
+    }
+
     /// The DEM file name the samples came from; empty if none.
     pub fn name(&self) -> &str {
         &self.name
@@ -111,34 +134,39 @@ impl Raster {
 
     /// Frame coordinates of sample (0, 0), the north-west corner sample.
     pub fn origin(&self) -> [f64; 2] {
-        self.origin
+        self.warp.as_ref().map_or(self.origin, |w| w.origin)
     }
 
     /// Distance between neighbouring samples `(dx, dy)`, metres.
     pub fn spacing(&self) -> [f64; 2] {
-        self.spacing
+        self.warp
+            .as_ref()
+            .map_or(self.spacing, |w| [w.spacing, w.spacing])
     }
 
+    /// Samples of the frame's grid along x.
     pub fn columns(&self) -> usize {
-        self.columns
+        self.warp.as_ref().map_or(self.columns, |w| w.columns)
     }
 
+    /// Samples of the frame's grid along y.
     pub fn rows(&self) -> usize {
-        self.rows
+        self.warp.as_ref().map_or(self.rows, |w| w.rows)
     }
 
-    /// All heights, row-major, first row northernmost.
+    /// All heights the lookups interpolate, row-major, first row
+    /// northernmost: the frame's samples, or (warped) the source window's.
     pub fn heights(&self) -> &[f32] {
         &self.heights
     }
 
     /// The area the samples cover, `([x_min, x_max], [y_min, y_max])`.
     pub fn extent(&self) -> ([f64; 2], [f64; 2]) {
-        let [x0, y0] = self.origin;
-        let [dx, dy] = self.spacing;
+        let [x0, y0] = self.origin();
+        let [dx, dy] = self.spacing();
         (
-            [x0, x0 + (self.columns - 1) as f64 * dx],
-            [y0 - (self.rows - 1) as f64 * dy, y0],
+            [x0, x0 + (self.columns() - 1) as f64 * dx],
+            [y0 - (self.rows() - 1) as f64 * dy, y0],
         )
     }
 
@@ -150,9 +178,9 @@ impl Raster {
         self.max_height
     }
 
-    /// Lowest and highest sample whose span meets `[x0, x1] x [y0, y1]`:
-    /// bounds of the bilinear ground there.
-    pub fn range_in(&self, x: [f64; 2], y: [f64; 2]) -> (f64, f64) {
+    /// Lowest and highest sample whose span meets `[x0, x1] x [y0, y1]`
+    /// (the samples' own coordinates): bounds of the bilinear ground there.
+    fn range_in(&self, x: [f64; 2], y: [f64; 2]) -> (f64, f64) {
         let (i0, j0) = self.span_of(x[0], y[1]);
         let (i1, j1) = self.span_of(x[1], y[0]);
         self.spans().range(i0, i1, j0, j1)
@@ -185,6 +213,18 @@ impl Raster {
     /// The bilinear ground height at frame point `(x, y)`.
     #[inline]
     pub fn height_at(&self, x: f64, y: f64) -> f64 {
+        match &self.warp {
+            None => self.surface_at(x, y),
+            Some(w) => {
+                let [u, v] = w.map(x, y);
+                self.surface_at(u, v)
+            }
+        }
+    }
+
+    /// The bilinear height at `(x, y)` in the samples' own coordinates.
+    #[inline]
+    fn surface_at(&self, x: f64, y: f64) -> f64 {
         let (u, v) = self.grid(x, y);
         let i = (u as usize).min(self.columns - 2);
         let j = (v as usize).min(self.rows - 2);
@@ -203,7 +243,12 @@ impl Raster {
     /// cache (the two rows; each pair of columns shares a line but at a
     /// line's end).
     #[inline]
+    /// Warped: nothing (mapping the point costs more than the wait it
+    /// saves over a DEM window the size of a planning area).
     pub fn prefetch(&self, x: f64, y: f64) {
+        if self.warp.is_some() {
+            return;
+        }
         let (i, j) = self.span_of(x, y);
         for row in [j, j + 1] {
             crate::fastmath::prefetch(self.heights.get(row * self.columns + i));
@@ -215,9 +260,11 @@ impl Raster {
     }
 
     /// Number of sample intervals on the segment `a`-`b`: its horizontal
-    /// length over half the smaller spacing, rounded up, at least 1.
+    /// length over half the smaller spacing (the frame's), rounded up, at
+    /// least 1.
     fn intervals(&self, a: [f64; 3], b: [f64; 3]) -> usize {
-        let step = 0.5 * self.spacing[0].min(self.spacing[1]);
+        let [dx, dy] = self.spacing();
+        let step = 0.5 * dx.min(dy);
         let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / step).ceil();
         if n.is_nan() {
             1
@@ -229,7 +276,12 @@ impl Raster {
     /// Whether every sample of the segment `a`-`b` (`[x, y, z_abs]`,
     /// altitude linear along it) is between `h_min` and `h_max` above the
     /// bilinear ground.
+    /// Warped (`geo`), every point of the segment, exactly, against the
+    /// source's interpolation ([`Raster::warped_in_band`]).
     pub fn segment_in_band(&self, a: [f64; 3], b: [f64; 3], h_min: f64, h_max: f64) -> bool {
+        if let Some(w) = &self.warp {
+            return self.warped_in_band(w, a, b, h_min, h_max);
+        }
         let run = Run::new(a, b, self.intervals(a, b));
         self.run_in_band(&run, 0, run.n, h_min, h_max)
     }
@@ -238,7 +290,7 @@ impl Raster {
         if k1 - k0 <= LEAF {
             return (k0..=k1).all(|k| {
                 let [x, y, z] = run.at(k);
-                let agl = z - self.height_at(x, y);
+                let agl = z - self.surface_at(x, y);
                 agl >= h_min && agl <= h_max
             });
         }
@@ -260,12 +312,16 @@ impl Raster {
 
     /// The lowest and highest height above ground over the samples of the
     /// segment `a`-`b`, and where they are.
+    /// Warped (`geo`): over every point of it, as the check sees them.
     pub fn segment_clearance(&self, a: [f64; 3], b: [f64; 3]) -> SegmentClearance {
+        if let Some(w) = &self.warp {
+            return self.warped_clearance(w, a, b);
+        }
         let run = Run::new(a, b, self.intervals(a, b));
         let mut c = SegmentClearance::default();
         for k in 0..=run.n {
             let [x, y, z] = run.at(k);
-            c.add(run.t(k), z - self.height_at(x, y));
+            c.add(run.t(k), z - self.surface_at(x, y));
         }
         c
     }

@@ -583,9 +583,9 @@ fn christmas_geo_plans_a_flyable_front() {
         );
     }
     // The ground as this test reads it: ChristmasGeo.tif (EPSG:4326),
-    // bilinear between cell centres in degrees, at points taken linearly in
-    // latitude / longitude along each segment (over 2 km the straight line
-    // of the local frame and of lat/lon part by well under a millimetre).
+    // bilinear between cell centres in degrees, at points taken along each
+    // segment of the frame and converted to latitude / longitude one by
+    // one (tests/geo_source.rs does the same with rasterio and pyproj).
     let dem = DemSource::BuiltIn("ChristmasGeo.tif").read().unwrap();
     let ground = match nmopso::scenario::Source::load("christmas-geo")
         .unwrap()
@@ -598,6 +598,18 @@ fn christmas_geo_plans_a_flyable_front() {
     };
     let spacing = ground.spacing()[0].min(ground.spacing()[1]);
     assert!((4.9..5.0).contains(&spacing), "{spacing}");
+    let frame = Geo::new(Georef::Geo {
+        origin: Origin {
+            lat: -10.4830115,
+            lon: 105.5909865,
+        },
+        spacing,
+    })
+    .unwrap();
+    let source = |x: f64, y: f64| {
+        let [lat, lon] = frame.to_wgs84(x, y).unwrap();
+        bilinear(&dem, lon, lat)
+    };
     let solutions = front["solutions"].as_array().unwrap();
     assert!(!solutions.is_empty());
     for (i, s) in solutions.iter().enumerate() {
@@ -607,41 +619,27 @@ fn christmas_geo_plans_a_flyable_front() {
             "start {:?}",
             geo[0]
         );
-        // Steps of 2e-6 degrees, about 0.22 m, a twentieth of the 4.97 m
-        // cell (ten times finer than the planner's half cell).
-        let lon_lat: Vec<[f64; 3]> = geo.iter().map(|g| [g[1], g[0], g[2]]).collect();
-        let direct = profile(&lon_lat, 2e-6, |lon, lat| bilinear(&dem, lon, lat));
-        let (lo, hi) = agl_range(&direct);
-        // The planner's ground is the DEM resampled once into the local
-        // frame, a second bilinear interpolation: on this DEM it departs
-        // from the direct one by well under 2 m.
-        assert!(
-            lo >= 30.0 - 2.0 && hi <= 120.0 + 2.0,
-            "solution {i}: {lo:.2} .. {hi:.2} m AGL"
-        );
         let w: Vec<[f64; 3]> = s["waypoints"]
             .as_array()
             .unwrap()
             .iter()
             .map(point)
             .collect();
-        // The planner's own ground grid, interpolated here, every
-        // twentieth of its spacing: no point farther than its half-spacing
-        // sampling allows from a point in the band.
-        let step = spacing / 20.0;
-        let heights = profile(&w, step, |x, y| grid_bilinear(&ground, x, y));
-        let (lo, hi) = agl_range(&heights);
-        if let Some((k, at, agl)) = unheld(&heights, spacing / 4.0, step, 30.0, 120.0) {
-            panic!(
-                "solution {i}: segment {k}, {at:.2} m along, {agl:.3} m above the planner's \
-                 ground with no point in 30..120 m within {:.2} m (range {lo:.3} .. {hi:.3})",
-                spacing / 4.0 + step
-            );
-        }
+        // Every point of every segment is checked against the DEM's own
+        // interpolation (the chord of a piece departs from the frame's
+        // segment by millimetres): at points a twentieth of a cell apart
+        // the band holds to 0.1 m, and the recorded extremes bound them.
+        let direct = profile(&w, spacing / 20.0, source);
+        let (lo, hi) = agl_range(&direct);
+        assert!(
+            lo >= 30.0 - 0.1 && hi <= 120.0 + 0.1,
+            "solution {i}: {lo:.3} .. {hi:.3} m above the source DEM"
+        );
         let (min, max) = (f(&s["min_clearance"]), f(&s["max_agl"]));
-        if let Err(e) = recorded_is_sampled(&heights, min, max, spacing / 4.0, step) {
-            panic!("solution {i}: {e}");
-        }
+        assert!(
+            lo >= min - 0.1 && hi <= max + 0.1,
+            "solution {i}: recorded {min:.3} .. {max:.3}, source {lo:.3} .. {hi:.3}"
+        );
         for t in p["threats"].as_array().unwrap() {
             let (c, r) = ([f(&t["x"]), f(&t["y"])], f(&t["radius"]));
             for seg in w.windows(2) {
@@ -902,4 +900,46 @@ fn bad_frames_and_areas_are_one_line_errors() {
     let mut s = map_scenario(10.0);
     s["frame"] = json!("grid");
     refused(s, &["area", "for the `map` and `geo` frames"]);
+}
+
+/// The `geo` frame's ground is the source DEM's own interpolation: at 20,000
+/// points of christmas-geo's area, the planner's height is this test's
+/// bilinear read of ChristmasGeo.tif at the point's latitude / longitude
+/// (converted exactly, one by one) to a centimetre.
+#[test]
+fn the_geo_ground_is_the_source_dems_interpolation() {
+    let dem = DemSource::BuiltIn("ChristmasGeo.tif").read().unwrap();
+    let ground = match nmopso::scenario::Source::load("christmas-geo")
+        .unwrap()
+        .problem(None, None)
+        .unwrap()
+        .terrain
+    {
+        Terrain::Raster(r) => r,
+        other => panic!("christmas-geo's ground is not a raster: {other:?}"),
+    };
+    let frame = Geo::new(Georef::Geo {
+        origin: Origin {
+            lat: -10.4830115,
+            lon: 105.5909865,
+        },
+        spacing: 5.0,
+    })
+    .unwrap();
+    assert!(ground.warp().is_some(), "a geo ground is warped");
+    let ([x0, x1], [y0, y1]) = ground.extent();
+    let mut state = 2027u64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut worst: f64 = 0.0;
+    for _ in 0..20_000 {
+        let (x, y) = (x0 + next() * (x1 - x0), y0 + next() * (y1 - y0));
+        let [lat, lon] = frame.to_wgs84(x, y).unwrap();
+        worst = worst.max((ground.height_at(x, y) - bilinear(&dem, lon, lat)).abs());
+    }
+    assert!(worst < 0.01, "{worst} m from the source's interpolation");
 }

@@ -1,0 +1,275 @@
+//! The terrain check of a warped raster (the `geo` frame's ground): every
+//! point of a segment, not samples, against the source's bilinear surface.
+//!
+//! A frame segment is cut into pieces no longer than [`Warp::piece`]; each
+//! piece is the straight segment (a chord) between its ends' surface
+//! points, altitude linear along it. Along a chord inside one span the
+//! bilinear ground is a quadratic in the parameter, so the height above
+//! ground between two crossings of the sample lines is decided by its ends
+//! and its one extremum. Runs of a chord are first bounded by the span
+//! pyramid, as the sampled check does.
+
+use super::{LEAF, Raster, Warp};
+use crate::clearance::{MARGIN, SegmentClearance};
+
+/// Most pieces one segment is cut into (garbage only: see `MAX_SAMPLES`).
+const MAX_PIECES: f64 = 1e6;
+
+/// Chords of at most this many spans are walked span by span.
+const LEAF_SPANS: f64 = (LEAF / 2) as f64;
+
+/// Most crossings of the sample lines a walked run can have (a run of
+/// [`LEAF_SPANS`] spans crosses at most `2 LEAF_SPANS + 2`).
+const CROSSINGS: usize = 4 * LEAF / 2 + 4;
+
+/// A chord: `a` + t `d`, t in [0, 1], in the samples' coordinates.
+#[derive(Clone, Copy)]
+struct Chord {
+    a: [f64; 3],
+    d: [f64; 3],
+}
+
+impl Chord {
+    fn new(a: [f64; 3], b: [f64; 3]) -> Chord {
+        Chord {
+            a,
+            d: [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+        }
+    }
+
+    #[inline(always)]
+    fn at(&self, t: f64) -> [f64; 3] {
+        std::array::from_fn(|c| self.a[c] + t * self.d[c])
+    }
+}
+
+impl Raster {
+    /// How many pieces the frame segment `a`-`b` is cut into.
+    fn pieces(w: &Warp, a: [f64; 3], b: [f64; 3]) -> usize {
+        let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / w.piece()).ceil();
+        if n.is_nan() || n < 1.0 {
+            1
+        } else {
+            n.min(MAX_PIECES) as usize
+        }
+    }
+
+    /// Piece `k` of `n` of the frame segment `a`-`b`: the chord between its
+    /// ends' surface points (the last piece ends at `b` exactly).
+    fn piece(w: &Warp, a: [f64; 3], b: [f64; 3], n: usize, k: usize) -> Chord {
+        let lift = |k: usize| {
+            let t = k as f64 / n as f64;
+            let p: [f64; 3] = if k == n {
+                b
+            } else {
+                std::array::from_fn(|c| a[c] + t * (b[c] - a[c]))
+            };
+            let [u, v] = w.map(p[0], p[1]);
+            [u, v, p[2]]
+        };
+        Chord::new(lift(k), lift(k + 1))
+    }
+
+    /// Whether every point of the frame segment `a`-`b` is between `h_min`
+    /// and `h_max` above the source's bilinear ground, along the chords of
+    /// its pieces.
+    pub(super) fn warped_in_band(
+        &self,
+        w: &Warp,
+        a: [f64; 3],
+        b: [f64; 3],
+        h_min: f64,
+        h_max: f64,
+    ) -> bool {
+        let n = Self::pieces(w, a, b);
+        (0..n).all(|k| self.chord_in_band(&Self::piece(w, a, b, n, k), 0.0, 1.0, h_min, h_max))
+    }
+
+    /// The lowest and highest height above ground over every point of the
+    /// frame segment `a`-`b` (its pieces' chords), and where they are.
+    pub(super) fn warped_clearance(&self, w: &Warp, a: [f64; 3], b: [f64; 3]) -> SegmentClearance {
+        let n = Self::pieces(w, a, b);
+        let mut out = SegmentClearance::default();
+        for k in 0..n {
+            self.walk_all(&Self::piece(w, a, b, n, k), |t, agl| {
+                out.add((k as f64 + t) / n as f64, agl);
+                true
+            });
+        }
+        out
+    }
+
+    /// [`Raster::walk`] over the whole chord `c`, in runs of at most
+    /// [`LEAF_SPANS`] spans.
+    fn walk_all(&self, c: &Chord, mut visit: impl FnMut(f64, f64) -> bool) -> bool {
+        let spans = (c.d[0] / self.spacing[0]).hypot(c.d[1] / self.spacing[1]);
+        let m = (spans / LEAF_SPANS).ceil();
+        let m = if m.is_nan() || m < 1.0 { 1 } else { m.min(MAX_PIECES) as usize };
+        (0..m).all(|i| {
+            let t1 = if i + 1 == m { 1.0 } else { (i + 1) as f64 / m as f64 };
+            self.walk(c, i as f64 / m as f64, t1, &mut visit)
+        })
+    }
+
+    /// [`Raster::warped_in_band`] of the run `t0..t1` of one chord.
+    fn chord_in_band(&self, c: &Chord, t0: f64, t1: f64, h_min: f64, h_max: f64) -> bool {
+        let (p, q) = (c.at(t0), c.at(t1));
+        let spans = ((q[0] - p[0]) / self.spacing[0]).hypot((q[1] - p[1]) / self.spacing[1]);
+        if !(spans > LEAF_SPANS) {
+            return self.walk(c, t0, t1, |_, agl| agl >= h_min && agl <= h_max);
+        }
+        let (lo, hi) = self.range_in(
+            [p[0].min(q[0]), p[0].max(q[0])],
+            [p[1].min(q[1]), p[1].max(q[1])],
+        );
+        let (z_lo, z_hi) = (p[2].min(q[2]), p[2].max(q[2]));
+        if z_lo - hi - MARGIN >= h_min && z_hi - lo + MARGIN <= h_max {
+            return true;
+        }
+        if z_hi - lo + MARGIN < h_min || z_lo - hi - MARGIN > h_max {
+            return false;
+        }
+        let mid = 0.5 * (t0 + t1);
+        self.chord_in_band(c, t0, mid, h_min, h_max) && self.chord_in_band(c, mid, t1, h_min, h_max)
+    }
+
+    /// Visit the run `t0..t1` of chord `c` span by span: `visit(t, agl)` at
+    /// its ends, at every crossing of a sample line (where the bilinear
+    /// pieces meet) and at each piece's extremum, which together hold its
+    /// lowest and highest height above ground. Stops at the first `false`.
+    fn walk(&self, c: &Chord, t0: f64, t1: f64, mut visit: impl FnMut(f64, f64) -> bool) -> bool {
+        let agl = |t: f64| {
+            let [x, y, z] = c.at(t);
+            z - self.surface_at(x, y)
+        };
+        let mut ts = [0.0f64; CROSSINGS + 2];
+        ts[0] = t0;
+        let mut n = 1;
+        // Crossings of the sample lines x = origin + k dx (axis 0) and
+        // y = origin - k dy (axis 1), in grid units.
+        for axis in 0..2 {
+            let unit = |t: f64| {
+                let p = c.at(t);
+                if axis == 0 {
+                    (p[0] - self.origin[0]) / self.spacing[0]
+                } else {
+                    (self.origin[1] - p[1]) / self.spacing[1]
+                }
+            };
+            let (g0, g1) = (unit(t0), unit(t1));
+            let (lo, hi) = (g0.min(g1), g0.max(g1));
+            let mut k = lo.floor() + 1.0;
+            while k < hi && n < CROSSINGS + 1 {
+                ts[n] = t0 + (k - g0) / (g1 - g0) * (t1 - t0);
+                n += 1;
+                k += 1.0;
+            }
+        }
+        ts[n] = t1;
+        n += 1;
+        let ts = &mut ts[..n];
+        ts.sort_unstable_by(f64::total_cmp);
+        let mut fa = agl(ts[0]);
+        if !visit(ts[0], fa) {
+            return false;
+        }
+        for w in ts.windows(2) {
+            let (ta, tb) = (w[0], w[1]);
+            let (fm, fb) = (agl(0.5 * (ta + tb)), agl(tb));
+            // f(s) = fa + b s + q s^2 over s in [0, 1].
+            let q = 2.0 * (fa - 2.0 * fm + fb);
+            let b = fb - fa - q;
+            if q != 0.0 {
+                let s = -b / (2.0 * q);
+                if s > 0.0 && s < 1.0 {
+                    let t = ta + s * (tb - ta);
+                    if !visit(t, agl(t)) {
+                        return false;
+                    }
+                }
+            }
+            if !visit(tb, fb) {
+                return false;
+            }
+            fa = fb;
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A rough 30 x 20 surface in unit cells, origin (0, 0).
+    fn rough() -> Raster {
+        let (c, r) = (30, 20);
+        let heights: Vec<f32> = (0..c * r)
+            .map(|k| {
+                let (i, j) = ((k % c) as f32, (k / c) as f32);
+                40.0 + 25.0 * (i * 0.9).sin() * (j * 0.5).cos() + ((k * 7919) % 11) as f32
+            })
+            .collect();
+        Raster::new([0.0, 0.0], [1.0, 1.0], c, r, heights).unwrap()
+    }
+
+    /// The walk's lowest and highest height above ground along a chord are
+    /// those of a dense sampling (1e-4 of a span apart), to the quadratic's
+    /// change over one such step.
+    #[test]
+    fn the_walk_finds_the_extremes_of_dense_sampling() {
+        let r = rough();
+        let mut state = 99u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..200 {
+            let a = [1.0 + next() * 27.0, -(1.0 + next() * 17.0), 80.0 + next() * 20.0];
+            let ang = next() * std::f64::consts::TAU;
+            let len = next() * LEAF_SPANS;
+            let b = [a[0] + len * ang.cos(), a[1] + len * ang.sin(), 80.0 + next() * 20.0];
+            let c = Chord::new(a, b);
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            r.walk(&c, 0.0, 1.0, |_, h| {
+                lo = lo.min(h);
+                hi = hi.max(h);
+                true
+            });
+            let n = 40_000;
+            let (mut dlo, mut dhi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for k in 0..=n {
+                let [x, y, z] = c.at(k as f64 / n as f64);
+                let h = z - r.surface_at(x, y);
+                dlo = dlo.min(h);
+                dhi = dhi.max(h);
+            }
+            // Dense samples are never beyond the walk's extremes, and come
+            // within a step's change of them.
+            assert!(dlo >= lo - 1e-9 && dhi <= hi + 1e-9, "{a:?} {b:?}");
+            assert!(dlo - lo < 1e-2 && hi - dhi < 1e-2, "{a:?} {b:?}: {lo} {dlo} {hi} {dhi}");
+        }
+    }
+
+    /// The pruned check decides as the walk of the whole chord does.
+    #[test]
+    fn the_pruned_chord_check_is_the_walk() {
+        let r = rough();
+        let mut state = 7u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut passes, mut fails) = (0, 0);
+        for _ in 0..3000 {
+            let a = [next() * 29.0, -next() * 19.0, 70.0 + next() * 60.0];
+            let b = [next() * 29.0, -next() * 19.0, 70.0 + next() * 60.0];
+            let (lo, hi) = (next() * 30.0, 50.0 + next() * 60.0);
+            let c = Chord::new(a, b);
+            let every = r.walk_all(&c, |_, h| h >= lo && h <= hi);
+            assert_eq!(r.chord_in_band(&c, 0.0, 1.0, lo, hi), every, "{a:?} {b:?} {lo} {hi}");
+            if every { passes += 1 } else { fails += 1 }
+        }
+        assert!(passes > 200 && fails > 200, "{passes} passes, {fails} fails");
+    }
+}
