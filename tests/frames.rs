@@ -761,7 +761,7 @@ fn validate_names_the_frame_the_crs_and_the_area() {
         assert!(s.contains(needle), "`{needle}` not in:\n{s}");
     }
     // `geo` over a projected DEM: christmas-geo's mission over the UTM
-    // original, resampled from EPSG:28348 into the same local frame.
+    // original, warped from EPSG:28348 onto the same local frame.
     let mut s: Value =
         read_json(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/christmas-geo.json"));
     s["terrain"]["dem"] = json!("ChrismasTerrain2.tif");

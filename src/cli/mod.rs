@@ -448,7 +448,7 @@ fn describe_raster(
     nmopso::say!(
         "  pixel {dx:.3} x {dy:.3} m{}",
         if problem.frame == Frame::Geo {
-            " (the DEM resampled into the local frame)"
+            " (the knot lattice's grid in the local frame; the ground is the DEM's own interpolation)"
         } else {
             ""
         }

@@ -46,7 +46,13 @@ impl Chord {
 impl Raster {
     /// How many pieces the frame segment `a`-`b` is cut into.
     fn pieces(w: &Warp, a: [f64; 3], b: [f64; 3]) -> usize {
-        let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / w.piece()).ceil();
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let square = dx * dx + dy * dy;
+        // Most segments are one piece: no square root for them.
+        if square <= w.piece() * w.piece() {
+            return 1;
+        }
+        let n = (square.sqrt() / w.piece()).ceil();
         if n.is_nan() || n < 1.0 {
             1
         } else {
@@ -114,8 +120,8 @@ impl Raster {
     /// [`Raster::warped_in_band`] of the run `t0..t1` of one chord.
     fn chord_in_band(&self, c: &Chord, t0: f64, t1: f64, h_min: f64, h_max: f64) -> bool {
         let (p, q) = (c.at(t0), c.at(t1));
-        let spans = ((q[0] - p[0]) / self.spacing[0]).hypot((q[1] - p[1]) / self.spacing[1]);
-        if !(spans > LEAF_SPANS) {
+        let (du, dv) = ((q[0] - p[0]) / self.spacing[0], (q[1] - p[1]) / self.spacing[1]);
+        if !(du * du + dv * dv > LEAF_SPANS * LEAF_SPANS) {
             return self.walk(c, t0, t1, |_, agl| agl >= h_min && agl <= h_max);
         }
         let (lo, hi) = self.range_in(

@@ -14,8 +14,9 @@
 use super::Raster;
 
 /// Height error (metres) the chord of a piece may add, at the steepest
-/// slope of the surface: what a piece's length is chosen for.
-pub const CHORD_TOLERANCE: f64 = 0.02;
+/// slope of the surface: what a piece's length is chosen for (half the
+/// 0.1 m the `geo` band is held to against the source, tests/geo_source.rs).
+pub const CHORD_TOLERANCE: f64 = 0.05;
 
 /// Frame point to surface point: the lattice and the frame's grid.
 #[derive(Debug, Clone)]
