@@ -10,7 +10,6 @@ use std::process::{Command, Output};
 
 use nmopso::geo::{Geo, Georef};
 use nmopso::problem::Terrain;
-use nmopso::raster::Raster;
 use nmopso::scenario::Origin;
 use nmopso::terrain::{Dem, DemSource, Window};
 use serde_json::{Value, json};
@@ -185,25 +184,6 @@ fn bilinear(dem: &Dem, e: f64, n: f64) -> f64 {
     );
     let (a, b) = (u - i as f64, v - j as f64);
     let h = |c, r| f64::from(dem.sample(c, r).unwrap());
-    (1.0 - b) * ((1.0 - a) * h(i, j) + a * h(i + 1, j))
-        + b * ((1.0 - a) * h(i, j + 1) + a * h(i + 1, j + 1))
-}
-
-/// The height of `ground`'s grid under frame point `(x, y)`, bilinear
-/// between its samples (sample (i, j) at `origin + (i dx, -j dy)`, clamped
-/// into the grid): written here from the grid's heights, not its
-/// `height_at`.
-fn grid_bilinear(ground: &Raster, x: f64, y: f64) -> f64 {
-    let ([x0, y0], [dx, dy]) = (ground.origin(), ground.spacing());
-    let (c, r) = (ground.columns(), ground.rows());
-    let u = ((x - x0) / dx).clamp(0.0, (c - 1) as f64);
-    let v = ((y0 - y) / dy).clamp(0.0, (r - 1) as f64);
-    let (i, j) = (
-        (u.floor() as usize).min(c - 2),
-        (v.floor() as usize).min(r - 2),
-    );
-    let (a, b) = (u - i as f64, v - j as f64);
-    let h = |i: usize, j: usize| f64::from(ground.heights()[j * c + i]);
     (1.0 - b) * ((1.0 - a) * h(i, j) + a * h(i + 1, j))
         + b * ((1.0 - a) * h(i, j + 1) + a * h(i + 1, j + 1))
 }

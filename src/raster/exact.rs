@@ -110,9 +110,17 @@ impl Raster {
     fn walk_all(&self, c: &Chord, mut visit: impl FnMut(f64, f64) -> bool) -> bool {
         let spans = (c.d[0] / self.spacing[0]).hypot(c.d[1] / self.spacing[1]);
         let m = (spans / LEAF_SPANS).ceil();
-        let m = if m.is_nan() || m < 1.0 { 1 } else { m.min(MAX_PIECES) as usize };
+        let m = if m.is_nan() || m < 1.0 {
+            1
+        } else {
+            m.min(MAX_PIECES) as usize
+        };
         (0..m).all(|i| {
-            let t1 = if i + 1 == m { 1.0 } else { (i + 1) as f64 / m as f64 };
+            let t1 = if i + 1 == m {
+                1.0
+            } else {
+                (i + 1) as f64 / m as f64
+            };
             self.walk(c, i as f64 / m as f64, t1, &mut visit)
         })
     }
@@ -120,8 +128,12 @@ impl Raster {
     /// [`Raster::warped_in_band`] of the run `t0..t1` of one chord.
     fn chord_in_band(&self, c: &Chord, t0: f64, t1: f64, h_min: f64, h_max: f64) -> bool {
         let (p, q) = (c.at(t0), c.at(t1));
-        let (du, dv) = ((q[0] - p[0]) / self.spacing[0], (q[1] - p[1]) / self.spacing[1]);
-        if !(du * du + dv * dv > LEAF_SPANS * LEAF_SPANS) {
+        let (du, dv) = (
+            (q[0] - p[0]) / self.spacing[0],
+            (q[1] - p[1]) / self.spacing[1],
+        );
+        let square = du * du + dv * dv;
+        if square.is_nan() || square <= LEAF_SPANS * LEAF_SPANS {
             return self.walk(c, t0, t1, |_, agl| agl >= h_min && agl <= h_max);
         }
         let (lo, hi) = self.range_in(
@@ -227,14 +239,24 @@ mod tests {
         let r = rough();
         let mut state = 99u64;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..200 {
-            let a = [1.0 + next() * 27.0, -(1.0 + next() * 17.0), 80.0 + next() * 20.0];
+            let a = [
+                1.0 + next() * 27.0,
+                -(1.0 + next() * 17.0),
+                80.0 + next() * 20.0,
+            ];
             let ang = next() * std::f64::consts::TAU;
             let len = next() * LEAF_SPANS;
-            let b = [a[0] + len * ang.cos(), a[1] + len * ang.sin(), 80.0 + next() * 20.0];
+            let b = [
+                a[0] + len * ang.cos(),
+                a[1] + len * ang.sin(),
+                80.0 + next() * 20.0,
+            ];
             let c = Chord::new(a, b);
             let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
             r.walk(&c, 0.0, 1.0, |_, h| {
@@ -253,7 +275,10 @@ mod tests {
             // Dense samples are never beyond the walk's extremes, and come
             // within a step's change of them.
             assert!(dlo >= lo - 1e-9 && dhi <= hi + 1e-9, "{a:?} {b:?}");
-            assert!(dlo - lo < 1e-2 && hi - dhi < 1e-2, "{a:?} {b:?}: {lo} {dlo} {hi} {dhi}");
+            assert!(
+                dlo - lo < 1e-2 && hi - dhi < 1e-2,
+                "{a:?} {b:?}: {lo} {dlo} {hi} {dhi}"
+            );
         }
     }
 
@@ -263,7 +288,9 @@ mod tests {
         let r = rough();
         let mut state = 7u64;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         let (mut passes, mut fails) = (0, 0);
@@ -273,9 +300,16 @@ mod tests {
             let (lo, hi) = (next() * 30.0, 50.0 + next() * 60.0);
             let c = Chord::new(a, b);
             let every = r.walk_all(&c, |_, h| h >= lo && h <= hi);
-            assert_eq!(r.chord_in_band(&c, 0.0, 1.0, lo, hi), every, "{a:?} {b:?} {lo} {hi}");
+            assert_eq!(
+                r.chord_in_band(&c, 0.0, 1.0, lo, hi),
+                every,
+                "{a:?} {b:?} {lo} {hi}"
+            );
             if every { passes += 1 } else { fails += 1 }
         }
-        assert!(passes > 200 && fails > 200, "{passes} passes, {fails} fails");
+        assert!(
+            passes > 200 && fails > 200,
+            "{passes} passes, {fails} fails"
+        );
     }
 }

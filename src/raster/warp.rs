@@ -86,8 +86,12 @@ impl Warp {
         let mut cells = Vec::with_capacity((ni - 1) * (nj - 1));
         for b in 0..nj - 1 {
             for a in 0..ni - 1 {
-                let (p00, p10, p01, p11) =
-                    (knot(a, b), knot(a + 1, b), knot(a, b + 1), knot(a + 1, b + 1));
+                let (p00, p10, p01, p11) = (
+                    knot(a, b),
+                    knot(a + 1, b),
+                    knot(a, b + 1),
+                    knot(a + 1, b + 1),
+                );
                 cells.push([
                     p00,
                     std::array::from_fn(|c| p10[c] - p00[c]),
@@ -156,8 +160,9 @@ fn curvature(knots: &[[f64; 2]], ni: usize, nj: usize) -> f64 {
     for b in 0..nj {
         for a in 0..ni {
             let k = knot(a, b);
-            let second =
-                |p: [f64; 2], q: [f64; 2]| norm([p[0] - 2.0 * k[0] + q[0], p[1] - 2.0 * k[1] + q[1]]);
+            let second = |p: [f64; 2], q: [f64; 2]| {
+                norm([p[0] - 2.0 * k[0] + q[0], p[1] - 2.0 * k[1] + q[1]])
+            };
             if a > 0 && a + 1 < ni {
                 xx = xx.max(second(knot(a - 1, b), knot(a + 1, b)));
             }
