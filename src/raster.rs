@@ -277,7 +277,7 @@ impl Raster {
     /// altitude linear along it) is between `h_min` and `h_max` above the
     /// bilinear ground.
     /// Warped (`geo`), every point of the segment, exactly, against the
-    /// source's interpolation ([`Raster::warped_in_band`]).
+    /// source's interpolation (`src/raster/exact.rs`).
     pub fn segment_in_band(&self, a: [f64; 3], b: [f64; 3], h_min: f64, h_max: f64) -> bool {
         if let Some(w) = &self.warp {
             return self.warped_in_band(w, a, b, h_min, h_max);
