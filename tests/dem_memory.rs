@@ -63,8 +63,12 @@ fn run(dir: &Path, args: &[&str]) -> u64 {
 /// high, written tile by tile: the test process stays small, which it must,
 /// since a child spawned from it starts its peak at the parent's.
 fn write_dem(path: &Path) {
-    let sx: Vec<f32> = (0..SIDE).map(|i| (i as f32 * 30.0 / 1700.0).sin()).collect();
-    let cy: Vec<f32> = (0..SIDE).map(|j| (j as f32 * 30.0 / 2300.0).cos()).collect();
+    let sx: Vec<f32> = (0..SIDE)
+        .map(|i| (i as f32 * 30.0 / 1700.0).sin())
+        .collect();
+    let cy: Vec<f32> = (0..SIDE)
+        .map(|j| (j as f32 * 30.0 / 2300.0).cos())
+        .collect();
     let tiff = GeoTiff {
         columns: SIDE,
         rows: SIDE,
@@ -121,7 +125,14 @@ fn a_large_dem_takes_the_documented_memory() {
     let peak = run(
         dir.path(),
         &[
-            "plan", "whole.json", "--iterations", "5", "--particles", "20", "--quiet", "--out",
+            "plan",
+            "whole.json",
+            "--iterations",
+            "5",
+            "--particles",
+            "20",
+            "--quiet",
+            "--out",
             "f.json",
         ],
     );

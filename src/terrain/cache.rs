@@ -123,7 +123,11 @@ pub(super) fn header(source: &DemSource, read: impl FnOnce() -> Result<Header>) 
 
 /// `part` of `source` as a DEM: a copy of a kept one while a hold lives
 /// (with the path and name this `source` gives), else `read()`'s.
-pub(super) fn dem(source: &DemSource, part: Part, read: impl FnOnce() -> Result<Dem>) -> Result<Dem> {
+pub(super) fn dem(
+    source: &DemSource,
+    part: Part,
+    read: impl FnOnce() -> Result<Dem>,
+) -> Result<Dem> {
     let Some(key) = key(source, part) else {
         return read();
     };

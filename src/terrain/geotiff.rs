@@ -11,8 +11,8 @@ use tiff::tags::Tag;
 use tiff::{ColorType, TiffError, TiffFormatError};
 
 use super::lzw;
-use super::sanitise::{Sanitised, sanitise_f32};
 use super::sanitise;
+use super::sanitise::{Sanitised, sanitise_f32};
 use crate::input::Kind;
 use crate::{Error, Result};
 

@@ -26,7 +26,9 @@ pub(super) fn is_lzw<R: Read + Seek>(decoder: &mut Decoder<R>) -> bool {
 
 /// The sample type: bytes a sample, and SampleFormat (1 unsigned, 2 signed,
 /// 3 floating point).
-pub(super) fn sample_type<R: Read + Seek>(decoder: &mut Decoder<R>) -> Result<(usize, u16), String> {
+pub(super) fn sample_type<R: Read + Seek>(
+    decoder: &mut Decoder<R>,
+) -> Result<(usize, u16), String> {
     let bits: u16 = decoder
         .find_tag_unsigned(Tag::BitsPerSample)
         .map_err(|e| e.to_string())?

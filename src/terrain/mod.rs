@@ -29,8 +29,8 @@ use builtin::{BUILT_IN_BYTES, built_in, built_in_index, built_in_sanitised, f32_
 pub use builtin::{BUILT_IN_DEMS, DATA_DIR_ENV, built_in_dem};
 pub use geotiff::{Header, MAX_CELLS, Window};
 use geotiff::{Plain, Raw, file_name, le_bytes, open, open_file, read_file, sanitise_image};
-use window::{Stats, check_window, put_f32, read_window, window_dem};
 use sanitise::Sanitised;
+use window::{Stats, check_window, put_f32, read_window, window_dem};
 
 /// A single-band elevation raster with its georeferencing.
 ///

@@ -179,9 +179,9 @@ fn put_chunk(
             let nd = nodata.map(|n| n as f32);
             place.rows(&v, out, |s, d| put_f32(s, d, nd, stats))
         }
-        DecodingResult::F64(v) => place.rows(&v, out, |s, d| {
-            put_f64(s.iter().copied(), d, nodata, stats)
-        }),
+        DecodingResult::F64(v) => {
+            place.rows(&v, out, |s, d| put_f64(s.iter().copied(), d, nodata, stats))
+        }
         DecodingResult::I16(v) => wide!(v),
         DecodingResult::U16(v) => wide!(v),
         DecodingResult::I8(v) => wide!(v),
@@ -346,8 +346,7 @@ where
     let stats = {
         let mut bands = bands(window, chunks.height, parts, &mut heights);
         if let [(band, out)] = bands.as_mut_slice() {
-            decode_band(&mut decoder, &header, &chunks, window, band.clone(), out)
-                .map_err(fail)?
+            decode_band(&mut decoder, &header, &chunks, window, band.clone(), out).map_err(fail)?
         } else {
             drop(decoder);
             let results: Vec<Result<Stats>> = bands

@@ -95,7 +95,9 @@ pub fn geotiff_tiled(tiff: &GeoTiff, tile: usize) -> Result<Vec<u8>, String> {
     check(tiff, true)?;
     let tiles = tiff.columns.div_ceil(tile.max(1)) * tiff.rows.div_ceil(tile.max(1));
     let mut bytes = Cursor::new(Vec::with_capacity(4 * tiles * tile * tile + 1024));
-    write_tiled(&mut bytes, tiff, tile, |x, y| tiff.heights[y * tiff.columns + x])?;
+    write_tiled(&mut bytes, tiff, tile, |x, y| {
+        tiff.heights[y * tiff.columns + x]
+    })?;
     Ok(bytes.into_inner())
 }
 
@@ -155,8 +157,10 @@ pub fn write_tiled<W: Write + Seek>(
     ] {
         dir.write_tag(tag, value).map_err(fail)?;
     }
-    dir.write_tag(Tag::TileOffsets, &offsets[..]).map_err(fail)?;
-    dir.write_tag(Tag::TileByteCounts, &counts[..]).map_err(fail)?;
+    dir.write_tag(Tag::TileOffsets, &offsets[..])
+        .map_err(fail)?;
+    dir.write_tag(Tag::TileByteCounts, &counts[..])
+        .map_err(fail)?;
     georeference(&mut dir, tiff).map_err(fail)?;
     dir.finish().map_err(fail)
 }
@@ -282,7 +286,11 @@ mod tests {
             }
         }
         assert_eq!(part.max_height(), f64::from(((19) * columns + 29) as f32));
-        assert!(geotiff_tiled(&tiff, 20).unwrap_err().contains("multiple of 16"));
+        assert!(
+            geotiff_tiled(&tiff, 20)
+                .unwrap_err()
+                .contains("multiple of 16")
+        );
     }
 
     #[test]
