@@ -286,6 +286,28 @@ impl Raster {
         self.run_in_band(&run, 0, run.n, h_min, h_max)
     }
 
+    /// What the span pyramid says of the straight piece from `p` to `q`
+    /// (absolute heights) against the band `h_min..h_max` above the ground:
+    /// `Some(true)` when the piece's lowest point over the highest ground of
+    /// its box, and its highest over the lowest, stay in the band by
+    /// [`MARGIN`]; `Some(false)` when the whole piece is out of it by
+    /// `MARGIN`; `None` when the ground has to be looked at closer.
+    #[inline(always)]
+    fn span_verdict(&self, p: [f64; 3], q: [f64; 3], h_min: f64, h_max: f64) -> Option<bool> {
+        let (lo, hi) = self.range_in(
+            [p[0].min(q[0]), p[0].max(q[0])],
+            [p[1].min(q[1]), p[1].max(q[1])],
+        );
+        let (z_lo, z_hi) = (p[2].min(q[2]), p[2].max(q[2]));
+        if z_lo - hi - MARGIN >= h_min && z_hi - lo + MARGIN <= h_max {
+            return Some(true);
+        }
+        if z_hi - lo + MARGIN < h_min || z_lo - hi - MARGIN > h_max {
+            return Some(false);
+        }
+        None
+    }
+
     fn run_in_band(&self, run: &Run, k0: usize, k1: usize, h_min: f64, h_max: f64) -> bool {
         if k1 - k0 <= LEAF {
             return (k0..=k1).all(|k| {
@@ -294,17 +316,8 @@ impl Raster {
                 agl >= h_min && agl <= h_max
             });
         }
-        let (p, q) = (run.at(k0), run.at(k1));
-        let (lo, hi) = self.range_in(
-            [p[0].min(q[0]), p[0].max(q[0])],
-            [p[1].min(q[1]), p[1].max(q[1])],
-        );
-        let (z_lo, z_hi) = (p[2].min(q[2]), p[2].max(q[2]));
-        if z_lo - hi - MARGIN >= h_min && z_hi - lo + MARGIN <= h_max {
-            return true;
-        }
-        if z_hi - lo + MARGIN < h_min || z_lo - hi - MARGIN > h_max {
-            return false;
+        if let Some(verdict) = self.span_verdict(run.at(k0), run.at(k1), h_min, h_max) {
+            return verdict;
         }
         let mid = k0 + (k1 - k0) / 2;
         self.run_in_band(run, k0, mid, h_min, h_max) && self.run_in_band(run, mid, k1, h_min, h_max)

@@ -10,7 +10,7 @@
 //! pyramid, as the sampled check does.
 
 use super::{LEAF, Raster, Warp};
-use crate::clearance::{MARGIN, SegmentClearance};
+use crate::clearance::SegmentClearance;
 
 /// Most pieces one segment is cut into (garbage only: see `MAX_SAMPLES`).
 const MAX_PIECES: f64 = 1e6;
@@ -136,16 +136,8 @@ impl Raster {
         if square.is_nan() || square <= LEAF_SPANS * LEAF_SPANS {
             return self.walk(c, t0, t1, |_, agl| agl >= h_min && agl <= h_max);
         }
-        let (lo, hi) = self.range_in(
-            [p[0].min(q[0]), p[0].max(q[0])],
-            [p[1].min(q[1]), p[1].max(q[1])],
-        );
-        let (z_lo, z_hi) = (p[2].min(q[2]), p[2].max(q[2]));
-        if z_lo - hi - MARGIN >= h_min && z_hi - lo + MARGIN <= h_max {
-            return true;
-        }
-        if z_hi - lo + MARGIN < h_min || z_lo - hi - MARGIN > h_max {
-            return false;
+        if let Some(verdict) = self.span_verdict(p, q, h_min, h_max) {
+            return verdict;
         }
         let mid = 0.5 * (t0 + t1);
         self.chord_in_band(c, t0, mid, h_min, h_max) && self.chord_in_band(c, mid, t1, h_min, h_max)
