@@ -4,7 +4,7 @@
 //! bar; the altitude band over the ground).
 
 use super::top::{
-    draw_colour_bar, draw_start_and_goal, draw_terrain_cells, legend_corner, top_chart,
+    draw_colour_bar, draw_legend, draw_start_and_goal, draw_terrain_cells, top_chart,
 };
 use super::{
     DrawResult, PROFILE_SIZE, Scene, TOP_MARGINS, draw_band_and_ground, draw_error, encode_png,
@@ -159,13 +159,7 @@ fn top<DB: DrawingBackend>(
         "simulated (ArduPilot Copter defaults)",
     )?;
     draw_start_and_goal(s, &mut chart)?;
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .position(legend_corner(s))
-        .draw()?;
+    draw_legend(s, &mut chart)?;
     draw_colour_bar(s, &bar_area, (lo, hi))?;
     root.present()
 }

@@ -103,13 +103,7 @@ pub(super) fn top_view<DB: DrawingBackend>(
     draw_zones(s, &mut chart, cell)?;
     draw_paths(s, &mut chart)?;
     draw_start_and_goal(s, &mut chart)?;
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .position(legend_corner(s))
-        .draw()?;
+    draw_legend(s, &mut chart)?;
     draw_colour_bar(s, &bar_area, (lo, hi))?;
     root.present()
 }
@@ -345,6 +339,21 @@ fn draw_paths<DB: DrawingBackend>(s: &Scene, chart: &mut TopChart<DB>) -> DrawRe
             .into_iter()
             .map(|c| Circle::new(c, 3, WHITE.filled())),
     )?;
+    Ok(())
+}
+
+/// The series' legend of a top view, in the corner the paths leave free.
+pub(super) fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    s: &Scene,
+    chart: &mut TopChart<'a, DB>,
+) -> DrawResult<DB> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .position(legend_corner(s))
+        .draw()?;
     Ok(())
 }
 
