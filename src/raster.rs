@@ -47,6 +47,8 @@ pub struct Raster {
     heights: Vec<f32>,
     min_height: f64,
     max_height: f64,
+    /// The last sample's index along x and y, `columns - 1` and `rows - 1`.
+    last: [f64; 2],
     /// The DEM file name the samples came from (what front files record).
     name: String,
     /// Min/max of the spans between samples, built on first use.
@@ -100,6 +102,7 @@ impl Raster {
             heights,
             min_height: min,
             max_height: max,
+            last: [(columns - 1) as f64, (rows - 1) as f64],
             name: String::new(),
             spans: Arc::default(),
             warp: None,
@@ -192,10 +195,10 @@ impl Raster {
     fn grid(&self, x: f64, y: f64) -> (f64, f64) {
         let u = ((x - self.origin[0]) / self.spacing[0])
             .max(0.0)
-            .min((self.columns - 1) as f64);
+            .min(self.last[0]);
         let v = ((self.origin[1] - y) / self.spacing[1])
             .max(0.0)
-            .min((self.rows - 1) as f64);
+            .min(self.last[1]);
         (u, v)
     }
 
@@ -204,10 +207,7 @@ impl Raster {
     #[inline(always)]
     fn span_of(&self, x: f64, y: f64) -> (usize, usize) {
         let (u, v) = self.grid(x, y);
-        (
-            (u as usize).min(self.columns - 2),
-            (v as usize).min(self.rows - 2),
-        )
+        (span_index(u, self.columns), span_index(v, self.rows))
     }
 
     /// The bilinear ground height at frame point `(x, y)`.
@@ -226,16 +226,18 @@ impl Raster {
     #[inline]
     fn surface_at(&self, x: f64, y: f64) -> f64 {
         let (u, v) = self.grid(x, y);
-        let i = (u as usize).min(self.columns - 2);
-        let j = (v as usize).min(self.rows - 2);
-        let (fu, fv) = (u - i as f64, v - j as f64);
-        let at = |i: usize, j: usize| {
-            self.heights
-                .get(j * self.columns + i)
-                .map_or(0.0, |&h| f64::from(h))
+        let (i, j) = (span_index(u, self.columns), span_index(v, self.rows));
+        let (fu, fv) = (u - i as i64 as f64, v - j as i64 as f64);
+        // The span's two rows, one bounds check (within the invariant's
+        // heights always: i <= columns - 2, j <= rows - 2).
+        let k = j * self.columns + i;
+        let Some(h) = self.heights.get(k..k + self.columns + 2) else {
+            return 0.0;
         };
-        let north = at(i, j) + fu * (at(i + 1, j) - at(i, j));
-        let south = at(i, j + 1) + fu * (at(i + 1, j + 1) - at(i, j + 1));
+        let c = self.columns;
+        let at = |k: usize| f64::from(h[k]);
+        let north = at(0) + fu * (at(1) - at(0));
+        let south = at(c) + fu * (at(c + 1) - at(c));
         north + fv * (south - north)
     }
 
@@ -358,6 +360,19 @@ impl Raster {
     }
 }
 
+/// The span holding a grid coordinate `u` along an axis of `n` samples:
+/// its whole part, at most `n - 2`. `u` is clamped into `[0, n - 1]`
+/// already ([`Raster::grid`]), so it is finite and fits in i64: the
+/// conversion needs none of `as usize`'s saturating fix-ups (the same index
+/// as `(u as usize).min(n - 2)`, in one instruction instead of several).
+#[inline(always)]
+fn span_index(u: f64, n: usize) -> usize {
+    // SAFETY: u is in [0, n - 1] (see above): not NaN, not infinite, and
+    // its whole part fits in i64.
+    let whole: i64 = unsafe { u.to_int_unchecked() };
+    (whole as usize).min(n - 2)
+}
+
 /// The samples of one segment: `n` intervals, `n + 1` points.
 struct Run {
     a: [f64; 3],
@@ -430,21 +445,30 @@ impl Spans {
     /// Min and max over spans `i0..=i1` x `j0..=j1`, from the lowest level
     /// at which they fit in 2 x 2 blocks.
     fn range(&self, i0: usize, i1: usize, j0: usize, j1: usize) -> (f64, f64) {
-        let mut k = 0;
+        // Spans d apart are in one or two blocks at level k when
+        // d < 2^(k+1) (floor(d / 2^k) <= 1); below bit_length(d) - 1
+        // they never are: start there.
+        let bits = |d: usize| (usize::BITS - d.leading_zeros()).saturating_sub(1) as usize;
+        let mut k = bits(i1 - i0).max(bits(j1 - j0)).min(self.levels.len() - 1);
         while k + 1 < self.levels.len() && ((i1 >> k) - (i0 >> k) > 1 || (j1 >> k) - (j0 >> k) > 1)
         {
             k += 1;
         }
         let (columns, ranges) = &self.levels[k];
-        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-        for j in (j0 >> k)..=(j1 >> k) {
-            for i in (i0 >> k)..=(i1 >> k) {
-                if let Some(&[a, b]) = ranges.get(j * columns + i) {
-                    lo = lo.min(a);
-                    hi = hi.max(b);
-                }
-            }
-        }
+        // At most 2 x 2 blocks; a repeated one changes no min or max.
+        let (a0, a1, b0, b1) = (i0 >> k, i1 >> k, j0 >> k, j1 >> k);
+        let at = |i: usize, j: usize| {
+            ranges
+                .get(j * columns + i)
+                .copied()
+                .unwrap_or([f32::INFINITY, f32::NEG_INFINITY])
+        };
+        let [p, q, r, s] = [at(a0, b0), at(a1, b0), at(a0, b1), at(a1, b1)];
+        // Heights are finite: `<` picks as `f32::min` / `max` would.
+        let lower = |a: f32, b: f32| if b < a { b } else { a };
+        let upper = |a: f32, b: f32| if b > a { b } else { a };
+        let lo = lower(lower(p[0], q[0]), lower(r[0], s[0]));
+        let hi = upper(upper(p[1], q[1]), upper(r[1], s[1]));
         (f64::from(lo), f64::from(hi))
     }
 }

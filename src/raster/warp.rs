@@ -141,9 +141,12 @@ impl Warp {
             .max(0.0)
             .min(self.last[1])
             * INV;
-        let a = (s as usize).min(self.ni - 2);
-        let b = (t as usize).min(self.nj - 2);
-        let (tu, tv) = (s - a as f64, t - b as f64);
+        // SAFETY: s and t are clamped to [0, last / LATTICE] above: not
+        // NaN, not infinite, whole parts within i64 (as `as usize` gives).
+        let (a, b): (i64, i64) = unsafe { (s.to_int_unchecked(), t.to_int_unchecked()) };
+        let a = (a as usize).min(self.ni - 2);
+        let b = (b as usize).min(self.nj - 2);
+        let (tu, tv) = (s - a as i64 as f64, t - b as i64 as f64);
         let Some(c) = self.cells.get(b * (self.ni - 1) + a) else {
             return [0.0, 0.0];
         };
