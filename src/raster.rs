@@ -23,7 +23,9 @@ use crate::clearance::{self, GroundStep, MARGIN, SegmentClearance};
 use std::sync::{Arc, OnceLock};
 
 mod exact;
+mod lanes;
 mod warp;
+use lanes::max_step;
 pub use warp::{CHORD_TOLERANCE, Warp};
 
 /// Most samples one segment is checked at: a segment this long is not a
@@ -85,23 +87,22 @@ impl Raster {
                 "the ground grid's origin {origin:?} and spacing {spacing:?} must be finite, the spacing > 0"
             ));
         }
-        let mut min = f64::INFINITY;
-        let mut max = f64::NEG_INFINITY;
-        for &h in &heights {
-            if !h.is_finite() {
-                return Err(format!("the ground grid holds a height of {h}"));
-            }
-            min = min.min(f64::from(h));
-            max = max.max(f64::from(h));
-        }
+        let Some((min, max)) = lanes::finite_range(&heights) else {
+            let h = heights
+                .iter()
+                .find(|h| !h.is_finite())
+                .copied()
+                .unwrap_or(f32::NAN);
+            return Err(format!("the ground grid holds a height of {h}"));
+        };
         Ok(Raster {
             origin,
             spacing,
             columns,
             rows,
             heights,
-            min_height: min,
-            max_height: max,
+            min_height: f64::from(min),
+            max_height: f64::from(max),
             last: [(columns - 1) as f64, (rows - 1) as f64],
             name: String::new(),
             spans: Arc::default(),
@@ -422,15 +423,11 @@ struct Spans {
 impl Spans {
     fn new(r: &Raster) -> Spans {
         let (c, rows) = (r.columns - 1, r.rows - 1);
-        let h = |i: usize, j: usize| r.heights[j * r.columns + i];
         let mut base = Vec::with_capacity(c * rows);
-        for j in 0..rows {
-            for i in 0..c {
-                let q = [h(i, j), h(i + 1, j), h(i, j + 1), h(i + 1, j + 1)];
-                let lo = q.iter().copied().fold(f32::INFINITY, f32::min);
-                let hi = q.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-                base.push([lo, hi]);
-            }
+        let mut column = Vec::with_capacity(r.columns);
+        let lines: Vec<&[f32]> = r.heights.chunks_exact(r.columns).collect();
+        for pair in lines.windows(2) {
+            lanes::span_row(pair[0], pair[1], &mut column, &mut base);
         }
         let mut levels = vec![(c, base)];
         let (mut lc, mut lr) = (c, rows);
@@ -465,8 +462,7 @@ impl Spans {
         };
         let [p, q, r, s] = [at(a0, b0), at(a1, b0), at(a0, b1), at(a1, b1)];
         // Heights are finite: `<` picks as `f32::min` / `max` would.
-        let lower = |a: f32, b: f32| if b < a { b } else { a };
-        let upper = |a: f32, b: f32| if b > a { b } else { a };
+        let (lower, upper) = (lanes::lower, lanes::upper);
         let lo = lower(lower(p[0], q[0]), lower(r[0], s[0]));
         let hi = upper(upper(p[1], q[1]), upper(r[1], s[1]));
         (f64::from(lo), f64::from(hi))

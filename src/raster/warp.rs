@@ -11,7 +11,7 @@
 //! in pieces short enough ([`Warp::piece`]) that the image of the frame's
 //! segment stays within a stated distance of that chord.
 
-use super::Raster;
+use super::{Raster, max_step};
 
 /// Height error (metres) the chord of a piece may add, at the steepest
 /// slope of the surface: what a piece's length is chosen for (half the
@@ -185,12 +185,7 @@ fn curvature(knots: &[[f64; 2]], ni: usize, nj: usize) -> f64 {
 /// row or a column): the steepest the bilinear surface gets, per unit.
 fn steepest(r: &Raster) -> f64 {
     let rows: Vec<&[f32]> = r.heights.chunks_exact(r.columns).collect();
-    let step = |a: &[f32], b: &[f32]| {
-        a.iter()
-            .zip(b)
-            .fold(0.0f32, |g, (p, q)| g.max((q - p).abs()))
-    };
-    let along = rows.iter().map(|row| step(row, &row[1..]));
-    let across = rows.windows(2).map(|w| step(w[0], w[1]));
+    let along = rows.iter().map(|row| max_step(row, &row[1..]));
+    let across = rows.windows(2).map(|w| max_step(w[0], w[1]));
     f64::from(along.chain(across).fold(0.0f32, f32::max))
 }

@@ -64,26 +64,37 @@ impl Stats {
 /// become 0.0, as does every height below 0; the range is over the raw
 /// values, compared in float32 (exact: widening keeps the order).
 pub(super) fn put_f32(src: &[f32], dst: &mut [f32], nodata: Option<f32>, stats: &mut Stats) {
-    let (mut min, mut max) = (f32::INFINITY, f32::NEG_INFINITY);
-    let mut missing = 0;
-    for (d, &value) in dst.iter_mut().zip(src) {
-        if value.is_nan() || Some(value) == nodata {
-            missing += 1;
-            *d = 0.0;
-            continue;
+    // In eight lanes, without branches: a cell is NoData when NaN or equal
+    // to `nodata` (NaN when there is none, equal to nothing); the count
+    // fits u32 (at most MAX_CELLS cells).
+    const LANES: usize = 8;
+    let nd = nodata.unwrap_or(f32::NAN);
+    let n = src.len().min(dst.len());
+    let (src, dst) = (&src[..n], &mut dst[..n]);
+    let (mut min, mut max) = ([f32::INFINITY; LANES], [f32::NEG_INFINITY; LANES]);
+    let mut missing = [0u32; LANES];
+    #[inline(always)]
+    fn one(v: f32, nd: f32, d: &mut f32, min: &mut f32, max: &mut f32, missing: &mut u32) {
+        let gap = v.is_nan() | (v == nd);
+        *missing += u32::from(gap);
+        *min = if !gap & (v < *min) { v } else { *min };
+        *max = if !gap & (v > *max) { v } else { *max };
+        *d = if gap | (v < 0.0) { 0.0 } else { v };
+    }
+    let mut s = src.chunks_exact(LANES);
+    let mut d = dst.chunks_exact_mut(LANES);
+    for (s, d) in s.by_ref().zip(d.by_ref()) {
+        for k in 0..LANES {
+            one(s[k], nd, &mut d[k], &mut min[k], &mut max[k], &mut missing[k]);
         }
-        if value < min {
-            min = value;
-        }
-        if value > max {
-            max = value;
-        }
-        *d = if value < 0.0 { 0.0 } else { value };
+    }
+    for (&v, d) in s.remainder().iter().zip(d.into_remainder()) {
+        one(v, nd, d, &mut min[0], &mut max[0], &mut missing[0]);
     }
     *stats = stats.merge(Stats {
-        nodata_cells: missing,
-        min: f64::from(min),
-        max: f64::from(max),
+        nodata_cells: missing.iter().map(|&m| m as usize).sum(),
+        min: f64::from(min.into_iter().fold(f32::INFINITY, f32::min)),
+        max: f64::from(max.into_iter().fold(f32::NEG_INFINITY, f32::max)),
     });
 }
 
