@@ -49,8 +49,10 @@ pub struct Raster {
     heights: Vec<f32>,
     min_height: f64,
     max_height: f64,
-    /// The last sample's index along x and y, `columns - 1` and `rows - 1`.
+    /// The last sample's index along x and y, `columns - 1` and `rows - 1`,
+    /// and the last span's, `columns - 2` and `rows - 2`.
     last: [f64; 2],
+    top: [f64; 2],
     /// The DEM file name the samples came from (what front files record).
     name: String,
     /// Min/max of the spans between samples, built on first use.
@@ -104,6 +106,7 @@ impl Raster {
             min_height: f64::from(min),
             max_height: f64::from(max),
             last: [(columns - 1) as f64, (rows - 1) as f64],
+            top: [(columns - 2) as f64, (rows - 2) as f64],
             name: String::new(),
             spans: Arc::default(),
             warp: None,
@@ -208,7 +211,7 @@ impl Raster {
     #[inline(always)]
     fn span_of(&self, x: f64, y: f64) -> (usize, usize) {
         let (u, v) = self.grid(x, y);
-        (span_index(u, self.columns), span_index(v, self.rows))
+        (span_index(u, self.top[0]), span_index(v, self.top[1]))
     }
 
     /// The bilinear ground height at frame point `(x, y)`.
@@ -227,7 +230,7 @@ impl Raster {
     #[inline]
     fn surface_at(&self, x: f64, y: f64) -> f64 {
         let (u, v) = self.grid(x, y);
-        let (i, j) = (span_index(u, self.columns), span_index(v, self.rows));
+        let (i, j) = (span_index(u, self.top[0]), span_index(v, self.top[1]));
         let (fu, fv) = (u - i as i64 as f64, v - j as i64 as f64);
         // The span's two rows, one bounds check (within the invariant's
         // heights always: i <= columns - 2, j <= rows - 2).
@@ -361,17 +364,19 @@ impl Raster {
     }
 }
 
-/// The span holding a grid coordinate `u` along an axis of `n` samples:
-/// its whole part, at most `n - 2`. `u` is clamped into `[0, n - 1]`
-/// already ([`Raster::grid`]), so it is finite and fits in i64: the
-/// conversion needs none of `as usize`'s saturating fix-ups (the same index
-/// as `(u as usize).min(n - 2)`, in one instruction instead of several).
+/// The span holding a grid coordinate `u` along an axis whose last span
+/// is `top` (`n - 2` of `n` samples, as f64): its whole part, at most
+/// `top`. `u` is clamped into `[0, n - 1]` already ([`Raster::grid`]), so
+/// it is finite and fits in i64, and the whole part of `min(u, top)` is
+/// `min(trunc(u), top)` (`top` is whole): the same index as
+/// `(u as usize).min(n - 2)`, without `as`'s saturating fix-ups or an
+/// integer minimum, which SSE2 has none of for 64 bits.
 #[inline(always)]
-fn span_index(u: f64, n: usize) -> usize {
+fn span_index(u: f64, top: f64) -> usize {
     // SAFETY: u is in [0, n - 1] (see above): not NaN, not infinite, and
     // its whole part fits in i64.
-    let whole: i64 = unsafe { u.to_int_unchecked() };
-    (whole as usize).min(n - 2)
+    let whole: i64 = unsafe { u.min(top).to_int_unchecked() };
+    whole as usize
 }
 
 /// The samples of one segment: `n` intervals, `n + 1` points.

@@ -27,16 +27,17 @@ pub struct Warp {
     pub spacing: f64,
     pub columns: usize,
     pub rows: usize,
-    /// Knots along x and y (at [`Warp::lattice`]).
+    /// Knots along x (at [`Warp::lattice`]).
     ni: usize,
-    nj: usize,
     /// Per lattice cell, row by row from the north, the bilinear map from
     /// its local coordinates `(tu, tv)` in [0, 1]^2: `c[0] + tu c[1] + tv
     /// (c[2] + tu c[3])`.
     cells: Vec<[[f64; 2]; 4]>,
-    /// 1 / spacing, and the last sample's index along x and y.
+    /// 1 / spacing, the last sample's index along x and y, and the last
+    /// lattice cell's (`ni - 2`, `nj - 2`).
     inv_spacing: f64,
     last: [f64; 2],
+    top: [f64; 2],
     /// Longest frame length checked as one straight surface segment.
     piece: f64,
 }
@@ -115,10 +116,10 @@ impl Warp {
             columns,
             rows,
             ni,
-            nj,
             cells,
             inv_spacing: 1.0 / spacing,
             last: [(columns - 1) as f64, (rows - 1) as f64],
+            top: [(ni - 2) as f64, (nj - 2) as f64],
             piece,
         })
     }
@@ -142,10 +143,16 @@ impl Warp {
             .min(self.last[1])
             * INV;
         // SAFETY: s and t are clamped to [0, last / LATTICE] above: not
-        // NaN, not infinite, whole parts within i64 (as `as usize` gives).
-        let (a, b): (i64, i64) = unsafe { (s.to_int_unchecked(), t.to_int_unchecked()) };
-        let a = (a as usize).min(self.ni - 2);
-        let b = (b as usize).min(self.nj - 2);
+        // NaN, not infinite, whole parts within i64. The whole part of
+        // min(s, ni - 2) is min(trunc(s), ni - 2), as `as usize` and an
+        // integer minimum would give.
+        let (a, b): (i64, i64) = unsafe {
+            (
+                s.min(self.top[0]).to_int_unchecked(),
+                t.min(self.top[1]).to_int_unchecked(),
+            )
+        };
+        let (a, b) = (a as usize, b as usize);
         let (tu, tv) = (s - a as i64 as f64, t - b as i64 as f64);
         let Some(c) = self.cells.get(b * (self.ni - 1) + a) else {
             return [0.0, 0.0];

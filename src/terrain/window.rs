@@ -85,7 +85,14 @@ pub(super) fn put_f32(src: &[f32], dst: &mut [f32], nodata: Option<f32>, stats: 
     let mut d = dst.chunks_exact_mut(LANES);
     for (s, d) in s.by_ref().zip(d.by_ref()) {
         for k in 0..LANES {
-            one(s[k], nd, &mut d[k], &mut min[k], &mut max[k], &mut missing[k]);
+            one(
+                s[k],
+                nd,
+                &mut d[k],
+                &mut min[k],
+                &mut max[k],
+                &mut missing[k],
+            );
         }
     }
     for (&v, d) in s.remainder().iter().zip(d.into_remainder()) {
