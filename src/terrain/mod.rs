@@ -481,35 +481,17 @@ impl DemSource {
     fn read_window_uncached(&self, window: Window) -> Result<Dem> {
         let path = self.path();
         match self {
-            DemSource::File(p) => read_window(
-                || Ok(BufReader::new(open_file(p)?)),
-                &path,
-                file_name(p),
-                window,
-            ),
-            DemSource::BuiltIn(name) => {
-                let (header, samples) = self.built_in(name)?;
-                check_window(&header, window, &path)?;
-                let nodata = header.nodata.map(|n| n as f32);
-                let mut heights = vec![0.0f32; window.columns * window.rows];
-                let mut stats = Stats::EMPTY;
-                let mut line = vec![0.0f32; window.columns];
-                for (k, out) in heights.chunks_exact_mut(window.columns).enumerate() {
-                    let first = (window.row0 + k) * header.columns + window.col0;
-                    let bytes = &samples[4 * first..4 * (first + window.columns)];
-                    for (l, s) in line.iter_mut().zip(f32_samples(bytes)) {
-                        *l = s;
-                    }
-                    put_f32(&line, out, nodata, &mut stats);
-                }
-                Ok(window_dem(
-                    &header,
-                    window,
-                    heights,
-                    stats,
+            DemSource::File(p) => match same_as_built_in(p)? {
+                Some(i) => built_in_window(i, window, path, file_name(p)),
+                None => read_window(
+                    || Ok(BufReader::new(open_file(p)?)),
                     &path,
-                    (*name).to_string(),
-                ))
+                    file_name(p),
+                    window,
+                ),
+            },
+            DemSource::BuiltIn(name) => {
+                built_in_window(self.built_in_index(name)?, window, path, (*name).to_string())
             }
         }
     }
@@ -563,6 +545,45 @@ impl DemSource {
             ),
         })
     }
+}
+
+/// Which built-in DEM file `path` is byte for byte (the copies in a
+/// checkout's `data/`), if any: only a file of a built-in's exact length is
+/// read and compared, so any other DEM, however large, is not read here.
+fn same_as_built_in(path: &Path) -> Result<Option<usize>> {
+    let len = std::fs::metadata(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    if !BUILT_IN_BYTES
+        .iter()
+        .any(|b| u64::try_from(b.len()) == Ok(len.len()))
+    {
+        return Ok(None);
+    }
+    let bytes = read_file(path)?;
+    Ok(BUILT_IN_BYTES.iter().position(|b| *b == bytes.as_slice()))
+}
+
+/// The cells of `window` of built-in DEM `i`, from the samples `build.rs`
+/// decoded (sanitised here, as a file's window is); `path` and `name` are
+/// what the DEM reports.
+fn built_in_window(i: usize, window: Window, path: PathBuf, name: String) -> Result<Dem> {
+    let (header, samples) = built_in(i, &path)?;
+    check_window(&header, window, &path)?;
+    let nodata = header.nodata.map(|n| n as f32);
+    let mut heights = vec![0.0f32; window.columns * window.rows];
+    let mut stats = Stats::EMPTY;
+    let mut line = vec![0.0f32; window.columns];
+    for (k, out) in heights.chunks_exact_mut(window.columns).enumerate() {
+        let first = (window.row0 + k) * header.columns + window.col0;
+        let bytes = &samples[4 * first..4 * (first + window.columns)];
+        for (l, s) in line.iter_mut().zip(f32_samples(bytes)) {
+            *l = s;
+        }
+        put_f32(&line, out, nodata, &mut stats);
+    }
+    Ok(window_dem(&header, window, heights, stats, &path, name))
 }
 
 /// Find DEM file `name`: in `data_dir` (the `--data-dir` flag), then
