@@ -490,9 +490,12 @@ impl DemSource {
                     window,
                 ),
             },
-            DemSource::BuiltIn(name) => {
-                built_in_window(self.built_in_index(name)?, window, path, (*name).to_string())
-            }
+            DemSource::BuiltIn(name) => built_in_window(
+                self.built_in_index(name)?,
+                window,
+                path,
+                (*name).to_string(),
+            ),
         }
     }
 

@@ -60,6 +60,40 @@ fn a_built_in_dem_read_whole_borrows_its_heights() {
     }
 }
 
+/// A window of a file that is a built-in DEM byte for byte comes from the
+/// built-in samples; the same bytes with one more byte after them (still
+/// the same TIFF) are decoded tile by tile. Both give the same window, and
+/// the file's path and name.
+#[test]
+fn a_window_of_a_built_in_copy_is_the_files_decoded_window() {
+    let dir = std::env::temp_dir().join(format!("nmopso-builtin-window-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let window = Window {
+        col0: 37,
+        row0: 101,
+        columns: 250,
+        rows: 180,
+    };
+    for name in BUILT_IN_DEMS {
+        let bytes = built_in_dem(name).unwrap();
+        let (same, longer) = (dir.join(name), dir.join(format!("longer-{name}")));
+        std::fs::write(&same, bytes).unwrap();
+        std::fs::write(&longer, [bytes, &[0u8]].concat()).unwrap();
+        assert_eq!(same_as_built_in(&same).unwrap(), built_in_index(name));
+        assert_eq!(same_as_built_in(&longer).unwrap(), None);
+        let a = DemSource::File(same.clone()).read_window(window).unwrap();
+        let b = DemSource::File(longer).read_window(window).unwrap();
+        assert_eq!(a.heights, b.heights, "{name}");
+        assert_eq!(
+            (a.min_height, a.max_height, a.nodata_cells),
+            (b.min_height, b.max_height, b.nodata_cells),
+            "{name}"
+        );
+        assert_eq!((a.path.as_path(), a.name.as_str()), (same.as_path(), name));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// `grid_index` is the plain formula its doc gives, for every kind of
 /// coordinate: in range, outside, halves, huge, infinite and NaN.
 #[test]
