@@ -586,7 +586,7 @@ impl Local<'_> {
             knots,
             &source,
         )?;
-        Ok(source.warped(warp))
+        source.warped(warp)
     }
 }
 

@@ -123,9 +123,18 @@ impl Raster {
     /// samples (the `geo` frame's: the source DEM's window in raster
     /// indices, column as x and minus the row as y). Its grid accessors then
     /// describe the frame's grid, its lookups the source's interpolation.
-    pub fn warped(mut self, warp: Warp) -> Raster {
+    ///
+    /// Errors (as a reason): a spacing other than 1 (the samples are raster
+    /// indices, which the exact check relies on).
+    pub fn warped(mut self, warp: Warp) -> Result<Raster, String> {
+        if self.spacing != [1.0, 1.0] {
+            return Err(format!(
+                "a warped ground's samples are raster indices, 1 apart, not {:?}",
+                self.spacing
+            ));
+        }
         self.warp = Some(Arc::new(warp));
-        self
+        Ok(self)
     }
 
     /// The map from frame points to the samples, if they are not the
@@ -187,30 +196,32 @@ impl Raster {
 
     /// Lowest and highest sample whose span meets `[x0, x1] x [y0, y1]`
     /// (the samples' own coordinates): bounds of the bilinear ground there.
-    fn range_in(&self, x: [f64; 2], y: [f64; 2]) -> (f64, f64) {
-        let (i0, j0) = self.span_of(x[0], y[1]);
-        let (i1, j1) = self.span_of(x[1], y[0]);
+    fn range_in<const UNIT: bool>(&self, x: [f64; 2], y: [f64; 2]) -> (f64, f64) {
+        let (i0, j0) = self.span_of::<UNIT>(x[0], y[1]);
+        let (i1, j1) = self.span_of::<UNIT>(x[1], y[0]);
         self.spans().range(i0, i1, j0, j1)
     }
 
     /// Fractional sample coordinates of frame point `(x, y)`, clamped into
-    /// the grid (NaN clamps to 0).
+    /// the grid (NaN clamps to 0). `UNIT`: the spacing is 1 (a warped
+    /// raster's, in raster indices), so the division, exact by 1, is left
+    /// out: the same value without its latency, three or four of them in
+    /// every step of the exact walk.
     #[inline(always)]
-    fn grid(&self, x: f64, y: f64) -> (f64, f64) {
-        let u = ((x - self.origin[0]) / self.spacing[0])
-            .max(0.0)
-            .min(self.last[0]);
-        let v = ((self.origin[1] - y) / self.spacing[1])
-            .max(0.0)
-            .min(self.last[1]);
-        (u, v)
+    fn grid<const UNIT: bool>(&self, x: f64, y: f64) -> (f64, f64) {
+        let (mut u, mut v) = (x - self.origin[0], self.origin[1] - y);
+        if !UNIT {
+            u /= self.spacing[0];
+            v /= self.spacing[1];
+        }
+        (u.max(0.0).min(self.last[0]), v.max(0.0).min(self.last[1]))
     }
 
     /// The span (i, j) holding frame point `(x, y)`: between samples i, i + 1
     /// and rows j, j + 1.
     #[inline(always)]
-    fn span_of(&self, x: f64, y: f64) -> (usize, usize) {
-        let (u, v) = self.grid(x, y);
+    fn span_of<const UNIT: bool>(&self, x: f64, y: f64) -> (usize, usize) {
+        let (u, v) = self.grid::<UNIT>(x, y);
         (span_index(u, self.top[0]), span_index(v, self.top[1]))
     }
 
@@ -218,18 +229,18 @@ impl Raster {
     #[inline]
     pub fn height_at(&self, x: f64, y: f64) -> f64 {
         match &self.warp {
-            None => self.surface_at(x, y),
+            None => self.surface_at::<false>(x, y),
             Some(w) => {
                 let [u, v] = w.map(x, y);
-                self.surface_at(u, v)
+                self.surface_at::<true>(u, v)
             }
         }
     }
 
     /// The bilinear height at `(x, y)` in the samples' own coordinates.
     #[inline]
-    fn surface_at(&self, x: f64, y: f64) -> f64 {
-        let (u, v) = self.grid(x, y);
+    fn surface_at<const UNIT: bool>(&self, x: f64, y: f64) -> f64 {
+        let (u, v) = self.grid::<UNIT>(x, y);
         let (i, j) = (span_index(u, self.top[0]), span_index(v, self.top[1]));
         let (fu, fv) = (u - i as i64 as f64, v - j as i64 as f64);
         // The span's two rows, one bounds check (within the invariant's
@@ -255,7 +266,7 @@ impl Raster {
         if self.warp.is_some() {
             return;
         }
-        let (i, j) = self.span_of(x, y);
+        let (i, j) = self.span_of::<false>(x, y);
         for row in [j, j + 1] {
             crate::fastmath::prefetch(self.heights.get(row * self.columns + i));
         }
@@ -299,8 +310,14 @@ impl Raster {
     /// [`MARGIN`]; `Some(false)` when the whole piece is out of it by
     /// `MARGIN`; `None` when the ground has to be looked at closer.
     #[inline(always)]
-    fn span_verdict(&self, p: [f64; 3], q: [f64; 3], h_min: f64, h_max: f64) -> Option<bool> {
-        let (lo, hi) = self.range_in(
+    fn span_verdict<const UNIT: bool>(
+        &self,
+        p: [f64; 3],
+        q: [f64; 3],
+        h_min: f64,
+        h_max: f64,
+    ) -> Option<bool> {
+        let (lo, hi) = self.range_in::<UNIT>(
             [p[0].min(q[0]), p[0].max(q[0])],
             [p[1].min(q[1]), p[1].max(q[1])],
         );
@@ -318,11 +335,11 @@ impl Raster {
         if k1 - k0 <= LEAF {
             return (k0..=k1).all(|k| {
                 let [x, y, z] = run.at(k);
-                let agl = z - self.surface_at(x, y);
+                let agl = z - self.surface_at::<false>(x, y);
                 agl >= h_min && agl <= h_max
             });
         }
-        if let Some(verdict) = self.span_verdict(run.at(k0), run.at(k1), h_min, h_max) {
+        if let Some(verdict) = self.span_verdict::<false>(run.at(k0), run.at(k1), h_min, h_max) {
             return verdict;
         }
         let mid = k0 + (k1 - k0) / 2;
@@ -340,7 +357,7 @@ impl Raster {
         let mut c = SegmentClearance::default();
         for k in 0..=run.n {
             let [x, y, z] = run.at(k);
-            c.add(run.t(k), z - self.surface_at(x, y));
+            c.add(run.t(k), z - self.surface_at::<false>(x, y));
         }
         c
     }

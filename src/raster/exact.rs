@@ -8,6 +8,11 @@
 //! ground between two crossings of the sample lines is decided by its ends
 //! and its one extremum. Runs of a chord are first bounded by the span
 //! pyramid, as the sampled check does.
+//!
+//! A warped raster's samples are 1 apart (raster indices, which
+//! [`Raster::warped`] holds to), so lengths in samples are the chord's own
+//! and nothing here divides by the spacing: the same values, without the
+//! divisions' latency.
 
 use super::{LEAF, Raster, Warp};
 use crate::clearance::SegmentClearance;
@@ -108,7 +113,7 @@ impl Raster {
     /// [`Raster::walk`] over the whole chord `c`, in runs of at most
     /// [`LEAF_SPANS`] spans.
     fn walk_all(&self, c: &Chord, mut visit: impl FnMut(f64, f64) -> bool) -> bool {
-        let spans = (c.d[0] / self.spacing[0]).hypot(c.d[1] / self.spacing[1]);
+        let spans = c.d[0].hypot(c.d[1]);
         let m = (spans / LEAF_SPANS).ceil();
         let m = if m.is_nan() || m < 1.0 {
             1
@@ -128,15 +133,12 @@ impl Raster {
     /// [`Raster::warped_in_band`] of the run `t0..t1` of one chord.
     fn chord_in_band(&self, c: &Chord, t0: f64, t1: f64, h_min: f64, h_max: f64) -> bool {
         let (p, q) = (c.at(t0), c.at(t1));
-        let (du, dv) = (
-            (q[0] - p[0]) / self.spacing[0],
-            (q[1] - p[1]) / self.spacing[1],
-        );
+        let (du, dv) = (q[0] - p[0], q[1] - p[1]);
         let square = du * du + dv * dv;
         if square.is_nan() || square <= LEAF_SPANS * LEAF_SPANS {
             return self.walk(c, t0, t1, |_, agl| agl >= h_min && agl <= h_max);
         }
-        if let Some(verdict) = self.span_verdict(p, q, h_min, h_max) {
+        if let Some(verdict) = self.span_verdict::<true>(p, q, h_min, h_max) {
             return verdict;
         }
         let mid = 0.5 * (t0 + t1);
@@ -150,7 +152,7 @@ impl Raster {
     fn walk(&self, c: &Chord, t0: f64, t1: f64, mut visit: impl FnMut(f64, f64) -> bool) -> bool {
         let agl = |t: f64| {
             let [x, y, z] = c.at(t);
-            z - self.surface_at(x, y)
+            z - self.surface_at::<true>(x, y)
         };
         let mut ts = [0.0f64; CROSSINGS + 2];
         ts[0] = t0;
@@ -161,9 +163,9 @@ impl Raster {
             let unit = |t: f64| {
                 let p = c.at(t);
                 if axis == 0 {
-                    (p[0] - self.origin[0]) / self.spacing[0]
+                    p[0] - self.origin[0]
                 } else {
-                    (self.origin[1] - p[1]) / self.spacing[1]
+                    self.origin[1] - p[1]
                 }
             };
             let (g0, g1) = (unit(t0), unit(t1));
@@ -260,7 +262,7 @@ mod tests {
             let (mut dlo, mut dhi) = (f64::INFINITY, f64::NEG_INFINITY);
             for k in 0..=n {
                 let [x, y, z] = c.at(k as f64 / n as f64);
-                let h = z - r.surface_at(x, y);
+                let h = z - r.surface_at::<true>(x, y);
                 dlo = dlo.min(h);
                 dhi = dhi.max(h);
             }
