@@ -199,7 +199,7 @@ impl Raster {
     fn range_in<const UNIT: bool>(&self, x: [f64; 2], y: [f64; 2]) -> (f64, f64) {
         let (i0, j0) = self.span_of::<UNIT>(x[0], y[1]);
         let (i1, j1) = self.span_of::<UNIT>(x[1], y[0]);
-        self.spans().range(i0, i1, j0, j1)
+        self.spans().range(self, i0, i1, j0, j1)
     }
 
     /// Fractional sample coordinates of frame point `(x, y)`, clamped into
@@ -435,45 +435,64 @@ impl Run {
 }
 
 /// Min/max of the spans between samples, level 0 one span each, every
-/// further level 2 x 2 blocks of the one below.
+/// further level 2 x 2 blocks of the one below. Level 0 is not stored: a
+/// query that fits it (at most 2 x 2 spans) reads its 3 x 3 samples, and
+/// level 1 is made from the samples directly (the walks never ask level 0,
+/// which was 8 bytes a sample and most of the pyramid's making).
 #[derive(Debug, Clone)]
 struct Spans {
-    /// `(columns, ranges)` per level.
+    /// `(columns, ranges)` per level from level 1.
     levels: Vec<(usize, Vec<[f32; 2]>)>,
 }
 
 impl Spans {
     fn new(r: &Raster) -> Spans {
         let (c, rows) = (r.columns - 1, r.rows - 1);
-        let mut base = Vec::with_capacity(c * rows);
-        let mut column = Vec::with_capacity(r.columns);
-        let lines: Vec<&[f32]> = r.heights.chunks_exact(r.columns).collect();
-        for pair in lines.windows(2) {
-            lanes::span_row(pair[0], pair[1], &mut column, &mut base);
-        }
-        let mut levels = vec![(c, base)];
-        let (mut lc, mut lr) = (c, rows);
-        while lc > 1 || lr > 1 {
-            let next = clearance::merge(&levels[levels.len() - 1].1, lc);
-            (lc, lr) = (lc.div_ceil(2), lr.div_ceil(2));
-            levels.push((lc, next));
+        let mut levels = Vec::new();
+        if c > 1 || rows > 1 {
+            let (mut lc, mut lr) = (c.div_ceil(2), rows.div_ceil(2));
+            let lines: Vec<&[f32]> = r.heights.chunks_exact(r.columns).collect();
+            let mut one = Vec::with_capacity(lc * lr);
+            let (mut lo, mut hi) = (Vec::new(), Vec::new());
+            for j in 0..lr {
+                let end = (2 * j + 2).min(r.rows - 1);
+                lanes::block_row(&lines[2 * j..=end], &mut lo, &mut hi, &mut one);
+            }
+            levels.push((lc, one));
+            while lc > 1 || lr > 1 {
+                let next = clearance::merge(&levels[levels.len() - 1].1, lc);
+                (lc, lr) = (lc.div_ceil(2), lr.div_ceil(2));
+                levels.push((lc, next));
+            }
         }
         Spans { levels }
     }
 
-    /// Min and max over spans `i0..=i1` x `j0..=j1`, from the lowest level
-    /// at which they fit in 2 x 2 blocks.
-    fn range(&self, i0: usize, i1: usize, j0: usize, j1: usize) -> (f64, f64) {
+    /// Min and max over spans `i0..=i1` x `j0..=j1` of `r`, from the lowest
+    /// level at which they fit in 2 x 2 blocks.
+    fn range(&self, r: &Raster, i0: usize, i1: usize, j0: usize, j1: usize) -> (f64, f64) {
         // Spans d apart are in one or two blocks at level k when
         // d < 2^(k+1) (floor(d / 2^k) <= 1); below bit_length(d) - 1
         // they never are: start there.
         let bits = |d: usize| (usize::BITS - d.leading_zeros()).saturating_sub(1) as usize;
-        let mut k = bits(i1 - i0).max(bits(j1 - j0)).min(self.levels.len() - 1);
-        while k + 1 < self.levels.len() && ((i1 >> k) - (i0 >> k) > 1 || (j1 >> k) - (j0 >> k) > 1)
-        {
+        let top = self.levels.len();
+        let mut k = bits(i1 - i0).max(bits(j1 - j0)).min(top);
+        while k < top && ((i1 >> k) - (i0 >> k) > 1 || (j1 >> k) - (j0 >> k) > 1) {
             k += 1;
         }
-        let (columns, ranges) = &self.levels[k];
+        let (lower, upper) = (lanes::lower, lanes::upper);
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        if k == 0 {
+            // Level 0: the samples at the spans' corners.
+            for j in j0..=j1 + 1 {
+                let first = j * r.columns + i0;
+                for &h in r.heights.get(first..first + i1 - i0 + 2).unwrap_or(&[]) {
+                    (lo, hi) = (lower(lo, h), upper(hi, h));
+                }
+            }
+            return (f64::from(lo), f64::from(hi));
+        }
+        let (columns, ranges) = &self.levels[k - 1];
         // At most 2 x 2 blocks; a repeated one changes no min or max.
         let (a0, a1, b0, b1) = (i0 >> k, i1 >> k, j0 >> k, j1 >> k);
         let at = |i: usize, j: usize| {
@@ -484,9 +503,8 @@ impl Spans {
         };
         let [p, q, r, s] = [at(a0, b0), at(a1, b0), at(a0, b1), at(a1, b1)];
         // Heights are finite: `<` picks as `f32::min` / `max` would.
-        let (lower, upper) = (lanes::lower, lanes::upper);
-        let lo = lower(lower(p[0], q[0]), lower(r[0], s[0]));
-        let hi = upper(upper(p[1], q[1]), upper(r[1], s[1]));
+        lo = lower(lower(p[0], q[0]), lower(r[0], s[0]));
+        hi = upper(upper(p[1], q[1]), upper(r[1], s[1]));
         (f64::from(lo), f64::from(hi))
     }
 }
@@ -505,6 +523,55 @@ mod tests {
             (0..9).map(|h| h as f32).collect(),
         )
         .unwrap()
+    }
+
+    /// The pyramid's range over the spans asked holds the min and max of
+    /// the samples at their corners (counted one by one), is exactly that
+    /// for a box of at most 2 x 2 spans (read from the samples), and is no
+    /// looser than the samples of the box grown by its own size on every
+    /// side (the blocks it is read from), on grids of odd and even sizes.
+    #[test]
+    fn span_ranges_bound_the_samples_min_and_max() {
+        let mut state = 5u64;
+        let mut next = |n: usize| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) as usize) % n
+        };
+        for (c, r) in [(2, 2), (3, 2), (2, 5), (17, 9), (64, 33), (40, 40)] {
+            let heights: Vec<f32> = (0..c * r)
+                .map(|k| ((k * 7919) % 101) as f32 - 3.5)
+                .collect();
+            let raster = Raster::new([0.0, 0.0], [1.0, 1.0], c, r, heights.clone()).unwrap();
+            let range = |i: [usize; 2], j: [usize; 2]| {
+                let mut m = (f32::INFINITY, f32::NEG_INFINITY);
+                for j in j[0]..=j[1] {
+                    for i in i[0]..=i[1] {
+                        let h = heights[j * c + i];
+                        m = (m.0.min(h), m.1.max(h));
+                    }
+                }
+                (f64::from(m.0), f64::from(m.1))
+            };
+            for _ in 0..500 {
+                let (i0, j0) = (next(c - 1), next(r - 1));
+                let (i1, j1) = (i0 + next(c - 1 - i0), j0 + next(r - 1 - j0));
+                let exact = range([i0, i1 + 1], [j0, j1 + 1]);
+                let got = raster.spans().range(&raster, i0, i1, j0, j1);
+                let what = format!("{c} x {r}: {i0}..{i1}, {j0}..{j1}");
+                assert!(got.0 <= exact.0 && got.1 >= exact.1, "{what}");
+                if i1 - i0 <= 1 && j1 - j0 <= 1 {
+                    assert_eq!(got, exact, "{what}");
+                }
+                let g = 2 * (i1 - i0).max(j1 - j0) + 2;
+                let grown = range(
+                    [i0.saturating_sub(g), (i1 + 1 + g).min(c - 1)],
+                    [j0.saturating_sub(g), (j1 + 1 + g).min(r - 1)],
+                );
+                assert!(got.0 >= grown.0 && got.1 <= grown.1, "{what}");
+            }
+        }
     }
 
     #[test]

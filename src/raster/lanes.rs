@@ -1,5 +1,5 @@
 //! Whole-raster passes in vector lanes: the heights' range, their steepest
-//! step and the span pyramid's base. `f32::min` and `max` carry NaN rules
+//! step and the span pyramid's first level. `f32::min` and `max` carry NaN rules
 //! that keep a loop scalar; over finite heights a compare-select picks the
 //! same value, and eight independent lanes let the compiler use vector
 //! instructions (the range of a 1.4 M-sample window took 13 instructions a
@@ -70,27 +70,41 @@ pub(super) fn max_step(a: &[f32], b: &[f32]) -> f32 {
     m.into_iter().fold(rest, upper)
 }
 
-/// Append to `out` the `[min, max]` of each span between the sample rows
-/// `top` and `bottom` (as long as each other): `top.len() - 1` spans, each
-/// of the four samples at its corners. `column` is scratch.
-pub(super) fn span_row(
-    top: &[f32],
-    bottom: &[f32],
-    column: &mut Vec<[f32; 2]>,
+/// Append to `out` the `[min, max]` of each block of 2 x 2 spans over the
+/// sample `rows` (two or three, as long as each other): block i holds the
+/// samples 2i ..= min(2i + 2, n - 1) of each row. `lo` and `hi` are
+/// scratch (the columns' minima and maxima, apart, so that they vectorise).
+pub(super) fn block_row(
+    rows: &[&[f32]],
+    lo: &mut Vec<f32>,
+    hi: &mut Vec<f32>,
     out: &mut Vec<[f32; 2]>,
 ) {
-    column.clear();
-    column.extend(
-        top.iter()
-            .zip(bottom)
-            .map(|(&a, &b)| [lower(a, b), upper(a, b)]),
-    );
-    out.extend(
-        column
-            .iter()
-            .zip(&column[1..])
-            .map(|(p, q)| [lower(p[0], q[0]), upper(p[1], q[1])]),
-    );
+    let Some((first, rest)) = rows.split_first() else {
+        return;
+    };
+    lo.clear();
+    lo.extend_from_slice(first);
+    hi.clear();
+    hi.extend_from_slice(first);
+    for row in rest {
+        for ((l, u), &h) in lo.iter_mut().zip(hi.iter_mut()).zip(row.iter()) {
+            (*l, *u) = (lower(*l, h), upper(*u, h));
+        }
+    }
+    // Blocks of three samples start at every even one up to n - 3; with n
+    // even, the last block has the last two.
+    let full = lo.windows(3).step_by(2).zip(hi.windows(3).step_by(2));
+    out.extend(full.map(|(l, u)| {
+        [
+            lower(lower(l[0], l[1]), l[2]),
+            upper(upper(u[0], u[1]), u[2]),
+        ]
+    }));
+    let n = lo.len();
+    if n >= 2 && n % 2 == 0 {
+        out.push([lower(lo[n - 2], lo[n - 1]), upper(hi[n - 2], hi[n - 1])]);
+    }
 }
 
 #[cfg(test)]
@@ -112,11 +126,13 @@ mod tests {
                 .fold(0.0f32, |g, (a, b)| g.max((b - a).abs()));
             assert_eq!(max_step(&v, &w), step, "{n}");
             if n > 1 {
-                let (mut col, mut out) = (Vec::new(), Vec::new());
-                span_row(&v, &w, &mut col, &mut out);
-                let want: Vec<[f32; 2]> = (0..n - 1)
+                let (mut lo, mut hi, mut out) = (Vec::new(), Vec::new(), Vec::new());
+                block_row(&[&v, &w, &v], &mut lo, &mut hi, &mut out);
+                let want: Vec<[f32; 2]> = (0..(n - 1).div_ceil(2))
                     .map(|i| {
-                        let q = [v[i], v[i + 1], w[i], w[i + 1]];
+                        let q: Vec<f32> = (2 * i..=(2 * i + 2).min(n - 1))
+                            .flat_map(|k| [v[k], w[k]])
+                            .collect();
                         [
                             q.iter().copied().fold(f32::INFINITY, f32::min),
                             q.iter().copied().fold(f32::NEG_INFINITY, f32::max),
