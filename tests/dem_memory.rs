@@ -6,9 +6,10 @@
 //!   and peaks at the process's base;
 //! - `validate` of the whole DEM holds its raster once, as float32 (4
 //!   bytes a cell), and nothing else of that size;
-//! - `plan` adds the segment check's span pyramid: 8 bytes a span at its
-//!   base (a span between 2 x 2 samples, about one a cell) and a third of
-//!   that again in the levels above.
+//! - `plan` adds the segment check's span pyramid: 8 bytes a block of
+//!   2 x 2 spans at its base (a span between 2 x 2 samples, about one a
+//!   cell, so 2 bytes a cell) and a third of that again in the levels
+//!   above.
 //!
 //! The DEM is written tile by tile ([`write_tiled`]): a child spawned from
 //! the test starts its peak at the test process's own, so that must stay
@@ -121,7 +122,7 @@ fn a_large_dem_takes_the_documented_memory() {
         mb(BASE)
     );
 
-    let pyramid = 8 * CELLS * 4 / 3;
+    let pyramid = 8 * (CELLS / 4) * 4 / 3;
     let peak = run(
         dir.path(),
         &[
