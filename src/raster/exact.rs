@@ -154,11 +154,12 @@ impl Raster {
             let [x, y, z] = c.at(t);
             z - self.surface_at::<true>(x, y)
         };
-        let mut ts = [0.0f64; CROSSINGS + 2];
-        ts[0] = t0;
-        let mut n = 1;
         // Crossings of the sample lines x = origin + k dx (axis 0) and
-        // y = origin - k dy (axis 1), in grid units.
+        // y = origin - k dy (axis 1), in grid units: each axis's in
+        // ascending t (they run the other way when the chord's coordinate
+        // falls), then the two merged.
+        let mut axes = [[0.0f64; CROSSINGS]; 2];
+        let mut counts = [0usize; 2];
         for axis in 0..2 {
             let unit = |t: f64| {
                 let p = c.at(t);
@@ -171,16 +172,30 @@ impl Raster {
             let (g0, g1) = (unit(t0), unit(t1));
             let (lo, hi) = (g0.min(g1), g0.max(g1));
             let mut k = lo.floor() + 1.0;
-            while k < hi && n < CROSSINGS + 1 {
-                ts[n] = t0 + (k - g0) / (g1 - g0) * (t1 - t0);
-                n += 1;
+            let mut m = 0;
+            while k < hi && counts[0] + m < CROSSINGS {
+                axes[axis][m] = t0 + (k - g0) / (g1 - g0) * (t1 - t0);
+                m += 1;
                 k += 1.0;
             }
+            if g1 < g0 {
+                axes[axis][..m].reverse();
+            }
+            counts[axis] = m;
+        }
+        let mut ts = [0.0f64; CROSSINGS + 2];
+        ts[0] = t0;
+        let (xs, ys) = (&axes[0][..counts[0]], &axes[1][..counts[1]]);
+        let (mut i, mut j, mut n) = (0, 0, 1);
+        while i < xs.len() || j < ys.len() {
+            let take_x = j == ys.len() || (i < xs.len() && xs[i] <= ys[j]);
+            ts[n] = if take_x { xs[i] } else { ys[j] };
+            (i, j) = if take_x { (i + 1, j) } else { (i, j + 1) };
+            n += 1;
         }
         ts[n] = t1;
         n += 1;
-        let ts = &mut ts[..n];
-        ts.sort_unstable_by(f64::total_cmp);
+        let ts = &ts[..n];
         let mut fa = agl(ts[0]);
         if !visit(ts[0], fa) {
             return false;
@@ -191,8 +206,17 @@ impl Raster {
             // f(s) = fa + b s + q s^2 over s in [0, 1].
             let q = 2.0 * (fa - 2.0 * fm + fb);
             let b = fb - fa - q;
-            if q != 0.0 {
-                let s = -b / (2.0 * q);
+            // The extremum s = -b / 2q is inside (0, 1) when -b lies
+            // strictly between 0 and 2q: no division for the many that
+            // are not.
+            let (nb, q2) = (-b, 2.0 * q);
+            let inside = if q > 0.0 {
+                nb > 0.0 && nb < q2
+            } else {
+                q < 0.0 && nb < 0.0 && nb > q2
+            };
+            if inside {
+                let s = nb / q2;
                 if s > 0.0 && s < 1.0 {
                     let t = ta + s * (tb - ta);
                     if !visit(t, agl(t)) {
