@@ -317,11 +317,11 @@ impl Raster {
         h_min: f64,
         h_max: f64,
     ) -> Option<bool> {
-        let (lo, hi) = self.range_in::<UNIT>(
-            [p[0].min(q[0]), p[0].max(q[0])],
-            [p[1].min(q[1]), p[1].max(q[1])],
-        );
-        let (z_lo, z_hi) = (p[2].min(q[2]), p[2].max(q[2]));
+        // One compare per coordinate (`f64::min` and `max` carry NaN
+        // rules, several instructions each; the same for finite values).
+        let order = |a: f64, b: f64| if a <= b { [a, b] } else { [b, a] };
+        let (lo, hi) = self.range_in::<UNIT>(order(p[0], q[0]), order(p[1], q[1]));
+        let [z_lo, z_hi] = order(p[2], q[2]);
         if z_lo - hi - MARGIN >= h_min && z_hi - lo + MARGIN <= h_max {
             return Some(true);
         }

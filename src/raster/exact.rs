@@ -66,11 +66,14 @@ impl Raster {
     }
 
     /// Piece `k` of `n` of the frame segment `a`-`b`: the chord between its
-    /// ends' surface points (the last piece ends at `b` exactly).
+    /// ends' surface points (the first piece starts at `a`, the last ends at
+    /// `b`, exactly).
     fn piece(w: &Warp, a: [f64; 3], b: [f64; 3], n: usize, k: usize) -> Chord {
         let lift = |k: usize| {
             let t = k as f64 / n as f64;
-            let p: [f64; 3] = if k == n {
+            let p: [f64; 3] = if k == 0 {
+                a
+            } else if k == n {
                 b
             } else {
                 std::array::from_fn(|c| a[c] + t * (b[c] - a[c]))
