@@ -146,10 +146,13 @@ impl Warp {
         // NaN, not infinite, whole parts within i64. The whole part of
         // min(s, ni - 2) is min(trunc(s), ni - 2), as `as usize` and an
         // integer minimum would give.
+        // (A compare-select: `f64::min`'s NaN rule, which s and t cannot
+        // need, costs a blend of several instructions here.)
+        let below = |v: f64, top: f64| if v < top { v } else { top };
         let (a, b): (i64, i64) = unsafe {
             (
-                s.min(self.top[0]).to_int_unchecked(),
-                t.min(self.top[1]).to_int_unchecked(),
+                below(s, self.top[0]).to_int_unchecked(),
+                below(t, self.top[1]).to_int_unchecked(),
             )
         };
         let (a, b) = (a as usize, b as usize);
