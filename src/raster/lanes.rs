@@ -21,7 +21,7 @@ pub(super) fn upper(a: f32, b: f32) -> f32 {
 }
 
 /// The lowest and highest of `v`, or None if one of them is not finite
-/// (`h - h` is 0 for a finite h and NaN otherwise, so the lanes' sums stay
+/// (`h * 0` is 0 for a finite h and NaN otherwise, so the lanes' sums stay
 /// 0 exactly when every height is finite). Empty: None.
 pub(super) fn finite_range(v: &[f32]) -> Option<(f32, f32)> {
     let (mut lo, mut hi, mut zero) = (
@@ -35,13 +35,13 @@ pub(super) fn finite_range(v: &[f32]) -> Option<(f32, f32)> {
         for k in 0..LANES {
             lo[k] = lower(lo[k], c[k]);
             hi[k] = upper(hi[k], c[k]);
-            zero[k] += c[k] - c[k];
+            zero[k] += c[k] * 0.0;
         }
     }
     for &h in rest {
         lo[0] = lower(lo[0], h);
         hi[0] = upper(hi[0], h);
-        zero[0] += h - h;
+        zero[0] += h * 0.0;
     }
     let finite = zero.iter().all(|&z| z == 0.0) && !v.is_empty();
     finite.then(|| {
@@ -102,7 +102,7 @@ pub(super) fn block_row(
         ]
     }));
     let n = lo.len();
-    if n >= 2 && n % 2 == 0 {
+    if n >= 2 && n.is_multiple_of(2) {
         out.push([lower(lo[n - 2], lo[n - 1]), upper(hi[n - 2], hi[n - 1])]);
     }
 }
