@@ -4,9 +4,10 @@
 //!
 //! Sample (i, j) (0-based column and row, rows running south) is at frame
 //! point `(x0 + i dx, y0 - j dy)`. In `map` the samples are the DEM's cell
-//! centres, in the DEM's projected CRS; in `geo` they are the DEM resampled
-//! once, at load, onto a grid in the local transverse Mercator frame.
-//! Outside the grid the height is that of the nearest edge (lookups clamp),
+//! centres, in the DEM's projected CRS; in `geo` they are the source DEM's
+//! window in its own raster indices, which a [`Warp`] maps frame points
+//! onto (`src/raster/warp.rs`), and its segments are checked at every point
+//! (`src/raster/exact.rs`). Outside the grid the height is that of the nearest edge (lookups clamp),
 //! though paths stay inside the planning area, which the grid covers.
 //!
 //! The check of a segment samples it at most half a spacing apart, both ends
@@ -25,7 +26,6 @@ use std::sync::{Arc, OnceLock};
 mod exact;
 mod lanes;
 mod warp;
-use lanes::max_step;
 pub use warp::{CHORD_TOLERANCE, Warp};
 
 /// Most samples one segment is checked at: a segment this long is not a

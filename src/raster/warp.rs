@@ -11,7 +11,8 @@
 //! in pieces short enough ([`Warp::piece`]) that the image of the frame's
 //! segment stays within a stated distance of that chord.
 
-use super::{Raster, max_step};
+use super::Raster;
+use super::lanes::max_step;
 
 /// Height error (metres) the chord of a piece may add, at the steepest
 /// slope of the surface: what a piece's length is chosen for (half the
