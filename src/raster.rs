@@ -470,6 +470,7 @@ impl Spans {
 
     /// Min and max over spans `i0..=i1` x `j0..=j1` of `r`, from the lowest
     /// level at which they fit in 2 x 2 blocks.
+    #[inline(always)]
     fn range(&self, r: &Raster, i0: usize, i1: usize, j0: usize, j1: usize) -> (f64, f64) {
         // Spans d apart are in one or two blocks at level k when
         // d < 2^(k+1) (floor(d / 2^k) <= 1); below bit_length(d) - 1
