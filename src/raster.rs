@@ -21,6 +21,7 @@
 //! sample gives.
 
 use crate::clearance::{self, GroundStep, MARGIN, SegmentClearance};
+use rayon::prelude::*;
 use std::sync::{Arc, OnceLock};
 
 mod exact;
@@ -272,6 +273,13 @@ impl Raster {
         }
     }
 
+    /// Build the span pyramid the segment check reads now, on all cores
+    /// (it is otherwise built on first use, by one thread, while the
+    /// others wait for it). Call it outside the rayon pool's workers.
+    pub fn prepare_segment_check(&self) {
+        self.spans();
+    }
+
     fn spans(&self) -> &Spans {
         self.spans.get_or_init(|| Spans::new(self))
     }
@@ -452,12 +460,16 @@ impl Spans {
         if c > 1 || rows > 1 {
             let (mut lc, mut lr) = (c.div_ceil(2), rows.div_ceil(2));
             let lines: Vec<&[f32]> = r.heights.chunks_exact(r.columns).collect();
-            let mut one = Vec::with_capacity(lc * lr);
-            let (mut lo, mut hi) = (Vec::new(), Vec::new());
-            for j in 0..lr {
-                let end = (2 * j + 2).min(r.rows - 1);
-                lanes::block_row(&lines[2 * j..=end], &mut lo, &mut hi, &mut one);
-            }
+            let mut one = vec![[0.0f32; 2]; lc * lr];
+            // Rows of blocks on all cores: each writes its own row, so the
+            // pyramid is the same whatever the thread count.
+            one.par_chunks_mut(lc).enumerate().for_each_init(
+                || (Vec::new(), Vec::new()),
+                |(lo, hi), (j, out)| {
+                    let end = (2 * j + 2).min(r.rows - 1);
+                    lanes::block_row(&lines[2 * j..=end], lo, hi, out);
+                },
+            );
             levels.push((lc, one));
             while lc > 1 || lr > 1 {
                 let next = clearance::merge(&levels[levels.len() - 1].1, lc);

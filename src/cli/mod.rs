@@ -172,6 +172,7 @@ fn plan(args: &PlanArgs) -> Result<()> {
         encoding: encoding.as_ref(),
     };
     let budget = Budget::Evaluations;
+    problem.prepare_terrain_check();
     let bar = Bar::new("iterations", args.quiet);
     bar.start(args.algorithm.plan(&params, budget).iterations as u64, "");
     // The whole run on a rayon worker: each iteration's parallel swarm step

@@ -345,6 +345,16 @@ impl Problem {
         self
     }
 
+    /// Build now, on all cores, what the segment check reads over a raster
+    /// (its span pyramid), which the first check would otherwise build on
+    /// one thread while the swarm's others wait. Nothing for the node
+    /// check or other ground. Call it outside the rayon pool's workers.
+    pub fn prepare_terrain_check(&self) {
+        if let (TerrainCheck::Segments, Terrain::Raster(r)) = (self.terrain_check, &self.terrain) {
+            r.prepare_segment_check();
+        }
+    }
+
     /// The same problem with the altitude band checked as `check` says.
     pub fn with_terrain_check(mut self, check: TerrainCheck) -> Self {
         self.terrain_check = check;

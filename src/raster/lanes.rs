@@ -70,15 +70,16 @@ pub(super) fn max_step(a: &[f32], b: &[f32]) -> f32 {
     m.into_iter().fold(rest, upper)
 }
 
-/// Append to `out` the `[min, max]` of each block of 2 x 2 spans over the
-/// sample `rows` (two or three, as long as each other): block i holds the
-/// samples 2i ..= min(2i + 2, n - 1) of each row. `lo` and `hi` are
-/// scratch (the columns' minima and maxima, apart, so that they vectorise).
+/// Fill `out` with the `[min, max]` of each block of 2 x 2 spans over the
+/// sample `rows` (two or three, as long as each other; `out` one entry a
+/// block): block i holds the samples 2i ..= min(2i + 2, n - 1) of each
+/// row. `lo` and `hi` are scratch (the columns' minima and maxima, apart,
+/// so that they vectorise).
 pub(super) fn block_row(
     rows: &[&[f32]],
     lo: &mut Vec<f32>,
     hi: &mut Vec<f32>,
-    out: &mut Vec<[f32; 2]>,
+    out: &mut [[f32; 2]],
 ) {
     let Some((first, rest)) = rows.split_first() else {
         return;
@@ -95,15 +96,18 @@ pub(super) fn block_row(
     // Blocks of three samples start at every even one up to n - 3; with n
     // even, the last block has the last two.
     let full = lo.windows(3).step_by(2).zip(hi.windows(3).step_by(2));
-    out.extend(full.map(|(l, u)| {
-        [
+    for (o, (l, u)) in out.iter_mut().zip(full) {
+        *o = [
             lower(lower(l[0], l[1]), l[2]),
             upper(upper(u[0], u[1]), u[2]),
-        ]
-    }));
+        ];
+    }
     let n = lo.len();
-    if n >= 2 && n.is_multiple_of(2) {
-        out.push([lower(lo[n - 2], lo[n - 1]), upper(hi[n - 2], hi[n - 1])]);
+    if n >= 2
+        && n.is_multiple_of(2)
+        && let Some(o) = out.get_mut((n - 2) / 2)
+    {
+        *o = [lower(lo[n - 2], lo[n - 1]), upper(hi[n - 2], hi[n - 1])];
     }
 }
 
@@ -126,7 +130,8 @@ mod tests {
                 .fold(0.0f32, |g, (a, b)| g.max((b - a).abs()));
             assert_eq!(max_step(&v, &w), step, "{n}");
             if n > 1 {
-                let (mut lo, mut hi, mut out) = (Vec::new(), Vec::new(), Vec::new());
+                let (mut lo, mut hi) = (Vec::new(), Vec::new());
+                let mut out = vec![[f32::NAN; 2]; (n - 1).div_ceil(2)];
                 block_row(&[&v, &w, &v], &mut lo, &mut hi, &mut out);
                 let want: Vec<[f32; 2]> = (0..(n - 1).div_ceil(2))
                     .map(|i| {
