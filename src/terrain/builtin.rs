@@ -120,6 +120,14 @@ pub fn built_in_dem(name: &str) -> Option<&'static [u8]> {
     built_in_index(name).map(|i| BUILT_IN_BYTES[i])
 }
 
+/// Which built-in DEM `bytes` are, byte for byte (a built-in copy itself,
+/// or its file in a checkout's `data/`).
+pub(super) fn built_in_of(bytes: &[u8]) -> Option<usize> {
+    BUILT_IN_BYTES
+        .iter()
+        .position(|b| std::ptr::eq(*b, bytes) || *b == bytes)
+}
+
 pub(super) fn built_in_index(name: &str) -> Option<usize> {
     BUILT_IN_DEMS.iter().position(|&n| n == name)
 }

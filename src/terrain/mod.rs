@@ -25,7 +25,9 @@ mod lzw;
 mod sanitise;
 mod window;
 pub mod write;
-use builtin::{BUILT_IN_BYTES, built_in, built_in_index, built_in_sanitised, f32_samples};
+use builtin::{
+    BUILT_IN_BYTES, built_in, built_in_index, built_in_of, built_in_sanitised, f32_samples,
+};
 pub use builtin::{BUILT_IN_DEMS, DATA_DIR_ENV, built_in_dem};
 pub use geotiff::{Header, MAX_CELLS, Window};
 use geotiff::{Plain, Raw, file_name, le_bytes, open, open_file, read_file, sanitise_image};
@@ -133,8 +135,7 @@ impl Dem {
     fn decode(bytes: &[u8], path: PathBuf, name: String, plain: Plain) -> Result<Dem> {
         // Bytes that are one of the built-in DEMs (a built-in copy, or its
         // file in a checkout's data/) have their samples decoded already.
-        let same = |b: &&[u8]| std::ptr::eq(*b, bytes) || *b == bytes;
-        if let Some(i) = BUILT_IN_BYTES.iter().position(same) {
+        if let Some(i) = built_in_of(bytes) {
             let (header, _) = built_in(i, &path)?;
             let sanitised = built_in_sanitised(i, &header, &path)?;
             return Dem::assemble(header, sanitised, path, name);
@@ -564,8 +565,7 @@ fn same_as_built_in(path: &Path) -> Result<Option<usize>> {
     {
         return Ok(None);
     }
-    let bytes = read_file(path)?;
-    Ok(BUILT_IN_BYTES.iter().position(|b| *b == bytes.as_slice()))
+    Ok(built_in_of(&read_file(path)?))
 }
 
 /// The cells of `window` of built-in DEM `i`, from the samples `build.rs`
