@@ -65,11 +65,12 @@ impl Raster {
         }
     }
 
-    /// Piece `k` of `n` of the frame segment `a`-`b`: the chord between its
-    /// ends' surface points (the first piece starts at `a`, the last ends at
-    /// `b`, exactly).
-    fn piece(w: &Warp, a: [f64; 3], b: [f64; 3], n: usize, k: usize) -> Chord {
-        let lift = |k: usize| {
+    /// The chords of the `n` pieces of the frame segment `a`-`b`, in order:
+    /// each between its ends' surface points (the first piece starts at `a`,
+    /// the last ends at `b`, exactly). Each end is mapped once, for both
+    /// pieces it joins.
+    fn chords(w: &Warp, a: [f64; 3], b: [f64; 3], n: usize) -> impl Iterator<Item = Chord> {
+        let lift = move |k: usize| {
             let t = k as f64 / n as f64;
             let p: [f64; 3] = if k == 0 {
                 a
@@ -81,7 +82,12 @@ impl Raster {
             let [u, v] = w.map(p[0], p[1]);
             [u, v, p[2]]
         };
-        Chord::new(lift(k), lift(k + 1))
+        let mut end = lift(0);
+        (1..=n).map(move |k| {
+            let start = end;
+            end = lift(k);
+            Chord::new(start, end)
+        })
     }
 
     /// Whether every point of the frame segment `a`-`b` is between `h_min`
@@ -96,7 +102,7 @@ impl Raster {
         h_max: f64,
     ) -> bool {
         let n = Self::pieces(w, a, b);
-        (0..n).all(|k| self.chord_in_band(&Self::piece(w, a, b, n, k), 0.0, 1.0, h_min, h_max))
+        Self::chords(w, a, b, n).all(|c| self.chord_in_band(&c, 0.0, 1.0, h_min, h_max))
     }
 
     /// The lowest and highest height above ground over every point of the
@@ -104,8 +110,8 @@ impl Raster {
     pub(super) fn warped_clearance(&self, w: &Warp, a: [f64; 3], b: [f64; 3]) -> SegmentClearance {
         let n = Self::pieces(w, a, b);
         let mut out = SegmentClearance::default();
-        for k in 0..n {
-            self.walk_all(&Self::piece(w, a, b, n, k), |t, agl| {
+        for (k, c) in Self::chords(w, a, b, n).enumerate() {
+            self.walk_all(&c, |t, agl| {
                 out.add((k as f64 + t) / n as f64, agl);
                 true
             });
