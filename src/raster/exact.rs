@@ -20,7 +20,9 @@ use crate::clearance::SegmentClearance;
 /// Most pieces one segment is cut into (garbage only: see `MAX_SAMPLES`).
 const MAX_PIECES: f64 = 1e6;
 
-/// Chords of at most this many spans are walked span by span.
+/// Chords of at most this many spans that the span pyramid does not
+/// settle are walked span by span (and [`Raster::walk_all`] walks runs
+/// this long).
 const LEAF_SPANS: f64 = (LEAF / 2) as f64;
 
 /// Most crossings of the sample lines a walked run can have (a run of
@@ -102,7 +104,7 @@ impl Raster {
         h_max: f64,
     ) -> bool {
         let n = Self::pieces(w, a, b);
-        Self::chords(w, a, b, n).all(|c| self.chord_in_band(&c, 0.0, 1.0, h_min, h_max))
+        Self::chords(w, a, b, n).all(|c| self.whole_chord_in_band(&c, [h_min, h_max]))
     }
 
     /// The lowest and highest height above ground over every point of the
@@ -139,19 +141,39 @@ impl Raster {
         })
     }
 
-    /// [`Raster::warped_in_band`] of the run `t0..t1` of one chord.
-    fn chord_in_band(&self, c: &Chord, t0: f64, t1: f64, h_min: f64, h_max: f64) -> bool {
-        let (p, q) = (c.at(t0), c.at(t1));
+    /// [`Raster::warped_in_band`] of one whole chord.
+    fn whole_chord_in_band(&self, c: &Chord, band: [f64; 2]) -> bool {
+        self.chord_in_band(c, (0.0, c.at(0.0)), (1.0, c.at(1.0)), band)
+    }
+
+    /// [`Raster::warped_in_band`] of the run from `(t0, p)` to `(t1, q)` of
+    /// one chord (`p`, `q` its points at `t0`, `t1`) against `band`, the
+    /// lowest and highest height above ground.
+    fn chord_in_band(
+        &self,
+        c: &Chord,
+        (t0, p): (f64, [f64; 3]),
+        (t1, q): (f64, [f64; 3]),
+        band: [f64; 2],
+    ) -> bool {
+        if let Some(verdict) = self.span_verdict::<true>(p, q, band[0], band[1]) {
+            return verdict;
+        }
         let (du, dv) = (q[0] - p[0], q[1] - p[1]);
         let square = du * du + dv * dv;
         if square.is_nan() || square <= LEAF_SPANS * LEAF_SPANS {
-            return self.walk(c, t0, t1, |_, agl| agl >= h_min && agl <= h_max);
+            return self.walk_in_band(c, t0, t1, band);
         }
-        if let Some(verdict) = self.span_verdict::<true>(p, q, h_min, h_max) {
-            return verdict;
-        }
-        let mid = 0.5 * (t0 + t1);
-        self.chord_in_band(c, t0, mid, h_min, h_max) && self.chord_in_band(c, mid, t1, h_min, h_max)
+        let mid = (0.5 * (t0 + t1), c.at(0.5 * (t0 + t1)));
+        self.chord_in_band(c, (t0, p), mid, band) && self.chord_in_band(c, mid, (t1, q), band)
+    }
+
+    /// [`Raster::walk`] of the run `t0..t1` of `c` against `band`: out of
+    /// line, so the recursion above, which the pyramid mostly settles,
+    /// keeps a small frame.
+    #[inline(never)]
+    fn walk_in_band(&self, c: &Chord, t0: f64, t1: f64, [h_min, h_max]: [f64; 2]) -> bool {
+        self.walk(c, t0, t1, |_, agl| agl >= h_min && agl <= h_max)
     }
 
     /// Visit the run `t0..t1` of chord `c` span by span: `visit(t, agl)` at
@@ -328,7 +350,7 @@ mod tests {
             let c = Chord::new(a, b);
             let every = r.walk_all(&c, |_, h| h >= lo && h <= hi);
             assert_eq!(
-                r.chord_in_band(&c, 0.0, 1.0, lo, hi),
+                r.whole_chord_in_band(&c, [lo, hi]),
                 every,
                 "{a:?} {b:?} {lo} {hi}"
             );
