@@ -195,12 +195,12 @@ impl Raster {
         self.max_height
     }
 
-    /// Lowest and highest sample whose span meets `[x0, x1] x [y0, y1]`
-    /// (the samples' own coordinates): bounds of the bilinear ground there.
-    fn range_in<const UNIT: bool>(&self, x: [f64; 2], y: [f64; 2]) -> (f64, f64) {
-        let (i0, j0) = self.span_of::<UNIT>(x[0], y[1]);
-        let (i1, j1) = self.span_of::<UNIT>(x[1], y[0]);
-        self.spans().range(self, i0, i1, j0, j1)
+    /// Point `p` (`[x, y, z_abs]`, the samples' own coordinates) and the
+    /// span holding it.
+    #[inline(always)]
+    fn spot<const UNIT: bool>(&self, p: [f64; 3]) -> Spot {
+        let (i, j) = self.span_of::<UNIT>(p[0], p[1]);
+        Spot { p, span: [i, j] }
     }
 
     /// Fractional sample coordinates of frame point `(x, y)`, clamped into
@@ -308,28 +308,40 @@ impl Raster {
             return self.warped_in_band(w, a, b, h_min, h_max);
         }
         let run = Run::new(a, b, self.intervals(a, b));
-        self.run_in_band(&run, 0, run.n, h_min, h_max)
+        let ends = (self.spot::<false>(run.at(0)), self.spot::<false>(run.at(run.n)));
+        self.run_in_band(self.spans(), &run, (0, ends.0), (run.n, ends.1), [h_min, h_max])
     }
 
-    /// What the span pyramid says of the straight piece from `p` to `q`
-    /// (absolute heights) against the band `h_min..h_max` above the ground:
-    /// `Some(true)` when the piece's lowest point over the highest ground of
-    /// its box, and its highest over the lowest, stay in the band by
-    /// [`MARGIN`]; `Some(false)` when the whole piece is out of it by
-    /// `MARGIN`; `None` when the ground has to be looked at closer.
+    /// What the span pyramid `spans` says of the straight piece from `p` to
+    /// `q` (absolute heights) against the band `h_min..h_max` above the
+    /// ground: `Some(true)` when the piece's lowest point over the highest
+    /// ground of its box (the spans from `p`'s to `q`'s), and its highest
+    /// over the lowest, stay in the band by [`MARGIN`]; `Some(false)` when
+    /// the whole piece is out of it by `MARGIN`; `None` when the ground has
+    /// to be looked at closer.
+    ///
+    /// A span index is monotone in its coordinate, so the box's corner spans
+    /// are the ends' spans' smaller and larger indices: each end's span is
+    /// found once, by whoever made the end, for every box it bounds.
     #[inline(always)]
-    fn span_verdict<const UNIT: bool>(
+    fn span_verdict(
         &self,
-        p: [f64; 3],
-        q: [f64; 3],
+        spans: &Spans,
+        p: &Spot,
+        q: &Spot,
         h_min: f64,
         h_max: f64,
     ) -> Option<bool> {
-        // One compare per coordinate (`f64::min` and `max` carry NaN
-        // rules, several instructions each; the same for finite values).
-        let order = |a: f64, b: f64| if a <= b { [a, b] } else { [b, a] };
-        let (lo, hi) = self.range_in::<UNIT>(order(p[0], q[0]), order(p[1], q[1]));
-        let [z_lo, z_hi] = order(p[2], q[2]);
+        let order = |a: usize, b: usize| if a <= b { (a, b) } else { (b, a) };
+        let ((i0, i1), (j0, j1)) = (order(p.span[0], q.span[0]), order(p.span[1], q.span[1]));
+        let (lo, hi) = spans.range(self, i0, i1, j0, j1);
+        // One compare (`f64::min` and `max` carry NaN rules, several
+        // instructions each; the same for finite values).
+        let (z_lo, z_hi) = if p.p[2] <= q.p[2] {
+            (p.p[2], q.p[2])
+        } else {
+            (q.p[2], p.p[2])
+        };
         if z_lo - hi - MARGIN >= h_min && z_hi - lo + MARGIN <= h_max {
             return Some(true);
         }
@@ -339,7 +351,16 @@ impl Raster {
         None
     }
 
-    fn run_in_band(&self, run: &Run, k0: usize, k1: usize, h_min: f64, h_max: f64) -> bool {
+    /// Whether samples `k0..=k1` of `run` (`p`, `q`: samples `k0` and `k1`)
+    /// are in `band`.
+    fn run_in_band(
+        &self,
+        spans: &Spans,
+        run: &Run,
+        (k0, p): (usize, Spot),
+        (k1, q): (usize, Spot),
+        band @ [h_min, h_max]: [f64; 2],
+    ) -> bool {
         if k1 - k0 <= LEAF {
             return (k0..=k1).all(|k| {
                 let [x, y, z] = run.at(k);
@@ -347,11 +368,13 @@ impl Raster {
                 agl >= h_min && agl <= h_max
             });
         }
-        if let Some(verdict) = self.span_verdict::<false>(run.at(k0), run.at(k1), h_min, h_max) {
+        if let Some(verdict) = self.span_verdict(spans, &p, &q, h_min, h_max) {
             return verdict;
         }
-        let mid = k0 + (k1 - k0) / 2;
-        self.run_in_band(run, k0, mid, h_min, h_max) && self.run_in_band(run, mid, k1, h_min, h_max)
+        let k = k0 + (k1 - k0) / 2;
+        let mid = (k, self.spot::<false>(run.at(k)));
+        self.run_in_band(spans, run, (k0, p), mid, band)
+            && self.run_in_band(spans, run, mid, (k1, q), band)
     }
 
     /// The lowest and highest height above ground over the samples of the
@@ -402,6 +425,14 @@ fn span_index(u: f64, top: f64) -> usize {
     // its whole part fits in i64.
     let whole: i64 = unsafe { u.min(top).to_int_unchecked() };
     whole as usize
+}
+
+/// A point of a check (`[x, y, z_abs]`, the samples' own coordinates) and
+/// the span holding it ([`Raster::span_of`]).
+#[derive(Clone, Copy)]
+struct Spot {
+    p: [f64; 3],
+    span: [usize; 2],
 }
 
 /// The samples of one segment: `n` intervals, `n + 1` points.

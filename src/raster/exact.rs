@@ -14,7 +14,7 @@
 //! and nothing here divides by the spacing: the same values, without the
 //! divisions' latency.
 
-use super::{LEAF, Raster, Warp};
+use super::{LEAF, Raster, Spans, Spot, Warp};
 use crate::clearance::SegmentClearance;
 
 /// Most pieces one segment is cut into (garbage only: see `MAX_SAMPLES`).
@@ -104,7 +104,8 @@ impl Raster {
         h_max: f64,
     ) -> bool {
         let n = Self::pieces(w, a, b);
-        Self::chords(w, a, b, n).all(|c| self.whole_chord_in_band(&c, [h_min, h_max]))
+        let spans = self.spans();
+        Self::chords(w, a, b, n).all(|c| self.whole_chord_in_band(spans, &c, [h_min, h_max]))
     }
 
     /// The lowest and highest height above ground over every point of the
@@ -142,8 +143,9 @@ impl Raster {
     }
 
     /// [`Raster::warped_in_band`] of one whole chord.
-    fn whole_chord_in_band(&self, c: &Chord, band: [f64; 2]) -> bool {
-        self.chord_in_band(c, (0.0, c.at(0.0)), (1.0, c.at(1.0)), band)
+    fn whole_chord_in_band(&self, spans: &Spans, c: &Chord, band: [f64; 2]) -> bool {
+        let end = |t: f64| (t, self.spot::<true>(c.at(t)));
+        self.chord_in_band(spans, c, end(0.0), end(1.0), band)
     }
 
     /// [`Raster::warped_in_band`] of the run from `(t0, p)` to `(t1, q)` of
@@ -151,21 +153,24 @@ impl Raster {
     /// lowest and highest height above ground.
     fn chord_in_band(
         &self,
+        spans: &Spans,
         c: &Chord,
-        (t0, p): (f64, [f64; 3]),
-        (t1, q): (f64, [f64; 3]),
+        (t0, p): (f64, Spot),
+        (t1, q): (f64, Spot),
         band: [f64; 2],
     ) -> bool {
-        if let Some(verdict) = self.span_verdict::<true>(p, q, band[0], band[1]) {
+        if let Some(verdict) = self.span_verdict(spans, &p, &q, band[0], band[1]) {
             return verdict;
         }
-        let (du, dv) = (q[0] - p[0], q[1] - p[1]);
+        let (du, dv) = (q.p[0] - p.p[0], q.p[1] - p.p[1]);
         let square = du * du + dv * dv;
         if square.is_nan() || square <= LEAF_SPANS * LEAF_SPANS {
             return self.walk_in_band(c, t0, t1, band);
         }
-        let mid = (0.5 * (t0 + t1), c.at(0.5 * (t0 + t1)));
-        self.chord_in_band(c, (t0, p), mid, band) && self.chord_in_band(c, mid, (t1, q), band)
+        let t = 0.5 * (t0 + t1);
+        let mid = (t, self.spot::<true>(c.at(t)));
+        self.chord_in_band(spans, c, (t0, p), mid, band)
+            && self.chord_in_band(spans, c, mid, (t1, q), band)
     }
 
     /// [`Raster::walk`] of the run `t0..t1` of `c` against `band`: out of
@@ -350,7 +355,7 @@ mod tests {
             let c = Chord::new(a, b);
             let every = r.walk_all(&c, |_, h| h >= lo && h <= hi);
             assert_eq!(
-                r.whole_chord_in_band(&c, [lo, hi]),
+                r.whole_chord_in_band(r.spans(), &c, [lo, hi]),
                 every,
                 "{a:?} {b:?} {lo} {hi}"
             );
