@@ -515,15 +515,16 @@ impl Spans {
     /// level at which they fit in 2 x 2 blocks.
     #[inline(always)]
     fn range(&self, r: &Raster, i0: usize, i1: usize, j0: usize, j1: usize) -> (f64, f64) {
-        // Spans d apart are in one or two blocks at level k when
-        // d < 2^(k+1) (floor(d / 2^k) <= 1); below bit_length(d) - 1
-        // they never are: start there.
-        let bits = |d: usize| (usize::BITS - d.leading_zeros()).saturating_sub(1) as usize;
-        let top = self.levels.len();
-        let mut k = bits(i1 - i0).max(bits(j1 - j0)).min(top);
-        while k < top && ((i1 >> k) - (i0 >> k) > 1 || (j1 >> k) - (j0 >> k) > 1) {
-            k += 1;
-        }
+        // Spans lo..=hi, d = hi - lo apart, are in one or two blocks of
+        // level k when (hi >> k) - (lo >> k) <= 1. With b = floor(log2 d)
+        // (0 for d <= 1) that difference is 1 or 2 at k = b, and 0 or 1 at
+        // b + 1, and at least 2 below b: the lowest such level is b, or
+        // b + 1 when it is 2. The box's is the larger of its two axes'.
+        let fits = |lo: usize, hi: usize| {
+            let b = (usize::BITS - (hi - lo).leading_zeros()).saturating_sub(1) as usize;
+            b + usize::from((hi >> b) - (lo >> b) > 1)
+        };
+        let k = fits(i0, i1).max(fits(j0, j1)).min(self.levels.len());
         let (lower, upper) = (lanes::lower, lanes::upper);
         let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
         if k == 0 {
