@@ -239,7 +239,7 @@ impl Raster {
     }
 
     /// The bilinear height at `(x, y)` in the samples' own coordinates.
-    #[inline]
+    #[inline(always)]
     fn surface_at<const UNIT: bool>(&self, x: f64, y: f64) -> f64 {
         let (u, v) = self.grid::<UNIT>(x, y);
         let (i, j) = (span_index(u, self.top[0]), span_index(v, self.top[1]));
