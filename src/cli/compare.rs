@@ -109,6 +109,7 @@ fn load_problems(args: &CompareArgs, params: &Params) -> Result<(Vec<Problem>, V
     for name in &args.scenarios {
         let source = Source::load(name)?;
         let problem = source.problem(args.data_dir.as_deref(), params.nodes)?;
+        problem.prepare_terrain_check();
         nmopso::params::check_swarm(params.particles, problem.nodes, "command line")?;
         if let Some(n) = params.population {
             nmopso::params::check_swarm(n, problem.nodes, "command line")?;

@@ -565,7 +565,10 @@ fn problems(sweep: &Sweep, data_dir: Option<&Path>) -> Result<HashMap<(usize, us
         let own = [sc.source.scenario.nodes];
         for &n in nodes.as_deref().unwrap_or(&own) {
             if let std::collections::hash_map::Entry::Vacant(e) = map.entry((index, n)) {
-                e.insert(sc.source.problem(data_dir, Some(n))?);
+                // Its runs share it, and its span pyramid, built here on
+                // all cores rather than in the first run's check.
+                e.insert(sc.source.problem(data_dir, Some(n))?)
+                    .prepare_terrain_check();
             }
         }
     }
