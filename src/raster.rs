@@ -308,8 +308,17 @@ impl Raster {
             return self.warped_in_band(w, a, b, h_min, h_max);
         }
         let run = Run::new(a, b, self.intervals(a, b));
-        let ends = (self.spot::<false>(run.at(0)), self.spot::<false>(run.at(run.n)));
-        self.run_in_band(self.spans(), &run, (0, ends.0), (run.n, ends.1), [h_min, h_max])
+        let ends = (
+            self.spot::<false>(run.at(0)),
+            self.spot::<false>(run.at(run.n)),
+        );
+        self.run_in_band(
+            self.spans(),
+            &run,
+            (0, ends.0),
+            (run.n, ends.1),
+            [h_min, h_max],
+        )
     }
 
     /// What the span pyramid `spans` says of the straight piece from `p` to

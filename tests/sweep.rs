@@ -657,3 +657,73 @@ fn a_sweep_onto_a_full_disk_leaves_no_results_file_or_only_whole_lines() {
         by_id(&dir.path().join("whole.jsonl"))
     );
 }
+
+/// A sweep of a scenario that plans F5 (the flight time) summarises F5 too,
+/// after F4, from the lines' own values; a group of four-objective runs
+/// beside it leaves those cells empty.
+#[test]
+fn summarize_carries_the_objectives_past_f4() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut field: Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/field.json"))
+            .expect("field scenario"),
+    )
+    .expect("field JSON");
+    field["objectives"] = json!(["F1", "F2", "F3", "F4", "F5"]);
+    write(dir.path(), "field5.json", &field);
+    let sweep = json!({
+        "scenarios": ["field5.json"],
+        "seeds": "1..3",
+        "params": { "particles": [8], "iterations": [10] }
+    });
+    write(dir.path(), "s.json", &sweep);
+    ok(&nmopso(
+        dir.path(),
+        &["sweep", "s.json", "--out", "r.jsonl", "--quiet"],
+    ));
+    hand_made(dir.path());
+    let out = nmopso(
+        dir.path(),
+        &[
+            "sweep",
+            "summarize",
+            "r.jsonl",
+            "a.jsonl",
+            "--by",
+            "scenario",
+            "--out",
+            "s.csv",
+        ],
+    );
+    ok(&out);
+    // The F5 minima of the three runs, and their mean and sample deviation
+    // worked out here.
+    let f5: Vec<f64> = by_id(&dir.path().join("r.jsonl"))
+        .values()
+        .map(|line| line["f5_min"].as_f64().expect("f5_min in every line"))
+        .collect();
+    assert_eq!(f5.len(), 3);
+    let mean = f5.iter().sum::<f64>() / 3.0;
+    let std = (f5.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+    let csv = std::fs::read_to_string(dir.path().join("s.csv")).expect("csv");
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    let col = |name: &str| rows[0].iter().position(|c| *c == name).expect(name);
+    assert_eq!(col("f5_min_mean"), col("f4_mean_median") + 1, "{csv}");
+    assert_eq!(col("hypervolume_mean"), col("f5_mean_median") + 1, "{csv}");
+    let five = rows[1..]
+        .iter()
+        .find(|r| r[col("scenario")] != "field")
+        .expect("the F5 scenario's row");
+    let four = rows[1..]
+        .iter()
+        .find(|r| r[col("scenario")] == "field")
+        .expect("the hand-made row");
+    let num = |r: &[&str], name: &str| r[col(name)].parse::<f64>().expect(name);
+    assert!((num(five, "f5_min_mean") - mean).abs() <= 1e-12 * mean.abs().max(1.0));
+    assert!((num(five, "f5_min_std") - std).abs() <= 1e-12 * std.max(1.0));
+    assert!(mean > 0.0 && std > 0.0, "{f5:?}");
+    assert_eq!(four[col("f5_min_mean")], "", "{csv}");
+    assert_eq!(four[col("f5_mean_median")], "", "{csv}");
+    assert!((num(four, "f1_min_mean") - 0.15).abs() < 1e-12, "{csv}");
+}

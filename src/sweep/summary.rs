@@ -21,7 +21,7 @@ struct Group {
     key: Vec<Value>,
     runs: usize,
     failed: usize,
-    /// One column per entry of [`METRICS`].
+    /// One column per metric of the table ([`columns`]).
     values: Vec<Vec<f64>>,
 }
 
@@ -31,7 +31,54 @@ struct Run {
     place: String,
     print: u64,
     key: Vec<Value>,
-    values: Option<Vec<f64>>,
+    values: Option<Metrics>,
+}
+
+/// A run's metrics: those of [`METRICS`], in order, and the objectives
+/// past F4 its line holds ([`extra_objective`]).
+struct Metrics {
+    fixed: Vec<f64>,
+    extras: Vec<(Extra, f64)>,
+}
+
+/// A metric of an objective past the paper's four, `f<k>_min` or
+/// `f<k>_mean` (k >= 5; F5 is the flight time), as (k, 0 for min or 1 for
+/// mean): the order of its columns.
+type Extra = (u64, u8);
+
+/// Which objective metric past F4 `name` is, if it is one.
+fn extra_objective(name: &str) -> Option<Extra> {
+    let (k, stat) = name.strip_prefix('f')?.split_once('_')?;
+    let k: u64 = k.parse().ok().filter(|&k| k >= 5)?;
+    let extra = match stat {
+        "min" => (k, 0),
+        "mean" => (k, 1),
+        _ => return None,
+    };
+    // One spelling per column: not `f05_min`.
+    (extra_name(extra) == name).then_some(extra)
+}
+
+fn extra_name((k, stat): Extra) -> String {
+    format!("f{k}_{}", if stat == 0 { "min" } else { "mean" })
+}
+
+/// Where the objectives past F4 go among [`METRICS`]: after `f4_mean`.
+fn extras_at() -> usize {
+    METRICS
+        .iter()
+        .position(|&m| m == "f4_mean")
+        .map_or(0, |i| i + 1)
+}
+
+/// The table's metrics: [`METRICS`], with the objectives past F4 that any
+/// line holds after F4's.
+fn columns(extras: &BTreeSet<Extra>) -> Vec<String> {
+    let after = extras_at();
+    let mut names: Vec<String> = METRICS[..after].iter().map(|m| m.to_string()).collect();
+    names.extend(extras.iter().map(|&e| extra_name(e)));
+    names.extend(METRICS[after..].iter().map(|m| m.to_string()));
+    names
 }
 
 /// What [`summarize`] read.
@@ -112,14 +159,17 @@ pub fn summarize(files: &[PathBuf], by: &[String]) -> Result<(String, Merged)> {
     // the lines and files, and the CSV is the same bytes.
     let (runs, merged, seen) = read_runs(files, by)?;
     check_pooling(by, &seen)?;
-    Ok((table(by, groups(&runs)), merged))
+    let columns = columns(&seen.extras);
+    Ok((table(by, &columns, groups(&runs, &seen.extras)), merged))
 }
 
-/// The distinct algorithms and scenarios of the runs read, by name.
+/// The distinct algorithms and scenarios of the runs read, by name, and
+/// the objective metrics past F4 that any of them holds.
 #[derive(Debug, Default)]
 struct Seen {
     algorithms: BTreeSet<String>,
     scenarios: BTreeSet<String>,
+    extras: BTreeSet<Extra>,
 }
 
 /// Runs of two algorithms or two scenarios are not pooled into one group:
@@ -215,7 +265,16 @@ fn read_runs(files: &[PathBuf], by: &[String]) -> Result<(HashMap<String, Run>, 
                         })?;
                     values.push(v);
                 }
-                Some(values)
+                let extras: Vec<(Extra, f64)> = line
+                    .metrics
+                    .iter()
+                    .filter_map(|(name, v)| Some((extra_objective(name)?, v.as_f64()?)))
+                    .collect();
+                seen.extras.extend(extras.iter().map(|&(e, _)| e));
+                Some(Metrics {
+                    fixed: values,
+                    extras,
+                })
             };
             if let Some(run) = runs.get_mut(&line.run_id) {
                 if run.print != print {
@@ -232,7 +291,7 @@ fn read_runs(files: &[PathBuf], by: &[String]) -> Result<(HashMap<String, Run>, 
                 // The same run twice differs only in its volatile metrics:
                 // keep the smaller, so the order of the lines does not matter.
                 if let (Some(w), Some(kept), Some(new)) = (wall, &mut run.values, &values) {
-                    kept[w] = kept[w].min(new[w]);
+                    kept.fixed[w] = kept.fixed[w].min(new.fixed[w]);
                 }
                 merged.duplicates += 1;
                 return Ok(());
@@ -265,8 +324,8 @@ fn read_runs(files: &[PathBuf], by: &[String]) -> Result<(HashMap<String, Run>, 
 }
 
 /// The runs grouped by their key, in run-id order within a group, the
-/// groups sorted by key.
-fn groups(runs: &HashMap<String, Run>) -> Vec<Group> {
+/// groups sorted by key; a column per entry of [`columns`] of `extras`.
+fn groups(runs: &HashMap<String, Run>, extras: &BTreeSet<Extra>) -> Vec<Group> {
     let mut ids: Vec<&String> = runs.keys().collect();
     ids.sort_unstable();
     let mut index: HashMap<String, usize> = HashMap::new();
@@ -278,7 +337,7 @@ fn groups(runs: &HashMap<String, Run>) -> Vec<Group> {
             .or_insert_with(|| {
                 groups.push(Group {
                     key: run.key.clone(),
-                    values: vec![Vec::new(); METRICS.len()],
+                    values: vec![Vec::new(); METRICS.len() + extras.len()],
                     ..Group::default()
                 });
                 groups.len() - 1
@@ -287,9 +346,19 @@ fn groups(runs: &HashMap<String, Run>) -> Vec<Group> {
         group.runs += 1;
         match &run.values {
             None => group.failed += 1,
-            Some(values) => {
-                for (column, v) in group.values.iter_mut().zip(values) {
-                    column.push(*v);
+            Some(metrics) => {
+                // In [`columns`]' order: METRICS to F4's, the extras, the rest.
+                let (head, tail) = metrics.fixed.split_at(extras_at());
+                let extra = extras
+                    .iter()
+                    .map(|e| metrics.extras.iter().find(|(o, _)| o == e).map(|&(_, v)| v));
+                let cells = head
+                    .iter()
+                    .map(|&v| Some(v))
+                    .chain(extra)
+                    .chain(tail.iter().map(|&v| Some(v)));
+                for (column, v) in group.values.iter_mut().zip(cells) {
+                    column.extend(v);
                 }
             }
         }
@@ -305,11 +374,12 @@ fn groups(runs: &HashMap<String, Run>) -> Vec<Group> {
     groups
 }
 
-/// The summary CSV: a row per group, each metric's mean, std and median.
-fn table(by: &[String], groups: Vec<Group>) -> String {
+/// The summary CSV: a row per group, each metric's mean, std and median
+/// (empty where no run of the group has the metric).
+fn table(by: &[String], columns: &[String], groups: Vec<Group>) -> String {
     let mut header: Vec<String> = by.to_vec();
     header.extend(["runs".to_string(), "failed".to_string()]);
-    for m in METRICS {
+    for m in columns {
         header.extend([
             format!("{m}_mean"),
             format!("{m}_std"),
