@@ -7,8 +7,9 @@
 //! centres, in the DEM's projected CRS; in `geo` they are the source DEM's
 //! window in its own raster indices, which a [`Warp`] maps frame points
 //! onto (`src/raster/warp.rs`), and its segments are checked at every point
-//! (`src/raster/exact.rs`). Outside the grid the height is that of the nearest edge (lookups clamp),
-//! though paths stay inside the planning area, which the grid covers.
+//! (`src/raster/exact.rs`). Outside the grid the height is that of the
+//! nearest edge (lookups clamp), though paths stay inside the planning
+//! area, which the grid covers.
 //!
 //! The check of a segment samples it at most half a spacing apart, both ends
 //! included, and holds each sample's height above the bilinear ground to the
